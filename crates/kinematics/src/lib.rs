@@ -1,0 +1,51 @@
+#![doc = include_str!("../README.md")]
+#![warn(missing_docs)]
+
+mod angle_convention;
+mod arm_model;
+mod clearance;
+mod dh;
+mod error;
+mod gradients;
+mod joint_limits;
+mod link_clearances;
+mod math;
+mod planar_chain;
+mod planar_obstacle;
+mod point_clearance;
+mod segment_projection;
+mod spatial_chain;
+mod spatial_joint;
+mod spatial_obstacle;
+#[cfg(feature = "urdf")]
+mod urdf_chain;
+mod validate;
+
+pub use angle_convention::{
+    AngleConvention, absolute_forces_from_joint_torques, absolute_from_relative,
+    joint_torques_from_absolute_forces, relative_from_absolute,
+};
+pub use arm_model::ArmModel;
+pub use clearance::Clearance;
+pub use dh::{DhConvention, DhRow};
+pub use error::KinematicsError;
+pub use gradients::{clearance_gradient, goal_distance_gradient};
+pub use joint_limits::JointLimits;
+pub use link_clearances::{
+    ProximityWorkspace, compute_link_clearances, compute_link_clearances_to_points,
+};
+pub use math::{Mat3, Pose3, Real, UnitVec3, Vec2, Vec3, VecD, perp};
+pub use planar_chain::{PlanarChain, PlanarWorkspace};
+pub use planar_obstacle::PlanarObstacle;
+pub use point_clearance::{PointClearance, distance_to_points, distance_to_polyline};
+pub use segment_projection::{SegmentProjection, project_on_segment};
+pub use spatial_chain::{FrameReference, SpatialChain, SpatialWorkspace};
+pub use spatial_joint::{JointKind, SpatialJoint};
+pub use spatial_obstacle::{SpatialObstacle, SpatialShape, compute_spatial_link_clearances};
+#[cfg(feature = "urdf")]
+pub use urdf_chain::{AttachedLink, LockedJoint, UrdfChain, UrdfInertial, UrdfOptions};
+
+/// Re-exported so users can name the matrix views of the Jacobian methods.
+pub use nalgebra;
+/// Re-exported for building [`SpatialObstacle`] shapes.
+pub use parry3d_f64;

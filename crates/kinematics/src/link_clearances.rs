@@ -1,0 +1,192 @@
+//! Per-link clearances of an arm and their order (the thesis' NearestPoints).
+
+use crate::planar_obstacle::SegmentWitness;
+use crate::{ArmModel, Clearance, PlanarObstacle, Vec2};
+
+/// Buffers for per-link closest-point queries: one [`Clearance`] per link and
+/// the links sorted by clearance.
+#[derive(Debug, Clone)]
+pub struct ProximityWorkspace<const D: usize> {
+    clearances: Vec<Clearance<D>>,
+    order: Vec<usize>,
+}
+
+impl<const D: usize> ProximityWorkspace<D> {
+    /// Buffers for an arm of `link_count` links.
+    pub fn new(link_count: usize) -> ProximityWorkspace<D> {
+        ProximityWorkspace {
+            clearances: (0..link_count).map(Clearance::none).collect(),
+            order: (0..link_count).collect(),
+        }
+    }
+
+    /// The clearance of every link, by link index.
+    pub fn clearances(&self) -> &[Clearance<D>] {
+        &self.clearances
+    }
+
+    /// Link indices sorted by ascending clearance; ties keep the lower link
+    /// first (the listing's stable bubble sort, Q-D3). The thesis' `iam`.
+    pub fn order(&self) -> &[usize] {
+        &self.order
+    }
+
+    /// The clearance of the `rank`-th nearest link (0: the nearest).
+    ///
+    /// # Panics
+    /// If `rank >= link_count`.
+    pub fn nearest(&self, rank: usize) -> &Clearance<D> {
+        &self.clearances[self.order[rank]]
+    }
+
+    /// The smallest clearance over all links (the thesis' `dco`), `+∞`
+    /// without obstacles.
+    pub fn min_distance(&self) -> f64 {
+        self.order
+            .first()
+            .map_or(f64::INFINITY, |&l| self.clearances[l].distance)
+    }
+
+    pub(crate) fn clearances_mut(&mut self) -> &mut [Clearance<D>] {
+        &mut self.clearances
+    }
+
+    /// Sorts `order` by distance, stably, in place (insertion sort: no
+    /// allocation, and arms have few links).
+    pub(crate) fn sort(&mut self) {
+        for (i, o) in self.order.iter_mut().enumerate() {
+            *o = i;
+        }
+        for i in 1..self.order.len() {
+            let mut j = i;
+            while j > 0
+                && self.clearances[self.order[j - 1]].distance
+                    > self.clearances[self.order[j]].distance
+            {
+                self.order.swap(j - 1, j);
+                j -= 1;
+            }
+        }
+    }
+}
+
+/// Fills `out` with the clearance of every link of a planar arm to the
+/// obstacles, and sorts the links by it.
+///
+/// For each link the obstacles are scanned in order and the first strictly
+/// nearer one wins (Q-D1). Point obstacles reproduce NearestPoints
+/// (`fraction` = `sam`, [`Clearance::arm_to_obstacle`] = `xco`).
+///
+/// # Panics
+/// If `out` was made for another number of links.
+pub fn compute_link_clearances<A: ArmModel<2>>(
+    arm: &A,
+    ws: &A::Workspace,
+    obstacles: &[PlanarObstacle],
+    out: &mut ProximityWorkspace<2>,
+) {
+    fill_planar(
+        arm,
+        ws,
+        obstacles.len(),
+        |i, a0, a1| obstacles[i].witness(a0, a1),
+        out,
+    );
+}
+
+/// [`compute_link_clearances`] for obstacle points given as a slice (the
+/// thesis' model), without building [`PlanarObstacle`] values.
+///
+/// # Panics
+/// If `out` was made for another number of links.
+pub fn compute_link_clearances_to_points<A: ArmModel<2>>(
+    arm: &A,
+    ws: &A::Workspace,
+    points: &[Vec2],
+    out: &mut ProximityWorkspace<2>,
+) {
+    assert_eq!(
+        out.clearances.len(),
+        arm.link_count(),
+        "proximity workspace size"
+    );
+    for (link, slot) in out.clearances_mut().iter_mut().enumerate() {
+        let (a0, a1) = arm.link_segment(ws, link);
+        let along = a1 - a0;
+        let length_squared = along.norm_squared();
+        let inverse_length_squared = if length_squared == 0.0 {
+            0.0
+        } else {
+            1.0 / length_squared
+        };
+        // Compare squared distances; only the winner pays for the root.
+        let mut best_index = usize::MAX;
+        let mut best_fraction = 0.0;
+        let mut best_d2 = f64::INFINITY;
+        for (index, p) in points.iter().enumerate() {
+            // NearPt, with k = 0 for a zero-length link (Q-D2).
+            let fraction = ((p - a0).dot(&along) * inverse_length_squared).clamp(0.0, 1.0);
+            let d2 = (a0 + along * fraction - p).norm_squared();
+            if d2 < best_d2 {
+                best_index = index;
+                best_fraction = fraction;
+                best_d2 = d2;
+            }
+        }
+        *slot = if best_index == usize::MAX {
+            Clearance::none(link)
+        } else {
+            let arm_point = a0 + along * best_fraction;
+            let obstacle_point = points[best_index];
+            let distance = best_d2.sqrt();
+            Clearance {
+                distance,
+                link,
+                fraction: best_fraction,
+                arm_point,
+                obstacle_point,
+                direction: if distance > 0.0 {
+                    (obstacle_point - arm_point) / distance
+                } else {
+                    Vec2::zeros()
+                },
+                obstacle: Some(best_index),
+            }
+        };
+    }
+    out.sort();
+}
+
+fn fill_planar<A: ArmModel<2>>(
+    arm: &A,
+    ws: &A::Workspace,
+    obstacle_count: usize,
+    witness: impl Fn(usize, &Vec2, &Vec2) -> SegmentWitness,
+    out: &mut ProximityWorkspace<2>,
+) {
+    assert_eq!(
+        out.clearances.len(),
+        arm.link_count(),
+        "proximity workspace size"
+    );
+    for (link, slot) in out.clearances_mut().iter_mut().enumerate() {
+        let (a0, a1) = arm.link_segment(ws, link);
+        let mut best = Clearance::none(link);
+        for index in 0..obstacle_count {
+            let w = witness(index, &a0, &a1);
+            if w.distance < best.distance {
+                best = Clearance {
+                    distance: w.distance,
+                    link,
+                    fraction: w.fraction,
+                    arm_point: w.arm_point,
+                    obstacle_point: w.obstacle_point,
+                    direction: w.direction,
+                    obstacle: Some(index),
+                };
+            }
+        }
+        *slot = best;
+    }
+    out.sort();
+}

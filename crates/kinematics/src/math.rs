@@ -1,0 +1,27 @@
+//! Short names for the geometric types used throughout the crate.
+//!
+//! Everything is `f64` (THESIS-NOTES Q-G6: the thesis code is single precision;
+//! we are not).
+
+/// The scalar type.
+pub type Real = f64;
+/// A planar vector or point (m).
+pub type Vec2 = nalgebra::Vector2<f64>;
+/// A spatial vector or point (m).
+pub type Vec3 = nalgebra::Vector3<f64>;
+/// A fixed-size vector of dimension `D` (2 for planar arms, 3 for spatial ones).
+pub type VecD<const D: usize> = nalgebra::SVector<f64, D>;
+/// A 3×3 matrix (rotation or inertia tensor).
+pub type Mat3 = nalgebra::Matrix3<f64>;
+/// A rigid transform stored as a rotation matrix and a translation.
+///
+/// Named `a_from_b`, it maps coordinates in frame `b` to frame `a`.
+pub type Pose3 = nalgebra::IsometryMatrix3<f64>;
+/// A unit vector in space.
+pub type UnitVec3 = nalgebra::Unit<nalgebra::Vector3<f64>>;
+
+/// `z × v` for a planar vector: the vector rotated by +90°.
+#[inline]
+pub fn perp(v: Vec2) -> Vec2 {
+    Vec2::new(-v.y, v.x)
+}

@@ -1,0 +1,293 @@
+//! Planar serial chains of revolute joints (the thesis arms).
+
+use nalgebra::DMatrixViewMut;
+
+use crate::validate::{check_finite, check_vector};
+use crate::{AngleConvention, ArmModel, JointLimits, KinematicsError, Vec2, perp};
+
+/// `n` revolute links in the plane, each a segment of fixed length, the first
+/// attached to a fixed base point.
+///
+/// Coordinates are absolute link angles λ (the thesis' convention, Q-K2) or
+/// relative joint angles θ, chosen at construction. Joint positions follow the
+/// thesis' GetArmPos (with its y-offset slip fixed, Q-K1):
+/// `x_0 = base`, `x_{i+1} = x_i + l_i (cos λ_i, sin λ_i)`; the tip is `x_n`.
+///
+/// # Examples
+/// ```
+/// use manip_kinematics::{ArmModel, AngleConvention, PlanarChain, Vec2};
+/// let arm = PlanarChain::new(&[1.0, 0.5], Vec2::zeros(), AngleConvention::Absolute)?;
+/// let mut ws = arm.new_workspace();
+/// arm.update(&mut ws, &[0.0, std::f64::consts::FRAC_PI_2])?;
+/// let tip = arm.tip_position(&ws);
+/// assert!((tip - Vec2::new(1.0, 0.5)).norm() < 1e-15);
+/// # Ok::<(), manip_kinematics::KinematicsError>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanarChain {
+    link_lengths: Vec<f64>,
+    base: Vec2,
+    angles: AngleConvention,
+    limits: Vec<JointLimits>,
+}
+
+/// The configuration-dependent data of a [`PlanarChain`].
+#[derive(Debug, Clone)]
+pub struct PlanarWorkspace {
+    absolute: Vec<f64>,
+    cos: Vec<f64>,
+    sin: Vec<f64>,
+    joints: Vec<Vec2>,
+}
+
+impl PlanarWorkspace {
+    /// Joint positions `x_0 … x_n` (m): the base, then the end of every link;
+    /// the last one is the tip (the thesis' `xam`).
+    pub fn joint_positions(&self) -> &[Vec2] {
+        &self.joints
+    }
+
+    /// Absolute link angles λ (rad), whatever the chain's convention.
+    pub fn absolute_angles(&self) -> &[f64] {
+        &self.absolute
+    }
+
+    /// `cos λ_i` for every link.
+    pub fn cos(&self) -> &[f64] {
+        &self.cos
+    }
+
+    /// `sin λ_i` for every link.
+    pub fn sin(&self) -> &[f64] {
+        &self.sin
+    }
+}
+
+impl PlanarChain {
+    /// A chain with the given link lengths (m, each finite and ≥ 0; a zero
+    /// length is allowed and acts as a point), base position (m) and angle
+    /// convention, without joint limits.
+    ///
+    /// # Errors
+    /// [`KinematicsError::NoJoints`] for an empty list,
+    /// [`KinematicsError::NotFinite`] / [`KinematicsError::InvalidParameter`]
+    /// for a non-finite or negative length or a non-finite base.
+    pub fn new(
+        link_lengths: &[f64],
+        base: Vec2,
+        angles: AngleConvention,
+    ) -> Result<PlanarChain, KinematicsError> {
+        if link_lengths.is_empty() {
+            return Err(KinematicsError::NoJoints);
+        }
+        check_finite("link_lengths", link_lengths)?;
+        check_finite("base", base.as_slice())?;
+        if let Some(index) = link_lengths.iter().position(|&l| l < 0.0) {
+            return Err(KinematicsError::InvalidParameter {
+                what: "link_lengths",
+                index,
+                value: link_lengths[index],
+                reason: "a link length must be >= 0",
+            });
+        }
+        Ok(PlanarChain {
+            link_lengths: link_lengths.to_vec(),
+            base,
+            angles,
+            limits: vec![JointLimits::UNBOUNDED; link_lengths.len()],
+        })
+    }
+
+    /// The same chain with joint limits, one per coordinate (in the chain's
+    /// own convention).
+    ///
+    /// # Errors
+    /// [`KinematicsError::WrongLength`] if the count differs from the dof;
+    /// [`KinematicsError::InvalidParameter`] if a lower bound exceeds its
+    /// upper bound, a bound is NaN, or a velocity/effort limit is not > 0.
+    pub fn with_limits(mut self, limits: &[JointLimits]) -> Result<PlanarChain, KinematicsError> {
+        check_limits(limits, self.link_lengths.len())?;
+        self.limits = limits.to_vec();
+        Ok(self)
+    }
+
+    /// Link lengths (m).
+    pub fn link_lengths(&self) -> &[f64] {
+        &self.link_lengths
+    }
+
+    /// Base position (m).
+    pub fn base(&self) -> Vec2 {
+        self.base
+    }
+
+    /// The coordinate convention.
+    pub fn angle_convention(&self) -> AngleConvention {
+        self.angles
+    }
+
+    /// Writes the `3 × n` planar frame Jacobian of the world point `point`
+    /// attached to link `link`: rows `(ẋ, ẏ, ω)` with ω the link's angular
+    /// rate (rad/s).
+    ///
+    /// # Panics
+    /// If `link` is out of range or `out` is not `3 × n`.
+    pub fn frame_jacobian(
+        &self,
+        ws: &PlanarWorkspace,
+        link: usize,
+        point: &Vec2,
+        mut out: DMatrixViewMut<'_, f64>,
+    ) {
+        let n = self.dof();
+        assert_eq!(out.shape(), (3, n), "frame Jacobian must be 3 x {n}");
+        self.point_jacobian(ws, link, point, out.rows_mut(0, 2));
+        for j in 0..n {
+            out[(2, j)] = match self.angles {
+                AngleConvention::Absolute => f64::from(u8::from(j == link)),
+                AngleConvention::Relative => f64::from(u8::from(j <= link)),
+            };
+        }
+    }
+
+    /// The lever `∂p/∂q_j` of coordinate `j` for a point `p` on link `link`
+    /// (`j ≤ link`).
+    #[inline]
+    fn lever(&self, ws: &PlanarWorkspace, link: usize, point: &Vec2, j: usize) -> Vec2 {
+        match self.angles {
+            // Column j < k of GetJ / A.5: l_j (−sin λ_j, cos λ_j); column k: s l_k (…).
+            AngleConvention::Absolute if j < link => Vec2::new(
+                -self.link_lengths[j] * ws.sin[j],
+                self.link_lengths[j] * ws.cos[j],
+            ),
+            _ => perp(point - ws.joints[j]),
+        }
+    }
+}
+
+pub(crate) fn check_limits(limits: &[JointLimits], dof: usize) -> Result<(), KinematicsError> {
+    if limits.len() != dof {
+        return Err(KinematicsError::WrongLength {
+            what: "joint limits",
+            expected: dof,
+            got: limits.len(),
+        });
+    }
+    for (index, l) in limits.iter().enumerate() {
+        let reject = |value, reason| {
+            Err(KinematicsError::InvalidParameter {
+                what: "joint limits",
+                index,
+                value,
+                reason,
+            })
+        };
+        if l.lower.is_nan() || l.upper.is_nan() || l.lower > l.upper {
+            return reject(l.lower, "lower position limit must be <= upper");
+        }
+        if l.velocity.is_nan() || l.velocity <= 0.0 {
+            return reject(l.velocity, "velocity limit must be > 0");
+        }
+        if l.effort.is_nan() || l.effort <= 0.0 {
+            return reject(l.effort, "effort limit must be > 0");
+        }
+    }
+    Ok(())
+}
+
+impl ArmModel<2> for PlanarChain {
+    type Workspace = PlanarWorkspace;
+
+    fn dof(&self) -> usize {
+        self.link_lengths.len()
+    }
+
+    fn link_count(&self) -> usize {
+        self.link_lengths.len()
+    }
+
+    fn new_workspace(&self) -> PlanarWorkspace {
+        let n = self.link_lengths.len();
+        PlanarWorkspace {
+            absolute: vec![0.0; n],
+            cos: vec![1.0; n],
+            sin: vec![0.0; n],
+            joints: vec![self.base; n + 1],
+        }
+    }
+
+    fn update(&self, ws: &mut PlanarWorkspace, q: &[f64]) -> Result<(), KinematicsError> {
+        let n = self.link_lengths.len();
+        check_vector("q", q, n)?;
+        let mut lambda = 0.0;
+        let mut x = self.base;
+        ws.joints[0] = x;
+        for i in 0..n {
+            lambda = match self.angles {
+                AngleConvention::Absolute => q[i],
+                AngleConvention::Relative => lambda + q[i],
+            };
+            let (s, c) = lambda.sin_cos();
+            ws.absolute[i] = lambda;
+            ws.cos[i] = c;
+            ws.sin[i] = s;
+            let l = self.link_lengths[i];
+            x += Vec2::new(l * c, l * s);
+            ws.joints[i + 1] = x;
+        }
+        Ok(())
+    }
+
+    fn link_segment(&self, ws: &PlanarWorkspace, link: usize) -> (Vec2, Vec2) {
+        (ws.joints[link], ws.joints[link + 1])
+    }
+
+    fn tip_position(&self, ws: &PlanarWorkspace) -> Vec2 {
+        ws.joints[self.link_lengths.len()]
+    }
+
+    fn point_jacobian(
+        &self,
+        ws: &PlanarWorkspace,
+        link: usize,
+        point: &Vec2,
+        mut out: DMatrixViewMut<'_, f64>,
+    ) {
+        let n = self.dof();
+        assert!(link < n, "link {link} out of range (arm has {n} links)");
+        assert_eq!(out.shape(), (2, n), "point Jacobian must be 2 x {n}");
+        for j in 0..n {
+            let column = if j <= link {
+                self.lever(ws, link, point, j)
+            } else {
+                Vec2::zeros()
+            };
+            out[(0, j)] = column.x;
+            out[(1, j)] = column.y;
+        }
+    }
+
+    fn jacobian_transpose_mul(
+        &self,
+        ws: &PlanarWorkspace,
+        link: usize,
+        point: &Vec2,
+        f: &Vec2,
+        out: &mut [f64],
+    ) {
+        let n = self.dof();
+        assert!(link < n, "link {link} out of range (arm has {n} links)");
+        assert_eq!(out.len(), n, "output must have {n} entries");
+        for j in 0..n {
+            out[j] = if j <= link {
+                self.lever(ws, link, point, j).dot(f)
+            } else {
+                0.0
+            };
+        }
+    }
+
+    fn joint_limits(&self) -> &[JointLimits] {
+        &self.limits
+    }
+}

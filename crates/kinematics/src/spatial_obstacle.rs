@@ -1,0 +1,253 @@
+//! Obstacles in space (parry3d shapes) and their distance to link capsules.
+
+use nalgebra::{Isometry3, Point3, UnitQuaternion};
+use parry3d_f64::query::{self, ClosestPoints};
+use parry3d_f64::shape::{Ball, Capsule, ConvexPolyhedron, Cuboid, Shape};
+
+use crate::clearance::unit_or_zero;
+use crate::{
+    ArmModel, Clearance, KinematicsError, Pose3, ProximityWorkspace, Vec3, project_on_segment,
+};
+
+/// The shape of a spatial obstacle, in its own frame.
+#[derive(Debug, Clone)]
+pub enum SpatialShape {
+    /// A ball centred at the frame origin.
+    Ball(Ball),
+    /// A box centred at the frame origin.
+    Cuboid(Cuboid),
+    /// A capsule (segment swept by a ball).
+    Capsule(Capsule),
+    /// The convex hull of points.
+    ConvexHull(ConvexPolyhedron),
+}
+
+/// A solid obstacle: a shape at a pose.
+#[derive(Debug, Clone)]
+pub struct SpatialObstacle {
+    shape: SpatialShape,
+    world_from_shape: Isometry3<f64>,
+}
+
+fn check_positive(what: &'static str, value: f64) -> Result<(), KinematicsError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err(KinematicsError::InvalidParameter {
+            what,
+            index: 0,
+            value,
+            reason: "must be finite and >= 0",
+        })
+    }
+}
+
+fn check_point(what: &'static str, p: &Vec3) -> Result<(), KinematicsError> {
+    crate::validate::check_finite(what, p.as_slice())
+}
+
+impl SpatialObstacle {
+    /// A ball of `radius` (m) at `center`.
+    ///
+    /// # Errors
+    /// Non-finite centre, negative or non-finite radius.
+    pub fn ball(center: Vec3, radius: f64) -> Result<SpatialObstacle, KinematicsError> {
+        check_point("ball center", &center)?;
+        check_positive("ball radius", radius)?;
+        Ok(SpatialObstacle {
+            shape: SpatialShape::Ball(Ball::new(radius)),
+            world_from_shape: Isometry3::translation(center.x, center.y, center.z),
+        })
+    }
+
+    /// A box with the given half extents (m) at a pose.
+    ///
+    /// # Errors
+    /// Non-finite pose, negative or non-finite half extents.
+    pub fn cuboid(
+        world_from_box: &Pose3,
+        half_extents: Vec3,
+    ) -> Result<SpatialObstacle, KinematicsError> {
+        for h in half_extents.iter() {
+            check_positive("box half extent", *h)?;
+        }
+        Ok(SpatialObstacle {
+            shape: SpatialShape::Cuboid(Cuboid::new(half_extents)),
+            world_from_shape: to_isometry(world_from_box)?,
+        })
+    }
+
+    /// A capsule around the segment `a → b` (world coordinates, m).
+    ///
+    /// # Errors
+    /// Non-finite points, negative or non-finite radius.
+    pub fn capsule(a: Vec3, b: Vec3, radius: f64) -> Result<SpatialObstacle, KinematicsError> {
+        check_point("capsule end", &a)?;
+        check_point("capsule end", &b)?;
+        check_positive("capsule radius", radius)?;
+        Ok(SpatialObstacle {
+            shape: SpatialShape::Capsule(Capsule::new(a.into(), b.into(), radius)),
+            world_from_shape: Isometry3::identity(),
+        })
+    }
+
+    /// The convex hull of `points` (world coordinates, m).
+    ///
+    /// # Errors
+    /// Non-finite points, or points whose hull has no volume
+    /// ([`KinematicsError::InvalidParameter`]).
+    pub fn convex_hull(points: &[Vec3]) -> Result<SpatialObstacle, KinematicsError> {
+        for p in points {
+            check_point("hull point", p)?;
+        }
+        let flat = KinematicsError::InvalidParameter {
+            what: "hull points",
+            index: 0,
+            value: points.len() as f64,
+            reason: "the points must span a volume (at least 4 points not in a plane)",
+        };
+        if !spans_volume(points) {
+            return Err(flat);
+        }
+        let vertices: Vec<Point3<f64>> = points.iter().map(|p| Point3::from(*p)).collect();
+        let hull = ConvexPolyhedron::from_convex_hull(&vertices).ok_or(flat)?;
+        Ok(SpatialObstacle {
+            shape: SpatialShape::ConvexHull(hull),
+            world_from_shape: Isometry3::identity(),
+        })
+    }
+
+    /// The shape.
+    pub fn shape(&self) -> &SpatialShape {
+        &self.shape
+    }
+
+    /// Moves the obstacle to a new pose (for moving obstacles; no allocation).
+    ///
+    /// # Errors
+    /// A non-finite pose.
+    pub fn set_pose(&mut self, world_from_shape: &Pose3) -> Result<(), KinematicsError> {
+        self.world_from_shape = to_isometry(world_from_shape)?;
+        Ok(())
+    }
+
+    /// The obstacle's pose.
+    pub fn pose(&self) -> Pose3 {
+        Pose3::from_parts(
+            self.world_from_shape.translation,
+            self.world_from_shape.rotation.to_rotation_matrix(),
+        )
+    }
+
+    fn parry_shape(&self) -> &dyn Shape {
+        match &self.shape {
+            SpatialShape::Ball(s) => s,
+            SpatialShape::Cuboid(s) => s,
+            SpatialShape::Capsule(s) => s,
+            SpatialShape::ConvexHull(s) => s,
+        }
+    }
+
+    /// Closest points between the capsule of radius `radius` around the
+    /// segment `a → b` and this obstacle.
+    ///
+    /// Penetration (negative distance) is resolved by parry's EPA, which
+    /// allocates; separated shapes are handled without allocation.
+    pub fn clearance_to_capsule(
+        &self,
+        link: usize,
+        a: &Vec3,
+        b: &Vec3,
+        radius: f64,
+    ) -> Clearance<3> {
+        let capsule = Capsule::new((*a).into(), (*b).into(), radius);
+        let identity = Isometry3::identity();
+        let shape = self.parry_shape();
+        let (arm_point, obstacle_point, distance, direction) = match query::closest_points(
+            &identity,
+            &capsule,
+            &self.world_from_shape,
+            shape,
+            f64::MAX,
+        ) {
+            Ok(ClosestPoints::WithinMargin(p1, p2)) => {
+                let (p1, p2) = (p1.coords, p2.coords);
+                (p1, p2, (p2 - p1).norm(), unit_or_zero(p2 - p1))
+            }
+            _ => match query::contact(&identity, &capsule, &self.world_from_shape, shape, 0.0) {
+                Ok(Some(c)) => (
+                    c.point1.coords,
+                    c.point2.coords,
+                    c.dist,
+                    c.normal1.into_inner(),
+                ),
+                _ => (*a, *a, 0.0, Vec3::zeros()),
+            },
+        };
+        let fraction = project_on_segment(&arm_point, a, b).fraction;
+        Clearance {
+            distance,
+            link,
+            fraction,
+            arm_point,
+            obstacle_point,
+            direction,
+            obstacle: None,
+        }
+    }
+}
+
+/// Whether the points' scatter has three non-negligible principal extents.
+fn spans_volume(points: &[Vec3]) -> bool {
+    if points.len() < 4 {
+        return false;
+    }
+    let mean = points.iter().sum::<Vec3>() / points.len() as f64;
+    let scatter = points
+        .iter()
+        .map(|p| (p - mean) * (p - mean).transpose())
+        .sum::<crate::Mat3>();
+    let eigen = scatter.symmetric_eigenvalues();
+    let largest = eigen.max();
+    largest > 0.0 && eigen.min() > 1e-12 * largest
+}
+
+fn to_isometry(pose: &Pose3) -> Result<Isometry3<f64>, KinematicsError> {
+    check_point("pose translation", &pose.translation.vector)?;
+    crate::validate::check_finite("pose rotation", pose.rotation.matrix().as_slice())?;
+    Ok(Isometry3::from_parts(
+        pose.translation,
+        UnitQuaternion::from_rotation_matrix(&pose.rotation),
+    ))
+}
+
+/// Fills `out` with the clearance of every link of a spatial arm, modelled as
+/// a capsule of `link_radii[i]` (m; 0 for a bare segment) around its segment,
+/// to the obstacles; the first strictly nearer obstacle wins ties.
+///
+/// # Panics
+/// If `link_radii` or `out` do not match the arm's link count.
+pub fn compute_spatial_link_clearances<A: ArmModel<3>>(
+    arm: &A,
+    ws: &A::Workspace,
+    link_radii: &[f64],
+    obstacles: &[SpatialObstacle],
+    out: &mut ProximityWorkspace<3>,
+) {
+    let n = arm.link_count();
+    assert_eq!(link_radii.len(), n, "one radius per link");
+    assert_eq!(out.clearances().len(), n, "proximity workspace size");
+    for (link, slot) in out.clearances_mut().iter_mut().enumerate() {
+        let (a, b) = arm.link_segment(ws, link);
+        let mut best = Clearance::none(link);
+        for (index, obstacle) in obstacles.iter().enumerate() {
+            let mut c = obstacle.clearance_to_capsule(link, &a, &b, link_radii[link]);
+            if c.distance < best.distance {
+                c.obstacle = Some(index);
+                best = c;
+            }
+        }
+        *slot = best;
+    }
+    out.sort();
+}

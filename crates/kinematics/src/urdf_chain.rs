@@ -1,0 +1,537 @@
+//! Spatial chains loaded from URDF (feature `urdf`).
+//!
+//! The chain runs from a base link to a tip link. Links joined by `fixed`
+//! joints are merged into their moving parent, whether on the base→tip path
+//! or off it; movable joints off the path (a gripper's fingers) are locked at
+//! zero or at a given position and merged likewise, and listed in the result.
+//! A `continuous` joint is a revolute joint without position limits. A mimic,
+//! floating, planar or spherical joint on the path is an error naming it.
+//! URDF velocity or effort limits of 0 (the format's "unspecified") are read
+//! as unbounded.
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use nalgebra::{Rotation3, Translation3, Unit};
+
+use crate::{
+    JointKind, JointLimits, KinematicsError, Mat3, Pose3, SpatialChain, SpatialJoint, Vec3,
+};
+
+/// Which part of a URDF tree becomes the chain.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct UrdfOptions {
+    /// The chain's base link; `None`: the tree's root.
+    pub base_link: Option<String>,
+    /// The chain's tip link; `None`: the only leaf below the base (an error
+    /// lists the leaves when there are several).
+    pub tip_link: Option<String>,
+    /// Positions (rad or m) for movable joints off the base→tip path; the
+    /// others are locked at 0.
+    pub locked_positions: Vec<(String, f64)>,
+}
+
+/// The `<inertial>` of a URDF link, as written (SI units).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct UrdfInertial {
+    /// Mass (kg).
+    pub mass: f64,
+    /// The inertial frame (centre of mass, inertia axes) in the link frame.
+    pub link_from_inertial: Pose3,
+    /// Inertia tensor about the centre of mass in the inertial frame (kg·m²).
+    pub inertia: Mat3,
+}
+
+/// A URDF link rigidly attached to a body of the chain.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AttachedLink {
+    /// The link's name.
+    pub name: String,
+    /// The link frame in the body frame.
+    pub body_from_link: Pose3,
+    /// Its inertial data, if the URDF gives any.
+    pub inertial: Option<UrdfInertial>,
+}
+
+/// A movable joint off the path, frozen at a position.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LockedJoint {
+    /// The joint's name.
+    pub name: String,
+    /// Where it is frozen (rad or m).
+    pub position: f64,
+}
+
+/// A chain loaded from URDF, with what was merged into it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UrdfChain {
+    /// The kinematic chain.
+    pub chain: SpatialChain,
+    /// The base link's name.
+    pub base_link: String,
+    /// The tip link's name.
+    pub tip_link: String,
+    /// For every moving joint, the links that move with its body (its child
+    /// link first).
+    pub bodies: Vec<Vec<AttachedLink>>,
+    /// Links fixed to the base (the base link first); they never move.
+    pub base_links: Vec<AttachedLink>,
+    /// Movable joints off the path and the positions they were locked at.
+    pub locked_joints: Vec<LockedJoint>,
+}
+
+fn pose_of(origin: &urdf_rs::Pose) -> Pose3 {
+    let [x, y, z] = origin.xyz.0;
+    let [roll, pitch, yaw] = origin.rpy.0;
+    Pose3::from_parts(
+        Translation3::new(x, y, z),
+        Rotation3::from_euler_angles(roll, pitch, yaw),
+    )
+}
+
+fn positive_or_unbounded(value: f64) -> f64 {
+    if value > 0.0 { value } else { f64::INFINITY }
+}
+
+fn joint_kind_name(kind: &urdf_rs::JointType) -> &'static str {
+    match kind {
+        urdf_rs::JointType::Revolute => "revolute",
+        urdf_rs::JointType::Continuous => "continuous",
+        urdf_rs::JointType::Prismatic => "prismatic",
+        urdf_rs::JointType::Fixed => "fixed",
+        urdf_rs::JointType::Floating => "floating",
+        urdf_rs::JointType::Planar => "planar",
+        urdf_rs::JointType::Spherical => "spherical",
+    }
+}
+
+fn unit_axis(joint: &urdf_rs::Joint) -> Result<Unit<Vec3>, KinematicsError> {
+    let [x, y, z] = joint.axis.xyz.0;
+    let axis = Vec3::new(x, y, z);
+    let norm = axis.norm();
+    if !norm.is_finite() || norm < 1e-12 {
+        return Err(KinematicsError::ZeroAxis {
+            joint: joint.name.clone(),
+        });
+    }
+    Ok(Unit::new_unchecked(axis / norm))
+}
+
+/// The transform of a joint at position `q`: origin · motion(q).
+fn joint_transform(joint: &urdf_rs::Joint, q: f64) -> Result<Pose3, KinematicsError> {
+    let origin = pose_of(&joint.origin);
+    Ok(match joint.joint_type {
+        urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => {
+            let axis = unit_axis(joint)?;
+            origin
+                * Pose3::from_parts(
+                    Translation3::identity(),
+                    Rotation3::from_axis_angle(&axis, q),
+                )
+        }
+        urdf_rs::JointType::Prismatic => {
+            let axis = unit_axis(joint)?;
+            origin
+                * Pose3::from_parts(
+                    Translation3::from(axis.into_inner() * q),
+                    Rotation3::identity(),
+                )
+        }
+        _ => origin,
+    })
+}
+
+fn inertial_of(link: &urdf_rs::Link) -> Option<UrdfInertial> {
+    let i = &link.inertial.inertia;
+    let mass = link.inertial.mass.value;
+    let all_zero = mass == 0.0
+        && [i.ixx, i.iyy, i.izz, i.ixy, i.ixz, i.iyz]
+            .iter()
+            .all(|v| *v == 0.0);
+    if all_zero {
+        return None;
+    }
+    Some(UrdfInertial {
+        mass,
+        link_from_inertial: pose_of(&link.inertial.origin),
+        inertia: Mat3::new(
+            i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
+        ),
+    })
+}
+
+impl UrdfChain {
+    /// Loads a chain from URDF text.
+    ///
+    /// # Errors
+    /// [`KinematicsError::UrdfParse`] for text that is not URDF, and the
+    /// errors of the module documentation for a tree that is not a chain.
+    pub fn from_urdf_str(text: &str, options: &UrdfOptions) -> Result<UrdfChain, KinematicsError> {
+        let robot = urdf_rs::read_from_string(text).map_err(|e| KinematicsError::UrdfParse {
+            source_name: "<string>".to_owned(),
+            message: e.to_string(),
+        })?;
+        UrdfChain::from_robot(&robot, options)
+    }
+
+    /// Loads a chain from a URDF file.
+    ///
+    /// # Errors
+    /// [`KinematicsError::UrdfParse`] naming the path when the file cannot be
+    /// read or parsed; otherwise as [`UrdfChain::from_urdf_str`].
+    pub fn from_urdf_file(
+        path: &Path,
+        options: &UrdfOptions,
+    ) -> Result<UrdfChain, KinematicsError> {
+        let text = std::fs::read_to_string(path).map_err(|e| KinematicsError::UrdfParse {
+            source_name: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        let robot = urdf_rs::read_from_string(&text).map_err(|e| KinematicsError::UrdfParse {
+            source_name: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+        UrdfChain::from_robot(&robot, options)
+    }
+
+    /// Builds the chain from a parsed robot.
+    ///
+    /// # Errors
+    /// See the module documentation.
+    pub fn from_robot(
+        robot: &urdf_rs::Robot,
+        options: &UrdfOptions,
+    ) -> Result<UrdfChain, KinematicsError> {
+        let tree = Tree::new(robot)?;
+        let link_names = || {
+            robot
+                .links
+                .iter()
+                .map(|l| l.name.clone())
+                .collect::<Vec<_>>()
+        };
+        let base =
+            match &options.base_link {
+                Some(name) => *tree.link_index.get(name.as_str()).ok_or_else(|| {
+                    KinematicsError::UnknownLink {
+                        name: name.clone(),
+                        available: link_names(),
+                    }
+                })?,
+                None => tree.root,
+            };
+        let tip = if let Some(name) = &options.tip_link {
+            *tree
+                .link_index
+                .get(name.as_str())
+                .ok_or_else(|| KinematicsError::UnknownLink {
+                    name: name.clone(),
+                    available: link_names(),
+                })?
+        } else {
+            let leaves: Vec<usize> = (0..robot.links.len())
+                .filter(|&l| tree.children[l].is_empty() && tree.is_below(l, base))
+                .collect();
+            if leaves.len() != 1 {
+                return Err(KinematicsError::MalformedTree(format!(
+                    "no tip link given and the tree below `{}` has {} leaves ({}); name the tip",
+                    robot.links[base].name,
+                    leaves.len(),
+                    leaves
+                        .iter()
+                        .map(|&l| robot.links[l].name.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )));
+            }
+            leaves[0]
+        };
+        if !tree.is_below(tip, base) {
+            return Err(KinematicsError::NoPath {
+                base: robot.links[base].name.clone(),
+                tip: robot.links[tip].name.clone(),
+            });
+        }
+        // The path, as joint indices from base to tip.
+        let mut path = Vec::new();
+        let mut link = tip;
+        while link != base {
+            let Some(joint) = tree.parent_joint[link] else {
+                return Err(KinematicsError::NoPath {
+                    base: robot.links[base].name.clone(),
+                    tip: robot.links[tip].name.clone(),
+                });
+            };
+            path.push(joint);
+            link = tree.link_index[robot.joints[joint].parent.link.as_str()];
+        }
+        path.reverse();
+
+        // Which body each link of the path belongs to (None: the base).
+        let mut body_of_link: HashMap<usize, Option<usize>> = HashMap::new();
+        body_of_link.insert(base, None);
+        let mut joints = Vec::new();
+        let mut pending = Pose3::identity();
+        let mut body_from_path_link: HashMap<usize, Pose3> = HashMap::new();
+        body_from_path_link.insert(base, Pose3::identity());
+        for &j in &path {
+            let joint = &robot.joints[j];
+            let child = tree.link_index[joint.child.link.as_str()];
+            let kind = match joint.joint_type {
+                urdf_rs::JointType::Fixed => None,
+                urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => {
+                    Some(JointKind::Revolute)
+                }
+                urdf_rs::JointType::Prismatic => Some(JointKind::Prismatic),
+                _ => {
+                    return Err(KinematicsError::UnsupportedJoint {
+                        joint: joint.name.clone(),
+                        kind: joint_kind_name(&joint.joint_type),
+                        reason: "a chain has only revolute, continuous, prismatic and fixed joints; choose a base below it",
+                    });
+                }
+            };
+            match kind {
+                None => {
+                    pending *= pose_of(&joint.origin);
+                    let body = body_of_link[&tree.link_index[joint.parent.link.as_str()]];
+                    body_of_link.insert(child, body);
+                    body_from_path_link.insert(child, pending);
+                }
+                Some(kind) => {
+                    if joint.mimic.is_some() {
+                        return Err(KinematicsError::UnsupportedJoint {
+                            joint: joint.name.clone(),
+                            kind: "mimic",
+                            reason: "a mimic joint couples coordinates, which a serial chain cannot represent",
+                        });
+                    }
+                    let axis = unit_axis(joint)?;
+                    let limits = match joint.joint_type {
+                        urdf_rs::JointType::Continuous => JointLimits {
+                            lower: f64::NEG_INFINITY,
+                            upper: f64::INFINITY,
+                            velocity: positive_or_unbounded(joint.limit.velocity),
+                            effort: positive_or_unbounded(joint.limit.effort),
+                        },
+                        _ => JointLimits {
+                            lower: joint.limit.lower,
+                            upper: joint.limit.upper,
+                            velocity: positive_or_unbounded(joint.limit.velocity),
+                            effort: positive_or_unbounded(joint.limit.effort),
+                        },
+                    };
+                    joints.push(SpatialJoint {
+                        name: joint.name.clone(),
+                        kind,
+                        parent_from_joint: pending * pose_of(&joint.origin),
+                        axis,
+                        limits,
+                    });
+                    pending = Pose3::identity();
+                    body_of_link.insert(child, Some(joints.len() - 1));
+                    body_from_path_link.insert(child, Pose3::identity());
+                }
+            }
+        }
+        if joints.is_empty() {
+            return Err(KinematicsError::NoJoints);
+        }
+        let chain = SpatialChain::new(joints, Pose3::identity(), pending)?;
+
+        // Off-path links: attach each to the body of its nearest path ancestor.
+        let mut locked_joints = Vec::new();
+        let movable_off_path: Vec<String> = robot
+            .joints
+            .iter()
+            .enumerate()
+            .filter(|(j, joint)| !path.contains(j) && joint.joint_type != urdf_rs::JointType::Fixed)
+            .map(|(_, joint)| joint.name.clone())
+            .collect();
+        for (name, _) in &options.locked_positions {
+            if !movable_off_path.contains(name) {
+                return Err(KinematicsError::UnknownJoint {
+                    name: name.clone(),
+                    available: movable_off_path.clone(),
+                });
+            }
+        }
+        let mut bodies: Vec<Vec<AttachedLink>> = vec![Vec::new(); chain.joints().len()];
+        let mut base_links = Vec::new();
+        // Depth-first from every path link into the branches that leave the path.
+        let mut stack: Vec<(usize, Option<usize>, Pose3)> = Vec::new();
+        for (&link, &body) in &body_of_link {
+            stack.clear();
+            stack.push((link, body, body_from_path_link[&link]));
+            while let Some((l, body, body_from_l)) = stack.pop() {
+                let attached = AttachedLink {
+                    name: robot.links[l].name.clone(),
+                    body_from_link: body_from_l,
+                    inertial: inertial_of(&robot.links[l]),
+                };
+                match body {
+                    Some(b) => bodies[b].push(attached),
+                    None => base_links.push(attached),
+                }
+                for &j in &tree.children[l] {
+                    if path.contains(&j) {
+                        continue;
+                    }
+                    let joint = &robot.joints[j];
+                    let q = if joint.joint_type == urdf_rs::JointType::Fixed {
+                        0.0
+                    } else {
+                        let q = options
+                            .locked_positions
+                            .iter()
+                            .find(|(n, _)| *n == joint.name)
+                            .map_or(0.0, |(_, q)| *q);
+                        locked_joints.push(LockedJoint {
+                            name: joint.name.clone(),
+                            position: q,
+                        });
+                        q
+                    };
+                    let child = tree.link_index[joint.child.link.as_str()];
+                    stack.push((child, body, body_from_l * joint_transform(joint, q)?));
+                }
+            }
+        }
+        // Deterministic order: the child link of each body (or the base link) first, then by name.
+        let sort = |links: &mut Vec<AttachedLink>, first: &str| {
+            links.sort_by(|a, b| {
+                (a.name != first)
+                    .cmp(&(b.name != first))
+                    .then(a.name.cmp(&b.name))
+            });
+        };
+        sort(&mut base_links, &robot.links[base].name);
+        for (b, links) in bodies.iter_mut().enumerate() {
+            let first = path
+                .iter()
+                .map(|&j| &robot.joints[j])
+                .filter(|j| j.joint_type != urdf_rs::JointType::Fixed)
+                .nth(b)
+                .map(|j| j.child.link.clone())
+                .unwrap_or_default();
+            sort(links, &first);
+        }
+        locked_joints.sort_by(|a, b| a.name.cmp(&b.name));
+        Ok(UrdfChain {
+            chain,
+            base_link: robot.links[base].name.clone(),
+            tip_link: robot.links[tip].name.clone(),
+            bodies,
+            base_links,
+            locked_joints,
+        })
+    }
+}
+
+impl TryFrom<&urdf_rs::Robot> for UrdfChain {
+    type Error = KinematicsError;
+
+    /// The chain from the root to the only leaf, with off-path joints at zero.
+    fn try_from(robot: &urdf_rs::Robot) -> Result<UrdfChain, KinematicsError> {
+        UrdfChain::from_robot(robot, &UrdfOptions::default())
+    }
+}
+
+/// Parent/child relations of a URDF.
+struct Tree<'a> {
+    link_index: HashMap<&'a str, usize>,
+    parent_joint: Vec<Option<usize>>,
+    children: Vec<Vec<usize>>,
+    robot: &'a urdf_rs::Robot,
+    root: usize,
+}
+
+impl<'a> Tree<'a> {
+    fn new(robot: &'a urdf_rs::Robot) -> Result<Tree<'a>, KinematicsError> {
+        let mut link_index = HashMap::new();
+        for (i, link) in robot.links.iter().enumerate() {
+            if link_index.insert(link.name.as_str(), i).is_some() {
+                return Err(KinematicsError::MalformedTree(format!(
+                    "link `{}` is defined twice",
+                    link.name
+                )));
+            }
+        }
+        let available = || {
+            robot
+                .links
+                .iter()
+                .map(|l| l.name.clone())
+                .collect::<Vec<_>>()
+        };
+        let mut parent_joint = vec![None; robot.links.len()];
+        let mut children = vec![Vec::new(); robot.links.len()];
+        for (j, joint) in robot.joints.iter().enumerate() {
+            let parent = *link_index.get(joint.parent.link.as_str()).ok_or_else(|| {
+                KinematicsError::UnknownLink {
+                    name: joint.parent.link.clone(),
+                    available: available(),
+                }
+            })?;
+            let child = *link_index.get(joint.child.link.as_str()).ok_or_else(|| {
+                KinematicsError::UnknownLink {
+                    name: joint.child.link.clone(),
+                    available: available(),
+                }
+            })?;
+            if parent_joint[child].replace(j).is_some() {
+                return Err(KinematicsError::MalformedTree(format!(
+                    "link `{}` is the child of two joints",
+                    joint.child.link
+                )));
+            }
+            children[parent].push(j);
+        }
+        let roots: Vec<usize> = (0..robot.links.len())
+            .filter(|&l| parent_joint[l].is_none())
+            .collect();
+        if roots.len() != 1 {
+            return Err(KinematicsError::MalformedTree(format!(
+                "expected one root link, found {} ({})",
+                roots.len(),
+                roots
+                    .iter()
+                    .map(|&l| robot.links[l].name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )));
+        }
+        let tree = Tree {
+            link_index,
+            parent_joint,
+            children,
+            robot,
+            root: roots[0],
+        };
+        // A cycle would leave some link unreachable from the root.
+        for l in 0..robot.links.len() {
+            if !tree.is_below(l, tree.root) {
+                return Err(KinematicsError::MalformedTree(format!(
+                    "link `{}` is on a cycle",
+                    robot.links[l].name
+                )));
+            }
+        }
+        Ok(tree)
+    }
+
+    /// Whether `link` is `ancestor` or below it.
+    fn is_below(&self, link: usize, ancestor: usize) -> bool {
+        let mut l = link;
+        for _ in 0..=self.robot.links.len() {
+            if l == ancestor {
+                return true;
+            }
+            match self.parent_joint[l] {
+                Some(j) => l = self.link_index[self.robot.joints[j].parent.link.as_str()],
+                None => return false,
+            }
+        }
+        false
+    }
+}

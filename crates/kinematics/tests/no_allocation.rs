@@ -1,0 +1,138 @@
+//! Forward kinematics, Jacobians, gradients and closest points allocate
+//! nothing once the workspaces exist (a counting global allocator proves it).
+// A global allocator needs `unsafe impl GlobalAlloc`; it only counts and
+// forwards to the system allocator.
+#![allow(unsafe_code)]
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use manip_kinematics::{
+    AngleConvention, ArmModel, FrameReference, PlanarChain, PlanarObstacle, Pose3,
+    ProximityWorkspace, SpatialChain, SpatialJoint, SpatialObstacle, Vec2, Vec3,
+    clearance_gradient, compute_link_clearances, compute_link_clearances_to_points,
+    compute_spatial_link_clearances, distance_to_polyline, goal_distance_gradient,
+};
+use nalgebra::{DMatrix, Rotation3, Translation3, Unit};
+
+struct Counting;
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
+
+#[test]
+fn control_loop_queries_do_not_allocate() {
+    // Planar: the thesis arm, both conventions.
+    let lengths = [0.35, 0.32, 0.30, 0.30, 0.28, 0.28, 0.26, 0.25];
+    let arms = [
+        PlanarChain::new(&lengths, Vec2::zeros(), AngleConvention::Absolute).unwrap(),
+        PlanarChain::new(&lengths, Vec2::zeros(), AngleConvention::Relative).unwrap(),
+    ];
+    let points = [Vec2::new(0.865, 0.692), Vec2::new(0.325, 0.797)];
+    let obstacles = [
+        PlanarObstacle::Point(points[0]),
+        PlanarObstacle::Segment(points[0], points[1]),
+        PlanarObstacle::Circle {
+            center: Vec2::new(0.5, 0.5),
+            radius: 0.05,
+        },
+        PlanarObstacle::Polyline(points.to_vec()),
+    ];
+    let goal = Vec2::new(0.545, 0.94);
+
+    // Spatial: a 3-joint arm, a ball and a box.
+    let z = Unit::new_normalize(Vec3::z());
+    let y = Unit::new_normalize(Vec3::y());
+    let shift =
+        |x: f64, z: f64| Pose3::from_parts(Translation3::new(x, 0.0, z), Rotation3::identity());
+    let spatial = SpatialChain::new(
+        vec![
+            SpatialJoint::revolute("a", shift(0.0, 0.3), z),
+            SpatialJoint::revolute("b", shift(0.0, 0.0), y),
+            SpatialJoint::prismatic("c", shift(0.5, 0.0), Unit::new_normalize(Vec3::x())),
+        ],
+        Pose3::identity(),
+        shift(0.4, 0.0),
+    )
+    .unwrap();
+    // Separated from the arm throughout: penetration is resolved by parry's
+    // EPA, which allocates (documented on `clearance_to_capsule`).
+    let solids = [
+        SpatialObstacle::ball(Vec3::new(0.3, 0.4, 1.2), 0.1).unwrap(),
+        SpatialObstacle::cuboid(&shift(-0.2, 2.0), Vec3::new(0.1, 0.2, 0.1)).unwrap(),
+    ];
+
+    let mut planar_ws: Vec<_> = arms.iter().map(ArmModel::new_workspace).collect();
+    let mut prox = ProximityWorkspace::new(8);
+    let mut jacobian = DMatrix::zeros(2, 8);
+    let mut frame = DMatrix::zeros(3, 8);
+    let mut gradient = vec![0.0; 8];
+    let mut spatial_ws = spatial.new_workspace();
+    let mut spatial_prox = ProximityWorkspace::new(3);
+    let mut frame6 = DMatrix::zeros(6, 3);
+    let mut point3 = DMatrix::zeros(3, 3);
+    let mut spatial_gradient = vec![0.0; 3];
+    let mut q = [1.82, 1.426, 1.031, 0.637, 0.242, -0.152, -0.547, -0.941];
+
+    let before = allocations();
+    let mut checksum = 0.0;
+    for step in 0..200 {
+        for (arm, ws) in arms.iter().zip(planar_ws.iter_mut()) {
+            q[step % 8] += 1e-3;
+            arm.update(ws, &q).unwrap();
+            compute_link_clearances(arm, ws, &obstacles, &mut prox);
+            compute_link_clearances_to_points(arm, ws, &points, &mut prox);
+            let c = *prox.nearest(0);
+            arm.point_jacobian(ws, c.link, &c.arm_point, jacobian.as_view_mut());
+            arm.frame_jacobian(ws, c.link, &c.arm_point, frame.as_view_mut());
+            clearance_gradient(arm, ws, &c, &mut gradient);
+            checksum += goal_distance_gradient(arm, ws, &goal, &mut gradient);
+            checksum += distance_to_polyline(&arm.tip_position(ws), &points).distance;
+        }
+        let qs = [0.1 * step as f64, 0.5, 0.1];
+        spatial.update(&mut spatial_ws, &qs).unwrap();
+        spatial.tip_jacobian(&spatial_ws, FrameReference::Local, frame6.as_view_mut());
+        compute_spatial_link_clearances(
+            &spatial,
+            &spatial_ws,
+            &[0.02; 3],
+            &solids,
+            &mut spatial_prox,
+        );
+        let c = *spatial_prox.nearest(0);
+        spatial.point_jacobian(&spatial_ws, c.link, &c.arm_point, point3.as_view_mut());
+        clearance_gradient(&spatial, &spatial_ws, &c, &mut spatial_gradient);
+        assert!(c.distance > 0.0);
+        checksum += c.distance;
+    }
+    let after = allocations();
+    assert!(checksum.is_finite());
+    assert_eq!(
+        after - before,
+        0,
+        "the loop allocated {} times",
+        after - before
+    );
+}

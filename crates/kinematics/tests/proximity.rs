@@ -1,0 +1,200 @@
+//! Closest-point queries against brute-force sampling and closed forms.
+
+mod common;
+
+use common::strategies::planar_chain_and_q;
+use manip_kinematics::{
+    ArmModel, PlanarObstacle, Pose3, ProximityWorkspace, SpatialObstacle, Vec2, Vec3,
+    compute_link_clearances, compute_spatial_link_clearances, project_on_segment,
+};
+use nalgebra::{Rotation3, Translation3};
+use proptest::prelude::*;
+
+fn sample_segment<const D: usize>(
+    a: &manip_kinematics::VecD<D>,
+    b: &manip_kinematics::VecD<D>,
+    k: usize,
+) -> impl Iterator<Item = manip_kinematics::VecD<D>> {
+    let (a, b) = (*a, *b);
+    (0..=k).map(move |i| a + (b - a) * (i as f64 / k as f64))
+}
+
+fn point() -> impl Strategy<Value = Vec2> {
+    (-2.0..2.0f64, -2.0..2.0f64).prop_map(|(x, y)| Vec2::new(x, y))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    #[test]
+    fn planar_clearances_match_brute_force(
+        (arm, q) in planar_chain_and_q(), p in point(), s0 in point(), s1 in point(), c in point(), r in 0.0..0.3f64,
+    ) {
+        let obstacles = [
+            PlanarObstacle::Point(p),
+            PlanarObstacle::Segment(s0, s1),
+            PlanarObstacle::Circle { center: c, radius: r },
+            PlanarObstacle::Polyline(vec![s1, p, c]),
+        ];
+        let mut ws = arm.new_workspace();
+        arm.update(&mut ws, &q).unwrap();
+        let n = arm.link_count();
+        let mut prox = ProximityWorkspace::new(n);
+        compute_link_clearances(&arm, &ws, &obstacles, &mut prox);
+        for link in 0..n {
+            let (a, b) = arm.link_segment(&ws, link);
+            let found = prox.clearances()[link];
+            // Brute force: sample the link and take exact point distances.
+            let brute = sample_segment(&a, &b, 400).map(|x| {
+                let to_seg = |u: &Vec2, v: &Vec2| project_on_segment(&x, u, v).distance;
+                [
+                    (x - p).norm(),
+                    to_seg(&s0, &s1),
+                    (x - c).norm() - r,
+                    to_seg(&s1, &p).min(to_seg(&p, &c)),
+                ]
+                .into_iter()
+                .fold(f64::INFINITY, f64::min)
+            }).fold(f64::INFINITY, f64::min);
+            let step = (b - a).norm() / 400.0;
+            prop_assert!(found.distance <= brute + 1e-12, "link {link}: {} > brute {}", found.distance, brute);
+            prop_assert!(found.distance >= brute - step - 1e-12, "link {link}: {} << brute {}", found.distance, brute);
+            // Witnesses are consistent with the distance.
+            let gap = (found.obstacle_point - found.arm_point).norm();
+            let expected_gap = if found.obstacle == Some(2) { found.distance + r } else { found.distance };
+            if found.obstacle == Some(2) {
+                prop_assert!(((found.arm_point - c).norm() - expected_gap).abs() < 1e-9);
+            } else {
+                prop_assert!((gap - expected_gap).abs() < 1e-9);
+            }
+            prop_assert!((arm.point_on_link(&ws, link, found.fraction) - found.arm_point).norm() < 1e-9);
+        }
+        // The order is sorted, stable.
+        let order = prox.order();
+        for w in order.windows(2) {
+            let (d0, d1) = (prox.clearances()[w[0]].distance, prox.clearances()[w[1]].distance);
+            prop_assert!(d0 < d1 || (d0 == d1 && w[0] < w[1]));
+        }
+    }
+}
+
+#[test]
+fn no_obstacles_give_infinite_clearance() {
+    let arm =
+        manip_kinematics::PlanarChain::new(&[0.3, 0.2], Vec2::zeros(), Default::default()).unwrap();
+    let mut ws = arm.new_workspace();
+    arm.update(&mut ws, &[0.1, 0.2]).unwrap();
+    let mut prox = ProximityWorkspace::new(2);
+    compute_link_clearances(&arm, &ws, &[], &mut prox);
+    assert_eq!(prox.min_distance(), f64::INFINITY);
+    let c = prox.nearest(0);
+    assert_eq!(
+        (c.fraction, c.obstacle, c.arm_point, c.direction),
+        (0.0, None, Vec2::zeros(), Vec2::zeros())
+    );
+    assert_eq!(prox.order(), [0, 1]);
+}
+
+#[test]
+fn crossing_segment_has_zero_distance() {
+    let arm =
+        manip_kinematics::PlanarChain::new(&[1.0], Vec2::zeros(), Default::default()).unwrap();
+    let mut ws = arm.new_workspace();
+    arm.update(&mut ws, &[0.0]).unwrap();
+    let mut prox = ProximityWorkspace::new(1);
+    compute_link_clearances(
+        &arm,
+        &ws,
+        &[PlanarObstacle::Segment(
+            Vec2::new(0.25, -1.0),
+            Vec2::new(0.25, 1.0),
+        )],
+        &mut prox,
+    );
+    let c = prox.nearest(0);
+    assert_eq!(c.distance, 0.0);
+    assert!((c.fraction - 0.25).abs() < 1e-15);
+}
+
+fn spatial_arm() -> manip_kinematics::SpatialChain {
+    use manip_kinematics::{SpatialChain, SpatialJoint};
+    use nalgebra::Unit;
+    let z = Unit::new_normalize(Vec3::z());
+    let y = Unit::new_normalize(Vec3::y());
+    let shift =
+        |x: f64, z: f64| Pose3::from_parts(Translation3::new(x, 0.0, z), Rotation3::identity());
+    SpatialChain::new(
+        vec![
+            SpatialJoint::revolute("a", shift(0.0, 0.3), z),
+            SpatialJoint::revolute("b", shift(0.0, 0.0), y),
+            SpatialJoint::revolute("c", shift(0.5, 0.0), y),
+        ],
+        Pose3::identity(),
+        shift(0.4, 0.0),
+    )
+    .unwrap()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+
+    #[test]
+    fn spatial_clearances_match_closed_forms_and_sampling(
+        q in prop::collection::vec(-2.0..2.0f64, 3),
+        center in (-0.8..0.8f64, -0.8..0.8f64, 0.0..1.0f64),
+        radius in 0.01..0.1f64,
+        link_radius in 0.0..0.05f64,
+    ) {
+        let arm = spatial_arm();
+        let mut ws = arm.new_workspace();
+        arm.update(&mut ws, &q).unwrap();
+        let center = Vec3::new(center.0, center.1, center.2);
+        let half = Vec3::new(0.1, 0.05, 0.08);
+        let box_pose = Pose3::from_parts(Translation3::from(center), Rotation3::from_euler_angles(0.3, -0.2, 0.9));
+        let obstacles = [SpatialObstacle::ball(center, radius).unwrap()];
+        let boxes = [SpatialObstacle::cuboid(&box_pose, half).unwrap()];
+        let radii = [link_radius; 3];
+        let mut prox = ProximityWorkspace::new(3);
+        let mut box_prox = ProximityWorkspace::new(3);
+        compute_spatial_link_clearances(&arm, &ws, &radii, &obstacles, &mut prox);
+        compute_spatial_link_clearances(&arm, &ws, &radii, &boxes, &mut box_prox);
+        for link in 0..3 {
+            let (a, b) = arm.link_segment(&ws, link);
+            let exact = project_on_segment(&center, &a, &b).distance - radius - link_radius;
+            let c = prox.clearances()[link];
+            prop_assert!((c.distance - exact).abs() < 1e-9, "ball link {link}: {} vs {exact}", c.distance);
+            if exact > 1e-6 {
+                prop_assert!(((c.obstacle_point - c.arm_point).norm() - exact).abs() < 1e-9);
+                prop_assert!((c.direction.norm() - 1.0).abs() < 1e-12);
+            }
+            // Box: sample the link axis against the exact point-box distance.
+            let world_to_box = box_pose.inverse();
+            let point_box = |x: Vec3| {
+                let l = world_to_box * nalgebra::Point3::from(x);
+                let outside = Vec3::new((l.x.abs() - half.x).max(0.0), (l.y.abs() - half.y).max(0.0), (l.z.abs() - half.z).max(0.0));
+                outside.norm()
+            };
+            let brute = sample_segment(&a, &b, 2000).map(point_box).fold(f64::INFINITY, f64::min) - link_radius;
+            let bc = box_prox.clearances()[link];
+            if brute > 1e-3 {
+                let step = (b - a).norm() / 2000.0;
+                prop_assert!(bc.distance <= brute + 1e-7 && bc.distance >= brute - step - 1e-7,
+                    "box link {link}: {} vs sampled {brute}", bc.distance);
+            }
+        }
+    }
+}
+
+#[test]
+fn penetrating_ball_reports_negative_distance() {
+    let arm = spatial_arm();
+    let mut ws = arm.new_workspace();
+    arm.update(&mut ws, &[0.0, 0.0, 0.0]).unwrap();
+    // Link 1 runs from (0,0,0.3) to (0.5,0,0.3); a ball of radius 0.1 centred 0.05 below its middle.
+    let ball = [SpatialObstacle::ball(Vec3::new(0.25, 0.0, 0.25), 0.1).unwrap()];
+    let mut prox = ProximityWorkspace::new(3);
+    compute_spatial_link_clearances(&arm, &ws, &[0.0; 3], &ball, &mut prox);
+    let c = prox.clearances()[1];
+    assert!((c.distance + 0.05).abs() < 1e-6, "{}", c.distance);
+    assert!((c.fraction - 0.5).abs() < 1e-6);
+}

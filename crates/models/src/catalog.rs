@@ -1,0 +1,108 @@
+//! The list of bundled arms and loading them by name.
+
+use manip_kinematics::{ArmModel, PlanarChain, SpatialChain};
+use thiserror::Error;
+
+/// One bundled arm, as listed by `manip models`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ModelInfo {
+    /// The name to load it by.
+    pub name: &'static str,
+    /// What it is and where its numbers come from.
+    pub description: &'static str,
+    /// Number of coordinates.
+    pub dof: usize,
+    /// `planar` or `spatial`.
+    pub space: &'static str,
+}
+
+/// Every bundled arm.
+pub const MODELS: [ModelInfo; 6] = [
+    ModelInfo {
+        name: "thesis-8link",
+        description: "the thesis' 8-link planar planner arm (THESIS-NOTES §11), absolute angles",
+        dof: 8,
+        space: "planar",
+    },
+    ModelInfo {
+        name: "thesis-4link",
+        description: "the thesis' 4-link geared planar arm with the listing's inertial data, absolute angles",
+        dof: 4,
+        space: "planar",
+    },
+    ModelInfo {
+        name: "planar3-urdf",
+        description: "3-link planar arm (0.5, 0.4, 0.3 m) loaded from the bundled URDF",
+        dof: 3,
+        space: "spatial",
+    },
+    ModelInfo {
+        name: "ur5",
+        description: "Universal Robots UR5, published standard DH parameters",
+        dof: 6,
+        space: "spatial",
+    },
+    ModelInfo {
+        name: "panda",
+        description: "Franka Emika Panda, published modified DH parameters, flange tip",
+        dof: 7,
+        space: "spatial",
+    },
+    ModelInfo {
+        name: "iiwa14",
+        description: "KUKA LBR iiwa 14 R820, standard DH parameters",
+        dof: 7,
+        space: "spatial",
+    },
+];
+
+/// A bundled arm of either kind.
+#[derive(Debug, Clone, PartialEq)]
+pub enum BundledArm {
+    /// A planar chain.
+    Planar(PlanarChain),
+    /// A spatial chain.
+    Spatial(SpatialChain),
+}
+
+impl BundledArm {
+    /// Number of coordinates.
+    pub fn dof(&self) -> usize {
+        match self {
+            BundledArm::Planar(a) => a.dof(),
+            BundledArm::Spatial(a) => a.dof(),
+        }
+    }
+}
+
+/// Loading a bundled arm failed.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+#[non_exhaustive]
+pub enum ModelError {
+    /// No bundled arm has this name.
+    #[error("unknown model `{name}`; models are: {}", MODELS.map(|m| m.name).join(", "))]
+    Unknown {
+        /// The name asked for.
+        name: String,
+    },
+}
+
+/// The bundled arm called `name` (see [`MODELS`]).
+///
+/// # Errors
+/// [`ModelError::Unknown`], listing the valid names.
+pub fn load(name: &str) -> Result<BundledArm, ModelError> {
+    Ok(match name {
+        "thesis-8link" => BundledArm::Planar(crate::thesis_8link()),
+        "thesis-4link" => BundledArm::Planar(crate::thesis_4link()),
+        "planar3-urdf" => BundledArm::Spatial(crate::planar3_urdf().chain),
+        "ur5" => BundledArm::Spatial(crate::ur5()),
+        "panda" => BundledArm::Spatial(crate::panda()),
+        "iiwa14" => BundledArm::Spatial(crate::iiwa14()),
+        _ => {
+            return Err(ModelError::Unknown {
+                name: name.to_owned(),
+            });
+        }
+    })
+}
