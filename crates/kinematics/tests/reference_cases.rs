@@ -8,17 +8,9 @@ use manip_kinematics::{
     AngleConvention, ArmModel, PlanarChain, ProximityWorkspace, compute_link_clearances_to_points,
     distance_to_points, distance_to_polyline, project_on_segment,
 };
+use manip_testdata::cases_of;
 use nalgebra::DMatrix;
 use serde_json::Value;
-
-fn cases_of<'a>(cases: &'a [Value], function_prefix: &str) -> Vec<&'a Value> {
-    let found: Vec<&Value> = cases
-        .iter()
-        .filter(|c| c["function"].as_str().unwrap().starts_with(function_prefix))
-        .collect();
-    assert!(!found.is_empty(), "no case for {function_prefix}");
-    found
-}
 
 fn arm(lengths: &Value, base: Option<&Value>) -> PlanarChain {
     let base = base.map_or(manip_kinematics::Vec2::zeros(), vec2);

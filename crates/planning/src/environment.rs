@@ -1,0 +1,117 @@
+//! Goal and obstacles moving in time (the thesis' OutsideCondition, Q-E1).
+
+use manip_kinematics::VecD;
+
+/// A point moving at constant velocity: `x(t) = position + velocity · t`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LinearMotion<const D: usize> {
+    /// Position at `t = 0` (m).
+    pub position: VecD<D>,
+    /// Velocity (m/s).
+    pub velocity: VecD<D>,
+}
+
+impl<const D: usize> LinearMotion<D> {
+    /// A point at rest.
+    pub fn fixed(position: VecD<D>) -> LinearMotion<D> {
+        LinearMotion {
+            position,
+            velocity: VecD::<D>::zeros(),
+        }
+    }
+
+    /// The position at time `t` (s).
+    #[inline]
+    pub fn at(&self, t: f64) -> VecD<D> {
+        self.position + self.velocity * t
+    }
+}
+
+/// The goal and the obstacle points a planner sees, with their positions at
+/// the current time kept in preallocated buffers.
+///
+/// Positions follow OutsideCondition (linear motion, evaluated at `t = n·dt`
+/// before step `n`), or any user motion through
+/// [`Environment::update_with`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Environment<const D: usize> {
+    goal_motion: LinearMotion<D>,
+    obstacle_motions: Vec<LinearMotion<D>>,
+    time: f64,
+    goal: VecD<D>,
+    obstacles: Vec<VecD<D>>,
+}
+
+impl<const D: usize> Environment<D> {
+    /// An environment with a goal and obstacle points, evaluated at `t = 0`.
+    pub fn new(goal: LinearMotion<D>, obstacles: Vec<LinearMotion<D>>) -> Environment<D> {
+        let positions = obstacles.iter().map(|o| o.position).collect();
+        Environment {
+            goal: goal.position,
+            time: 0.0,
+            goal_motion: goal,
+            obstacle_motions: obstacles,
+            obstacles: positions,
+        }
+        .evaluated()
+    }
+
+    fn evaluated(mut self) -> Environment<D> {
+        self.update(0.0);
+        self
+    }
+
+    /// Moves everything to time `t` along its linear motion.
+    pub fn update(&mut self, t: f64) {
+        self.time = t;
+        self.goal = self.goal_motion.at(t);
+        for (x, m) in self.obstacles.iter_mut().zip(&self.obstacle_motions) {
+            *x = m.at(t);
+        }
+    }
+
+    /// Moves everything to time `t` with a user motion: `motion(t, goal,
+    /// obstacles)` overwrites the positions in place (no allocation).
+    pub fn update_with(
+        &mut self,
+        t: f64,
+        mut motion: impl FnMut(f64, &mut VecD<D>, &mut [VecD<D>]),
+    ) {
+        self.time = t;
+        motion(t, &mut self.goal, &mut self.obstacles);
+    }
+
+    /// The time of the last update (s).
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// The goal position now (m).
+    pub fn goal(&self) -> VecD<D> {
+        self.goal
+    }
+
+    /// The obstacle points now (m), in order.
+    pub fn obstacles(&self) -> &[VecD<D>] {
+        &self.obstacles
+    }
+
+    /// Overwrites the obstacle points (for example with another arm's
+    /// joints); their number must not change.
+    ///
+    /// # Panics
+    /// If `points.len()` differs from the number of obstacles.
+    pub fn set_obstacles(&mut self, points: &[VecD<D>]) {
+        self.obstacles.copy_from_slice(points);
+    }
+
+    /// The goal's motion.
+    pub fn goal_motion(&self) -> &LinearMotion<D> {
+        &self.goal_motion
+    }
+
+    /// The obstacles' motions.
+    pub fn obstacle_motions(&self) -> &[LinearMotion<D>] {
+        &self.obstacle_motions
+    }
+}

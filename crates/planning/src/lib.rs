@@ -1,0 +1,41 @@
+#![doc = include_str!("../README.md")]
+#![warn(missing_docs)]
+
+mod avoidance_task;
+mod dense;
+mod dual_arm;
+mod end_effector_task;
+mod environment;
+mod error;
+mod frame_task;
+mod joint_tasks;
+mod planner_state;
+mod point_position_task;
+mod profiles;
+mod pseudo_inverse;
+mod pseudo_inverse_planner;
+mod task;
+mod task_priority;
+
+pub use avoidance_task::AvoidanceTask;
+pub use dual_arm::{DualArmPlanner, arm_as_obstacle_points, obstacle_point_count};
+pub use end_effector_task::{EndEffectorAvoidance, EndEffectorTask};
+pub use environment::{Environment, LinearMotion};
+pub use error::PlanningError;
+pub use frame_task::FrameTask;
+pub use joint_tasks::{JointCenteringTask, PostureTask};
+pub use planner_state::PlannerState;
+pub use point_position_task::PointPositionTask;
+pub use profiles::{
+    EndEffectorAvoidLaw, GoalLaw, avoidance_speed, avoidance_velocity, end_effector_avoidance,
+    goal_velocity, prox, sat, tustin_lowpass,
+};
+pub use pseudo_inverse::{
+    DEFAULT_RANK_TOLERANCES, InverseMethod, InverseReport, InverseScratch, pseudo_inverse,
+};
+pub use pseudo_inverse_planner::{
+    EndEffectorObstacleModel, Preset, PseudoInverseGains, PseudoInverseOptions,
+    PseudoInversePlanner, PseudoInverseReport,
+};
+pub use task::{Task, TaskRows};
+pub use task_priority::{LevelReport, NullSpaceUpdate, TaskPriority, TaskPrioritySettings};

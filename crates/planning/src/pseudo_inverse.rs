@@ -1,0 +1,437 @@
+//! Pseudo-inverse strategies for task matrices `C` (m × n, m small).
+//!
+//! All of them work on `Cᵀ` stored column-major (each column a row of `C`) and
+//! write `C⁺` (n × m, column-major) into a caller buffer; none allocates.
+
+use crate::dense::{axpy, column, column_mut, dot};
+use crate::error::{PlanningError, check_non_negative, check_positive};
+
+/// How a task matrix is inverted.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum InverseMethod {
+    /// The listing's `Cᵀ (C Cᵀ)⁻¹` (PseudoInv + Inv2), the zero matrix when
+    /// `|det(C Cᵀ)| ≤ det_tol` (the task is dropped, Q-P3).
+    Closed {
+        /// Determinant threshold (m⁴ for position tasks); the thesis' 1e-9.
+        det_tol: f64,
+    },
+    /// Moore–Penrose inverse by SVD, singular values `≤ max(atol, rtol·σ_max)`
+    /// set to zero (Q-P3).
+    Svd {
+        /// Relative tolerance.
+        rtol: f64,
+        /// Absolute tolerance (entry units, m).
+        atol: f64,
+    },
+    /// Damped least squares `Cᵀ (C Cᵀ + λ² I)⁻¹`; gains bounded by `1/(2λ)`.
+    Damped {
+        /// λ.
+        damping: f64,
+    },
+    /// Variable damping from the smallest singular value:
+    /// `λ² = (1 − (σ_min/ε)²) λ_max²` below `ε`, else 0.
+    Adaptive {
+        /// λ_max.
+        max_damping: f64,
+        /// ε, the singular value below which damping starts.
+        threshold: f64,
+    },
+}
+
+impl InverseMethod {
+    /// The thesis' closed form with its 1e-9 threshold.
+    pub const THESIS: InverseMethod = InverseMethod::Closed { det_tol: 1e-9 };
+
+    /// Checks the parameters.
+    ///
+    /// # Errors
+    /// [`PlanningError::InvalidSetting`] naming the bad parameter.
+    pub fn validate(&self) -> Result<(), PlanningError> {
+        match *self {
+            InverseMethod::Closed { det_tol } => check_non_negative("det_tol", det_tol),
+            InverseMethod::Svd { rtol, atol } => {
+                check_non_negative("svd_rtol", rtol)?;
+                check_non_negative("svd_atol", atol)
+            }
+            InverseMethod::Damped { damping } => check_positive("damping", damping),
+            InverseMethod::Adaptive {
+                max_damping,
+                threshold,
+            } => {
+                check_positive("damping", max_damping)?;
+                check_positive("sigma_threshold", threshold)
+            }
+        }
+    }
+}
+
+/// What an inversion found out about the matrix.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct InverseReport {
+    /// `|det(C Cᵀ)|`, unthresholded (Q-P4).
+    pub det: f64,
+    /// Smallest singular value of `C`.
+    pub sigma_min: f64,
+    /// Largest singular value of `C`.
+    pub sigma_max: f64,
+    /// Numerical rank: singular values above `max(atol, rtol·σ_max)` of the
+    /// rank tolerances.
+    pub rank: usize,
+    /// Damping used (0 for closed and svd).
+    pub damping: f64,
+    /// `false` when the task was dropped (closed form below its threshold, or
+    /// every singular value truncated).
+    pub active: bool,
+}
+
+/// Scratch buffers for inverting matrices of up to `max_rows` rows and `n`
+/// columns.
+#[derive(Debug, Clone)]
+pub struct InverseScratch {
+    n: usize,
+    max_rows: usize,
+    w: Vec<f64>,
+    v: Vec<f64>,
+    sigma: Vec<f64>,
+    g: Vec<f64>,
+    g_inverse: Vec<f64>,
+    elimination: Vec<f64>,
+}
+
+impl InverseScratch {
+    /// Buffers for `m ≤ max_rows` rows and `n` columns.
+    pub fn new(n: usize, max_rows: usize) -> InverseScratch {
+        InverseScratch {
+            n,
+            max_rows,
+            w: vec![0.0; n * max_rows],
+            v: vec![0.0; max_rows * max_rows],
+            sigma: vec![0.0; max_rows],
+            g: vec![0.0; max_rows * max_rows],
+            g_inverse: vec![0.0; max_rows * max_rows],
+            elimination: vec![0.0; max_rows * max_rows],
+        }
+    }
+}
+
+/// Rank tolerances `(rtol, atol)` used for the reported rank.
+pub const DEFAULT_RANK_TOLERANCES: (f64, f64) = (1e-12, 1e-6);
+
+/// Writes `C⁺` (n × m, column-major) into `out` from `Cᵀ` (`c_t`, n × m,
+/// column-major).
+///
+/// # Panics
+/// If the buffers do not match `n × m` or `m` exceeds the scratch's rows.
+pub fn pseudo_inverse(
+    method: InverseMethod,
+    c_t: &[f64],
+    m: usize,
+    rank_tolerances: (f64, f64),
+    scratch: &mut InverseScratch,
+    out: &mut [f64],
+) -> InverseReport {
+    let n = scratch.n;
+    assert!(
+        m <= scratch.max_rows,
+        "{m} rows exceed the scratch's {}",
+        scratch.max_rows
+    );
+    assert_eq!(c_t.len(), n * m, "C must be {m} x {n}");
+    assert_eq!(out.len(), n * m, "C+ must be {n} x {m}");
+    out.fill(0.0);
+    if m == 0 {
+        return InverseReport {
+            active: false,
+            ..InverseReport::default()
+        };
+    }
+    // Gram matrix G = C Cᵀ and its determinant (the listing's Inv2 for m = 2).
+    let g = &mut scratch.g[..m * m];
+    for i in 0..m {
+        for j in 0..=i {
+            let value = dot(column(c_t, n, i), column(c_t, n, j));
+            g[i * m + j] = value;
+            g[j * m + i] = value;
+        }
+    }
+    match method {
+        InverseMethod::Closed { det_tol } => {
+            let (det, sigma_min, sigma_max) = if m <= 2 {
+                let (smin, smax) = gram_singular_values(g, m);
+                scratch.sigma[0] = smax;
+                if m == 2 {
+                    scratch.sigma[1] = smin;
+                }
+                let det = if m == 1 {
+                    g[0]
+                } else {
+                    g[0] * g[3] - g[1] * g[2]
+                };
+                (det, smin, smax)
+            } else {
+                let (smin, smax) = jacobi_svd(c_t, m, scratch);
+                let det = invert_symmetric(
+                    &scratch.g[..m * m],
+                    m,
+                    &mut scratch.elimination[..m * m],
+                    &mut scratch.g_inverse[..m * m],
+                );
+                (det, smin, smax)
+            };
+            let mut report = InverseReport {
+                det: det.abs(),
+                sigma_min,
+                sigma_max,
+                rank: count_above(&scratch.sigma[..m], rank_cut(sigma_max, rank_tolerances)),
+                damping: 0.0,
+                active: false,
+            };
+            if report.det > det_tol {
+                let g_inverse = &mut scratch.g_inverse[..m * m];
+                let g = &scratch.g;
+                if m == 1 {
+                    g_inverse[0] = 1.0 / det;
+                } else if m == 2 {
+                    // Inv2: the adjugate divided element-wise by the determinant.
+                    g_inverse[0] = g[3] / det;
+                    g_inverse[1] = -g[1] / det;
+                    g_inverse[2] = -g[2] / det;
+                    g_inverse[3] = g[0] / det;
+                }
+                // C⁺ = Cᵀ G⁻¹: column k = Σ_j column_j(Cᵀ) G⁻¹[j, k].
+                for k in 0..m {
+                    let out_k = column_mut(out, n, k);
+                    for j in 0..m {
+                        axpy(g_inverse[k * m + j], column(c_t, n, j), out_k);
+                    }
+                }
+                report.active = true;
+            }
+            report
+        }
+        InverseMethod::Svd { rtol, atol } => {
+            let (sigma_min, sigma_max) = jacobi_svd(c_t, m, scratch);
+            let cut = atol.max(rtol * sigma_max);
+            let used = svd_combine(scratch, m, out, |s| if s > cut { 1.0 / s } else { 0.0 });
+            InverseReport {
+                det: gram_det(scratch, m),
+                sigma_min,
+                sigma_max,
+                rank: count_above(&scratch.sigma[..m], rank_cut(sigma_max, rank_tolerances)),
+                damping: 0.0,
+                active: used > 0,
+            }
+        }
+        InverseMethod::Damped { damping } => {
+            jacobi_svd(c_t, m, scratch);
+            damped(scratch, m, out, damping, rank_tolerances)
+        }
+        InverseMethod::Adaptive {
+            max_damping,
+            threshold,
+        } => {
+            let (sigma_min, _) = jacobi_svd(c_t, m, scratch);
+            let damping = if sigma_min < threshold {
+                let r = sigma_min / threshold;
+                ((1.0 - r * r) * max_damping * max_damping).sqrt()
+            } else {
+                0.0
+            };
+            damped(scratch, m, out, damping, rank_tolerances)
+        }
+    }
+}
+
+/// The damped inverse from a computed SVD: gains `σ/(σ² + λ²)`.
+fn damped(
+    scratch: &mut InverseScratch,
+    m: usize,
+    out: &mut [f64],
+    damping: f64,
+    rank_tolerances: (f64, f64),
+) -> InverseReport {
+    let l2 = damping * damping;
+    let used = svd_combine(scratch, m, out, |s| {
+        let d = s * s + l2;
+        if d > 0.0 { s / d } else { 0.0 }
+    });
+    let sigma = &scratch.sigma[..m];
+    let sigma_max = sigma.iter().copied().fold(0.0, f64::max);
+    let sigma_min = sigma.iter().copied().fold(f64::INFINITY, f64::min);
+    InverseReport {
+        det: gram_det(scratch, m),
+        sigma_min,
+        sigma_max,
+        rank: count_above(sigma, rank_cut(sigma_max, rank_tolerances)),
+        damping,
+        active: used > 0,
+    }
+}
+
+fn rank_cut(sigma_max: f64, (rtol, atol): (f64, f64)) -> f64 {
+    atol.max(rtol * sigma_max)
+}
+
+fn count_above(sigma: &[f64], cut: f64) -> usize {
+    sigma.iter().filter(|&&s| s > cut).count()
+}
+
+/// `|det(C Cᵀ)|` from the Gram matrix in the scratch (closed forms for m ≤ 2,
+/// the product of σ² otherwise).
+fn gram_det(scratch: &InverseScratch, m: usize) -> f64 {
+    let g = &scratch.g;
+    match m {
+        1 => g[0].abs(),
+        2 => (g[0] * g[3] - g[1] * g[2]).abs(),
+        _ => scratch.sigma[..m].iter().map(|s| s * s).product(),
+    }
+}
+
+/// Singular values `(σ_min, σ_max)` of C from its Gram matrix, m ≤ 2.
+fn gram_singular_values(g: &[f64], m: usize) -> (f64, f64) {
+    if m == 1 {
+        let s = g[0].max(0.0).sqrt();
+        return (s, s);
+    }
+    let mean = 0.5 * (g[0] + g[3]);
+    let half_diff = 0.5 * (g[0] - g[3]);
+    let radius = (half_diff * half_diff + g[1] * g[1]).sqrt();
+    (
+        (mean - radius).max(0.0).sqrt(),
+        (mean + radius).max(0.0).sqrt(),
+    )
+}
+
+/// One-sided (Hestenes) Jacobi SVD of `A = Cᵀ` (n × m): on return
+/// `scratch.w` holds `A V` (orthogonal columns `σ_k u_k`), `scratch.v` holds
+/// `V` (m × m) and `scratch.sigma` the singular values. Returns
+/// `(σ_min, σ_max)`.
+fn jacobi_svd(c_t: &[f64], m: usize, scratch: &mut InverseScratch) -> (f64, f64) {
+    let n = scratch.n;
+    let w = &mut scratch.w[..n * m];
+    w.copy_from_slice(c_t);
+    let v = &mut scratch.v[..m * m];
+    v.fill(0.0);
+    for k in 0..m {
+        v[k * m + k] = 1.0;
+    }
+    for _sweep in 0..60 {
+        let mut rotated = false;
+        for p in 0..m {
+            for q in p + 1..m {
+                let (alpha, beta, gamma) = {
+                    let (wp, wq) = (column(w, n, p), column(w, n, q));
+                    (dot(wp, wp), dot(wq, wq), dot(wp, wq))
+                };
+                if gamma == 0.0 || gamma.abs() <= 1e-15 * (alpha * beta).sqrt() {
+                    continue;
+                }
+                rotated = true;
+                let zeta = (beta - alpha) / (2.0 * gamma);
+                let t = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
+                let c = 1.0 / (1.0 + t * t).sqrt();
+                let s = c * t;
+                rotate_columns(w, n, p, q, c, s);
+                rotate_columns(v, m, p, q, c, s);
+            }
+        }
+        if !rotated {
+            break;
+        }
+    }
+    let mut sigma_min = f64::INFINITY;
+    let mut sigma_max: f64 = 0.0;
+    for k in 0..m {
+        let s = dot(column(w, n, k), column(w, n, k)).sqrt();
+        scratch.sigma[k] = s;
+        sigma_min = sigma_min.min(s);
+        sigma_max = sigma_max.max(s);
+    }
+    (sigma_min, sigma_max)
+}
+
+/// Columns `p, q` ← `(c·p − s·q, s·p + c·q)`.
+fn rotate_columns(data: &mut [f64], rows: usize, p: usize, q: usize, c: f64, s: f64) {
+    for r in 0..rows {
+        let (a, b) = (data[p * rows + r], data[q * rows + r]);
+        data[p * rows + r] = c * a - s * b;
+        data[q * rows + r] = s * a + c * b;
+    }
+}
+
+/// `out[:, c] = Σ_k gain(σ_k)/σ_k · w_k · V[c, k]` (so `gain = 1/σ` gives the
+/// pseudo-inverse). Returns how many singular directions contributed.
+fn svd_combine(
+    scratch: &InverseScratch,
+    m: usize,
+    out: &mut [f64],
+    gain: impl Fn(f64) -> f64,
+) -> usize {
+    let n = scratch.n;
+    let mut used = 0;
+    for k in 0..m {
+        let s = scratch.sigma[k];
+        if s <= 0.0 {
+            continue;
+        }
+        let g = gain(s);
+        if g == 0.0 {
+            continue;
+        }
+        used += 1;
+        let scale = g / s;
+        let w_k = column(&scratch.w, n, k);
+        for c in 0..m {
+            axpy(scale * scratch.v[k * m + c], w_k, column_mut(out, n, c));
+        }
+    }
+    used
+}
+
+/// Inverts the m × m matrix `g` into `inv` by Gauss–Jordan elimination with
+/// partial pivoting (`a` is scratch); returns its determinant (0, and an
+/// unspecified `inv`, when singular).
+fn invert_symmetric(g: &[f64], m: usize, a: &mut [f64], inv: &mut [f64]) -> f64 {
+    a.copy_from_slice(g);
+    inv.fill(0.0);
+    for i in 0..m {
+        inv[i * m + i] = 1.0;
+    }
+    let mut det = 1.0;
+    for col in 0..m {
+        let mut pivot = col;
+        for r in col + 1..m {
+            if a[r * m + col].abs() > a[pivot * m + col].abs() {
+                pivot = r;
+            }
+        }
+        if a[pivot * m + col] == 0.0 {
+            return 0.0;
+        }
+        if pivot != col {
+            for j in 0..m {
+                a.swap(pivot * m + j, col * m + j);
+                inv.swap(pivot * m + j, col * m + j);
+            }
+            det = -det;
+        }
+        let p = a[col * m + col];
+        det *= p;
+        for j in 0..m {
+            a[col * m + j] /= p;
+            inv[col * m + j] /= p;
+        }
+        for r in 0..m {
+            if r != col {
+                let f = a[r * m + col];
+                if f != 0.0 {
+                    for j in 0..m {
+                        a[r * m + j] -= f * a[col * m + j];
+                        inv[r * m + j] -= f * inv[col * m + j];
+                    }
+                }
+            }
+        }
+    }
+    det
+}

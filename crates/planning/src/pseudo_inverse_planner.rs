@@ -1,0 +1,355 @@
+//! The thesis' pseudo-inverse planner (section 2.2 and its listing's
+//! DesiredTrajectory), for planar arms and obstacle points.
+//!
+//! Each step (Q-P9): advance `q_d` with the previous rate and acceleration;
+//! evaluate the geometry at the advanced `q_d` (link clearances, goal
+//! distance, end-effector clearance); resolve three priority levels — the
+//! end-effector velocity (GetVe), avoidance at the nearest point of the
+//! nearest link (GetV0 with `k3`) and of the second-nearest link (`k4`) —
+//! into the new rate; difference it into the acceleration.
+
+use manip_kinematics::{
+    ArmModel, PlanarChain, PlanarWorkspace, PointClearance, ProximityWorkspace, Vec2,
+    compute_link_clearances_to_points, distance_to_points, distance_to_polyline,
+};
+
+use crate::error::{PlanningError, check_finite, check_non_negative, check_positive};
+use crate::profiles::{EndEffectorAvoidLaw, GoalLaw};
+use crate::{
+    AvoidanceTask, EndEffectorAvoidance, EndEffectorTask, InverseMethod, NullSpaceUpdate,
+    PlannerState, Task, TaskPriority, TaskPrioritySettings, TaskRows,
+};
+
+/// How the end effector sees the obstacle points (Q-D4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum EndEffectorObstacleModel {
+    /// The nearest isolated point.
+    #[default]
+    Points,
+    /// The polyline joining the points in order (the listing).
+    Polyline,
+}
+
+/// The two option presets of THESIS-NOTES.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Preset {
+    /// Reproduces the listing.
+    ThesisCode,
+    /// Fixes what contradicts the thesis' own equations (recommended).
+    #[default]
+    Corrected,
+}
+
+/// Options of the pseudo-inverse planner (THESIS-NOTES §4).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PseudoInverseOptions {
+    /// Q-P2.
+    pub null_update: NullSpaceUpdate,
+    /// Q-D4.
+    pub ee_obstacle_model: EndEffectorObstacleModel,
+    /// Q-P7.
+    pub goal_law: GoalLaw,
+    /// Q-P8.
+    pub ee_avoid_law: EndEffectorAvoidLaw,
+    /// Q-P3.
+    pub inverse: InverseMethod,
+}
+
+impl PseudoInverseOptions {
+    /// The options of a preset.
+    pub fn preset(preset: Preset) -> PseudoInverseOptions {
+        let (null_update, ee_obstacle_model) = match preset {
+            Preset::ThesisCode => (NullSpaceUpdate::Code, EndEffectorObstacleModel::Polyline),
+            Preset::Corrected => (NullSpaceUpdate::Eq, EndEffectorObstacleModel::Points),
+        };
+        PseudoInverseOptions {
+            null_update,
+            ee_obstacle_model,
+            goal_law: GoalLaw::Sqrt,
+            ee_avoid_law: EndEffectorAvoidLaw::Profile,
+            inverse: InverseMethod::THESIS,
+        }
+    }
+}
+
+impl Default for PseudoInverseOptions {
+    fn default() -> Self {
+        PseudoInverseOptions::preset(Preset::Corrected)
+    }
+}
+
+/// Gains and thresholds of the pseudo-inverse planner (no defaults, Q-G1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PseudoInverseGains {
+    /// Goal gain (m^0.5/s for the sqrt law, 1/s for the linear one).
+    pub k1: f64,
+    /// End-effector avoidance gain (m/s; m³/s for the inverse-square law).
+    pub k2: f64,
+    /// Full speed of the nearest link's avoidance (m/s).
+    pub k3: f64,
+    /// Full speed of the second-nearest link's avoidance (m/s).
+    pub k4: f64,
+    /// Full-speed distance (m).
+    pub dta: f64,
+    /// Influence distance (m), `> dta`.
+    pub dug: f64,
+    /// Sphere of influence (m): accepted and unused, as in the listing (Q-P8).
+    pub dsoi: f64,
+}
+
+impl PseudoInverseGains {
+    /// Checks the values.
+    ///
+    /// # Errors
+    /// [`PlanningError::InvalidSetting`] naming the bad value.
+    pub fn validate(&self) -> Result<(), PlanningError> {
+        check_non_negative("k1", self.k1)?;
+        check_non_negative("k2", self.k2)?;
+        check_non_negative("k3", self.k3)?;
+        check_non_negative("k4", self.k4)?;
+        check_non_negative("dta", self.dta)?;
+        check_positive("dug", self.dug)?;
+        if self.dug <= self.dta {
+            return Err(PlanningError::InvalidSetting {
+                name: "dug",
+                value: self.dug,
+                reason: "the influence distance dug must exceed dta",
+            });
+        }
+        check_non_negative("dsoi", self.dsoi)
+    }
+}
+
+/// What a step found, at the advanced configuration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PseudoInverseReport {
+    /// Distance from the end effector to the goal `d_eg` (m).
+    pub goal_distance: f64,
+    /// Smallest link clearance `d_co` (m), `+∞` without obstacles.
+    pub clearance: f64,
+    /// End-effector clearance `d_eo` per the obstacle model (m).
+    pub ee_clearance: f64,
+    /// The nearest link (`iam[0]`), `None` without obstacles.
+    pub nearest_link: Option<usize>,
+    /// `|det(C_i C_iᵀ)|` of the three tasks (0 for a skipped task, Q-P10).
+    pub dets: [f64; 3],
+    /// Whether each task contributed (closed form above its threshold).
+    pub active: [bool; 3],
+    /// How many tasks were resolved (1–3).
+    pub task_count: usize,
+    /// The end effector (m).
+    pub tip: Vec2,
+}
+
+/// The thesis' three-task pseudo-inverse planner for a planar arm.
+///
+/// # Examples
+/// ```
+/// use manip_kinematics::Vec2;
+/// use manip_planning::{PlannerState, PseudoInverseGains, PseudoInverseOptions, PseudoInversePlanner};
+/// let gains = PseudoInverseGains { k1: 0.3, k2: 0.2, k3: 0.2, k4: 0.2, dta: 0.08, dug: 0.25, dsoi: 0.4 };
+/// let mut planner = PseudoInversePlanner::new(manip_models::thesis_8link(), gains, PseudoInverseOptions::default(), 0.01)?;
+/// let mut state = PlannerState::at_rest(&manip_models::THESIS_8LINK_Q0);
+/// let goal = Vec2::new(0.545, 0.94);
+/// let obstacles = [Vec2::new(0.865, 0.692), Vec2::new(0.325, 0.797)];
+/// for _ in 0..600 {
+///     planner.step(&mut state, &goal, &obstacles)?;
+/// }
+/// assert!(planner.report().goal_distance < 1e-4);
+/// # Ok::<(), manip_planning::PlanningError>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct PseudoInversePlanner {
+    arm: PlanarChain,
+    gains: PseudoInverseGains,
+    options: PseudoInverseOptions,
+    dt: f64,
+    ws: PlanarWorkspace,
+    proximity: ProximityWorkspace<2>,
+    solver: TaskPriority,
+    tasks: [TaskRows; 3],
+    ee: PointClearance,
+    report: PseudoInverseReport,
+}
+
+impl PseudoInversePlanner {
+    /// A planner for `arm` with time step `dt` (s).
+    ///
+    /// # Errors
+    /// Invalid gains, options or time step.
+    pub fn new(
+        arm: PlanarChain,
+        gains: PseudoInverseGains,
+        options: PseudoInverseOptions,
+        dt: f64,
+    ) -> Result<PseudoInversePlanner, PlanningError> {
+        gains.validate()?;
+        check_positive("dt", dt)?;
+        let n = arm.dof();
+        let settings = TaskPrioritySettings {
+            null_update: options.null_update,
+            inverse: options.inverse,
+            ..TaskPrioritySettings::default()
+        };
+        let solver = TaskPriority::new(n, &[2, 2, 2], settings)?;
+        Ok(PseudoInversePlanner {
+            ws: arm.new_workspace(),
+            proximity: ProximityWorkspace::new(n),
+            tasks: [
+                TaskRows::new(2, n),
+                TaskRows::new(2, n),
+                TaskRows::new(2, n),
+            ],
+            arm,
+            gains,
+            options,
+            dt,
+            solver,
+            ee: PointClearance::NONE,
+            report: PseudoInverseReport {
+                goal_distance: f64::NAN,
+                clearance: f64::INFINITY,
+                ee_clearance: f64::INFINITY,
+                nearest_link: None,
+                dets: [0.0; 3],
+                active: [false; 3],
+                task_count: 0,
+                tip: Vec2::zeros(),
+            },
+        })
+    }
+
+    /// The arm.
+    pub fn arm(&self) -> &PlanarChain {
+        &self.arm
+    }
+
+    /// The gains.
+    pub fn gains(&self) -> &PseudoInverseGains {
+        &self.gains
+    }
+
+    /// The options.
+    pub fn options(&self) -> &PseudoInverseOptions {
+        &self.options
+    }
+
+    /// The time step (s).
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// One planner step: advances `state` (Q-P9) towards `goal` among the
+    /// obstacle points (positions at this step's time, Q-E1).
+    ///
+    /// # Errors
+    /// A state of the wrong length or with non-finite entries, a non-finite
+    /// goal or obstacle, or a non-finite rate produced by the step.
+    pub fn step(
+        &mut self,
+        state: &mut PlannerState,
+        goal: &Vec2,
+        obstacles: &[Vec2],
+    ) -> Result<&PseudoInverseReport, PlanningError> {
+        let n = self.arm.dof();
+        state.validate(n)?;
+        check_finite("goal", goal.as_slice())?;
+        for p in obstacles {
+            check_finite("obstacle", p.as_slice())?;
+        }
+        state.advance(self.dt);
+        self.arm.update(&mut self.ws, &state.q)?;
+        compute_link_clearances_to_points(&self.arm, &self.ws, obstacles, &mut self.proximity);
+        let tip = self.arm.tip_position(&self.ws);
+        self.ee = match self.options.ee_obstacle_model {
+            EndEffectorObstacleModel::Points => distance_to_points(&tip, obstacles),
+            EndEffectorObstacleModel::Polyline => distance_to_polyline(&tip, obstacles),
+        };
+        let g = self.gains;
+        let end_effector = EndEffectorTask {
+            goal: *goal,
+            k1: g.k1,
+            goal_law: self.options.goal_law,
+            avoidance: Some(EndEffectorAvoidance {
+                to_obstacle: self.ee.to_obstacle,
+                distance: self.ee.distance,
+                k2: g.k2,
+                dta: g.dta,
+                dug: g.dug,
+                law: self.options.ee_avoid_law,
+            }),
+        };
+        end_effector.write(&self.arm, &self.ws, &state.q, &mut self.tasks[0]);
+        // Q-P10: no obstacles, no avoidance tasks; one link, no second one.
+        let mut count = 1;
+        if !obstacles.is_empty() {
+            for (rank, vmax) in [(0, g.k3), (1, g.k4)] {
+                if rank < n {
+                    let task = AvoidanceTask {
+                        clearance: *self.proximity.nearest(rank),
+                        vmax,
+                        dta: g.dta,
+                        dug: g.dug,
+                    };
+                    task.write(&self.arm, &self.ws, &state.q, &mut self.tasks[count]);
+                    count += 1;
+                }
+            }
+        }
+        let qdot = self.solver.solve(&self.tasks[..count]);
+        check_finite("dq", qdot)?;
+        state.set_rate(qdot, self.dt);
+        let mut dets = [0.0; 3];
+        let mut active = [false; 3];
+        for (i, r) in self.solver.reports().enumerate() {
+            dets[i] = r.inverse.det;
+            active[i] = r.inverse.active;
+        }
+        self.report = PseudoInverseReport {
+            goal_distance: (goal - tip).norm(),
+            clearance: self.proximity.min_distance(),
+            ee_clearance: self.ee.distance,
+            nearest_link: if obstacles.is_empty() {
+                None
+            } else {
+                Some(self.proximity.order()[0])
+            },
+            dets,
+            active,
+            task_count: count,
+            tip,
+        };
+        Ok(&self.report)
+    }
+
+    /// The report of the last step.
+    pub fn report(&self) -> &PseudoInverseReport {
+        &self.report
+    }
+
+    /// The kinematics of the last step's advanced configuration.
+    pub fn workspace(&self) -> &PlanarWorkspace {
+        &self.ws
+    }
+
+    /// The link clearances of the last step.
+    pub fn proximity(&self) -> &ProximityWorkspace<2> {
+        &self.proximity
+    }
+
+    /// The end-effector clearance of the last step.
+    pub fn end_effector_clearance(&self) -> &PointClearance {
+        &self.ee
+    }
+
+    /// The task rows of the last step (level `i`, 0-based).
+    pub fn task(&self, i: usize) -> &TaskRows {
+        &self.tasks[i]
+    }
+
+    /// The resolver, with the per-level reports and task matrices of the last
+    /// step.
+    pub fn solver(&self) -> &TaskPriority {
+        &self.solver
+    }
+}

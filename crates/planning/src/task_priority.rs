@@ -1,0 +1,344 @@
+//! The recursive null-space resolution of eqs. 2.30–2.31 for any number of
+//! priority levels (with the correction of Q-P1 and the choice of Q-P2).
+//!
+//! With `B_0 = I`, `q̇_0 = 0`, for each level `i`:
+//! `C_i = J_i B_{i−1}`, `q̇_i = q̇_{i−1} + C_i⁺ (ṗ_i − J_i q̇_{i−1})`, and
+//! `B_i = B_{i−1} (I − N_i⁺ N_i)` with `N_i = C_i` (`eq`, eq. 2.30) or
+//! `N_i = J_i` (`code`, the listing's RemMat).
+//!
+//! `B` is never formed: `J_i B_{i−1}` is computed by applying the factors
+//! `(I − N_j⁺ N_j)` to the rows of `J_i` one after the other, which costs
+//! `O(m_i m_j n)` per pair of levels instead of `O(n³)`.
+
+use nalgebra::DMatrix;
+
+use crate::TaskRows;
+use crate::dense::{axpy, column, column_mut, dot};
+use crate::error::PlanningError;
+use crate::pseudo_inverse::{
+    DEFAULT_RANK_TOLERANCES, InverseMethod, InverseReport, InverseScratch, pseudo_inverse,
+};
+
+/// Which null-space update the recursion uses (Q-P2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum NullSpaceUpdate {
+    /// Eq. 2.30: `B_i = B_{i−1}(I − C_i⁺ C_i)`; lower levels never disturb
+    /// higher ones.
+    #[default]
+    Eq,
+    /// The listing: `B_i = B_{i−1}(I − J_i⁺ J_i)` with the raw task Jacobian.
+    Code,
+}
+
+/// Settings of a [`TaskPriority`] resolver.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TaskPrioritySettings {
+    /// The null-space update.
+    pub null_update: NullSpaceUpdate,
+    /// How each level's `C_i` (and, for `code`, `J_i`) is inverted.
+    pub inverse: InverseMethod,
+    /// `(rtol, atol)` of the reported rank.
+    pub rank_tolerances: (f64, f64),
+}
+
+impl Default for TaskPrioritySettings {
+    fn default() -> Self {
+        TaskPrioritySettings {
+            null_update: NullSpaceUpdate::Eq,
+            inverse: InverseMethod::THESIS,
+            rank_tolerances: DEFAULT_RANK_TOLERANCES,
+        }
+    }
+}
+
+impl TaskPrioritySettings {
+    /// Checks the settings.
+    ///
+    /// # Errors
+    /// [`PlanningError::InvalidSetting`] naming the bad parameter.
+    pub fn validate(&self) -> Result<(), PlanningError> {
+        self.inverse.validate()
+    }
+}
+
+/// What one priority level reported in the last solve (Q-P4).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LevelReport {
+    /// The inversion of `C_i`: `|det(C_i C_iᵀ)|`, σ_min, rank, activity.
+    pub inverse: InverseReport,
+}
+
+#[derive(Debug, Clone)]
+struct Level {
+    rows: usize,
+    /// `J_iᵀ`, n × m.
+    j_t: Vec<f64>,
+    /// `C_iᵀ`, n × m.
+    c_t: Vec<f64>,
+    /// `C_i⁺`, n × m.
+    c_pinv: Vec<f64>,
+    /// `J_i⁺`, n × m (code update only).
+    j_pinv: Vec<f64>,
+    /// `ṗ_i − J_i q̇_{i−1}`.
+    v: Vec<f64>,
+    /// Scratch for the coefficients `X N_j⁺` of one row.
+    coefficients: Vec<f64>,
+    report: LevelReport,
+}
+
+/// A task-priority resolver for a fixed stack of levels (row counts) on `n`
+/// coordinates; made once, then [`TaskPriority::solve`] allocates nothing.
+///
+/// # Examples
+/// ```
+/// use manip_planning::{TaskPriority, TaskPrioritySettings, TaskRows};
+/// // Two scalar tasks on 3 coordinates: x0 + x1 = 1 first, then x2 = 2.
+/// let mut first = TaskRows::new(1, 3);
+/// first.jacobian.copy_from_slice(&[1.0, 1.0, 0.0]);
+/// first.rate[0] = 1.0;
+/// let mut second = TaskRows::new(1, 3);
+/// second.jacobian.copy_from_slice(&[0.0, 0.0, 1.0]);
+/// second.rate[0] = 2.0;
+/// let mut solver = TaskPriority::new(3, &[1, 1], TaskPrioritySettings::default())?;
+/// let qdot = solver.solve(&[first, second]);
+/// assert!((qdot[0] - 0.5).abs() < 1e-15 && (qdot[2] - 2.0).abs() < 1e-15);
+/// # Ok::<(), manip_planning::PlanningError>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct TaskPriority {
+    settings: TaskPrioritySettings,
+    n: usize,
+    levels: Vec<Level>,
+    solved: usize,
+    qdot: Vec<f64>,
+    scratch: InverseScratch,
+}
+
+impl TaskPriority {
+    /// A resolver for levels of the given row counts on `n` coordinates.
+    ///
+    /// # Errors
+    /// Invalid settings; `n == 0`.
+    pub fn new(
+        n: usize,
+        rows: &[usize],
+        settings: TaskPrioritySettings,
+    ) -> Result<TaskPriority, PlanningError> {
+        settings.validate()?;
+        if n == 0 {
+            return Err(PlanningError::InvalidSetting {
+                name: "dof",
+                value: 0.0,
+                reason: "a resolver needs at least one coordinate",
+            });
+        }
+        let max_rows = rows.iter().copied().max().unwrap_or(0);
+        let levels = rows
+            .iter()
+            .map(|&m| Level {
+                rows: m,
+                j_t: vec![0.0; n * m],
+                c_t: vec![0.0; n * m],
+                c_pinv: vec![0.0; n * m],
+                j_pinv: vec![0.0; n * m],
+                v: vec![0.0; m],
+                coefficients: vec![0.0; max_rows],
+                report: LevelReport::default(),
+            })
+            .collect();
+        Ok(TaskPriority {
+            settings,
+            n,
+            levels,
+            solved: 0,
+            qdot: vec![0.0; n],
+            scratch: InverseScratch::new(n, max_rows.max(1)),
+        })
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &TaskPrioritySettings {
+        &self.settings
+    }
+
+    /// Resolves the levels in priority order and returns `q̇`. `tasks` may be
+    /// shorter than the stack (the remaining levels are skipped).
+    ///
+    /// # Panics
+    /// If there are more tasks than levels, or a task's shape differs from
+    /// its level's `rows × n`.
+    pub fn solve(&mut self, tasks: &[TaskRows]) -> &[f64] {
+        assert!(
+            tasks.len() <= self.levels.len(),
+            "{} tasks for {} levels",
+            tasks.len(),
+            self.levels.len()
+        );
+        let n = self.n;
+        let settings = self.settings;
+        self.qdot.fill(0.0);
+        for (i, task) in tasks.iter().enumerate() {
+            let (done, rest) = self.levels.split_at_mut(i);
+            let level = &mut rest[0];
+            let m = level.rows;
+            assert_eq!(task.jacobian.shape(), (m, n), "task {i} must be {m} x {n}");
+            // Jᵀ: row r of J becomes the contiguous column r.
+            for r in 0..m {
+                let col = column_mut(&mut level.j_t, n, r);
+                for (c, value) in col.iter_mut().enumerate() {
+                    *value = task.jacobian[(r, c)];
+                }
+            }
+            // C_i = J_i Π_{j<i} (I − N_j⁺ N_j), row by row.
+            level.c_t.copy_from_slice(&level.j_t);
+            for previous in done.iter() {
+                let (basis, basis_pinv) = match settings.null_update {
+                    NullSpaceUpdate::Eq => (&previous.c_t, &previous.c_pinv),
+                    NullSpaceUpdate::Code => (&previous.j_t, &previous.j_pinv),
+                };
+                project_rows(
+                    &mut level.c_t,
+                    m,
+                    basis,
+                    basis_pinv,
+                    previous.rows,
+                    n,
+                    &mut level.coefficients,
+                );
+            }
+            // v_i = ṗ_i − J_i q̇_{i−1} (Q-P1: the accumulated rate).
+            for r in 0..m {
+                level.v[r] = task.rate[r] - dot(column(&level.j_t, n, r), &self.qdot);
+            }
+            level.report.inverse = pseudo_inverse(
+                settings.inverse,
+                &level.c_t,
+                m,
+                settings.rank_tolerances,
+                &mut self.scratch,
+                &mut level.c_pinv,
+            );
+            for r in 0..m {
+                axpy(level.v[r], column(&level.c_pinv, n, r), &mut self.qdot);
+            }
+            if settings.null_update == NullSpaceUpdate::Code && i + 1 < tasks.len() {
+                pseudo_inverse(
+                    settings.inverse,
+                    &level.j_t,
+                    m,
+                    settings.rank_tolerances,
+                    &mut self.scratch,
+                    &mut level.j_pinv,
+                );
+            }
+        }
+        self.solved = tasks.len();
+        &self.qdot
+    }
+
+    /// The rate of the last solve.
+    pub fn qdot(&self) -> &[f64] {
+        &self.qdot
+    }
+
+    /// The reports of the levels of the last solve, in priority order.
+    pub fn reports(&self) -> impl ExactSizeIterator<Item = &LevelReport> {
+        self.levels[..self.solved].iter().map(|l| &l.report)
+    }
+
+    /// The report of level `i` of the last solve.
+    ///
+    /// # Panics
+    /// If level `i` was not solved.
+    pub fn report(&self, i: usize) -> &LevelReport {
+        assert!(i < self.solved, "level {i} was not solved");
+        &self.levels[i].report
+    }
+
+    /// `C_i` of the last solve, written into `out` (m × n).
+    ///
+    /// # Panics
+    /// If level `i` was not solved or `out` has the wrong shape.
+    pub fn task_matrix(&self, i: usize, out: &mut DMatrix<f64>) {
+        assert!(i < self.solved, "level {i} was not solved");
+        let level = &self.levels[i];
+        assert_eq!(out.shape(), (level.rows, self.n), "output shape");
+        for r in 0..level.rows {
+            for (c, value) in column(&level.c_t, self.n, r).iter().enumerate() {
+                out[(r, c)] = *value;
+            }
+        }
+    }
+
+    /// The null-space matrix `B_K` after all solved levels (n × n), formed
+    /// explicitly (this allocates a little scratch and is meant for analysis,
+    /// not for the control loop).
+    ///
+    /// # Panics
+    /// If `out` is not n × n.
+    pub fn null_space(&mut self, out: &mut DMatrix<f64>) {
+        let n = self.n;
+        assert_eq!(out.shape(), (n, n), "output must be {n} x {n}");
+        let settings = self.settings;
+        if settings.null_update == NullSpaceUpdate::Code && self.solved > 0 {
+            let last = &mut self.levels[self.solved - 1];
+            pseudo_inverse(
+                settings.inverse,
+                &last.j_t,
+                last.rows,
+                settings.rank_tolerances,
+                &mut self.scratch,
+                &mut last.j_pinv,
+            );
+        }
+        // Rows of B: start from I, apply the factors to each row.
+        let mut b_t = vec![0.0; n * n];
+        for k in 0..n {
+            b_t[k * n + k] = 1.0;
+        }
+        let mut coefficients = vec![0.0; self.levels.iter().map(|l| l.rows).max().unwrap_or(0)];
+        for level in &self.levels[..self.solved] {
+            let (basis, basis_pinv) = match settings.null_update {
+                NullSpaceUpdate::Eq => (&level.c_t, &level.c_pinv),
+                NullSpaceUpdate::Code => (&level.j_t, &level.j_pinv),
+            };
+            project_rows(
+                &mut b_t,
+                n,
+                basis,
+                basis_pinv,
+                level.rows,
+                n,
+                &mut coefficients,
+            );
+        }
+        for r in 0..n {
+            for c in 0..n {
+                out[(r, c)] = b_t[r * n + c];
+            }
+        }
+    }
+}
+
+/// `X ← X (I − N⁺ N)` for the `rows` rows of `X` stored as columns of `x_t`
+/// (n each), with `N` (`basis_rows` × n) given as `Nᵀ` and `N⁺` (n ×
+/// `basis_rows`).
+fn project_rows(
+    x_t: &mut [f64],
+    rows: usize,
+    basis_t: &[f64],
+    basis_pinv: &[f64],
+    basis_rows: usize,
+    n: usize,
+    coefficients: &mut [f64],
+) {
+    for r in 0..rows {
+        let x = column_mut(x_t, n, r);
+        for k in 0..basis_rows {
+            coefficients[k] = dot(x, column(basis_pinv, n, k));
+        }
+        for k in 0..basis_rows {
+            axpy(-coefficients[k], column(basis_t, n, k), x);
+        }
+    }
+}

@@ -1,0 +1,88 @@
+//! Test support for the manip crates: loading the reference cases copied
+//! from `shared/cases/` into `tests/data/thesis/`, and their comparison rule
+//! `|actual − expected| ≤ abs + rel·|expected|` (per-field overrides first).
+#![warn(missing_docs)]
+#![allow(clippy::missing_panics_doc)]
+
+use serde_json::Value;
+
+/// The folder holding the reference case files.
+pub fn data_dir() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/thesis")
+}
+
+/// Parses a reference file.
+pub fn load_file(file: &str) -> Value {
+    let path = data_dir().join(file);
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    serde_json::from_str(&text).expect("valid JSON")
+}
+
+/// The `cases` array of a single-step reference file.
+pub fn load_cases(file: &str) -> Vec<Value> {
+    load_file(file)["cases"]
+        .as_array()
+        .expect("cases array")
+        .clone()
+}
+
+/// The cases whose `function` starts with `prefix` (at least one).
+pub fn cases_of<'a>(cases: &'a [Value], prefix: &str) -> Vec<&'a Value> {
+    let found: Vec<&Value> = cases
+        .iter()
+        .filter(|c| c["function"].as_str().unwrap_or("").starts_with(prefix))
+        .collect();
+    assert!(!found.is_empty(), "no case for {prefix}");
+    found
+}
+
+/// `(abs, rel)` for a field of a case or run (`tolerance.fields` first).
+pub fn tolerance(holder: &Value, field: &str) -> (f64, f64) {
+    let t = &holder["tolerance"];
+    let f = &t["fields"][field];
+    let pick = |v: &Value, k: &str| v[k].as_f64();
+    (
+        pick(f, "abs").or(pick(t, "abs")).unwrap_or(0.0),
+        pick(f, "rel").or(pick(t, "rel")).unwrap_or(0.0),
+    )
+}
+
+/// Whether `actual` matches `expected` within `(abs, rel)`.
+pub fn close(actual: f64, expected: f64, (abs, rel): (f64, f64)) -> bool {
+    (actual - expected).abs() <= abs + rel * expected.abs()
+}
+
+/// Asserts [`close`], naming the case and field.
+pub fn assert_close(id: &str, field: &str, actual: f64, expected: f64, tol: (f64, f64)) {
+    assert!(
+        close(actual, expected, tol),
+        "{id} {field}: got {actual:e}, expected {expected:e} (abs {:e}, rel {:e})",
+        tol.0,
+        tol.1
+    );
+}
+
+/// Flattens nested JSON arrays of numbers.
+pub fn flat(v: &Value) -> Vec<f64> {
+    match v {
+        Value::Array(items) => items.iter().flat_map(flat).collect(),
+        Value::Number(n) => vec![n.as_f64().expect("a number")],
+        other => panic!("not a number array: {other}"),
+    }
+}
+
+/// A number.
+pub fn num(v: &Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+}
+
+/// Compares an expected field of a case element-wise.
+pub fn check_field(case: &Value, field: &str, actual: &[f64]) {
+    let id = case["id"].as_str().unwrap_or("?");
+    let expected = flat(&case["expected"][field]);
+    assert_eq!(actual.len(), expected.len(), "{id} {field}: length");
+    let tol = tolerance(case, field);
+    for (i, (a, e)) in actual.iter().zip(&expected).enumerate() {
+        assert_close(id, &format!("{field}[{i}]"), *a, *e, tol);
+    }
+}
