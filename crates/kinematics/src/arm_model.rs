@@ -1,8 +1,6 @@
 //! The interface every arm model implements.
 
-use nalgebra::DMatrixViewMut;
-
-use crate::{JointLimits, KinematicsError, VecD};
+use crate::{JointLimits, KinematicsError, MatrixViewMut, VecD};
 
 /// A serial arm whose links move in a space of dimension `D` (2: the plane,
 /// 3: space).
@@ -67,7 +65,7 @@ pub trait ArmModel<const D: usize> {
         ws: &Self::Workspace,
         link: usize,
         point: &VecD<D>,
-        out: DMatrixViewMut<'_, f64>,
+        out: MatrixViewMut<'_>,
     );
 
     /// Writes `Jᵀ f` into `out` (length `dof`), with `J` the Jacobian of

@@ -34,7 +34,7 @@ pub use joint_limits::JointLimits;
 pub use link_clearances::{
     ProximityWorkspace, compute_link_clearances, compute_link_clearances_to_points,
 };
-pub use math::{Mat3, Pose3, Real, UnitVec3, Vec2, Vec3, VecD, perp};
+pub use math::{Mat3, MatrixViewMut, Pose3, Real, UnitVec3, Vec2, Vec3, VecD, perp};
 pub use planar_chain::{PlanarChain, PlanarWorkspace};
 pub use planar_obstacle::PlanarObstacle;
 pub use point_clearance::{PointClearance, distance_to_points, distance_to_polyline};

@@ -25,3 +25,8 @@ pub type UnitVec3 = nalgebra::Unit<nalgebra::Vector3<f64>>;
 pub fn perp(v: Vec2) -> Vec2 {
     Vec2::new(-v.y, v.x)
 }
+
+/// A mutable view of an output matrix with any strides (column-major
+/// matrices, their sub-blocks, or row-major buffers): what the Jacobian
+/// methods write into. `DMatrix::as_view_mut()` converts to it.
+pub type MatrixViewMut<'a> = nalgebra::DMatrixViewMut<'a, f64, nalgebra::Dyn, nalgebra::Dyn>;

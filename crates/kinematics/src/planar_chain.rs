@@ -1,9 +1,7 @@
 //! Planar serial chains of revolute joints (the thesis arms).
 
-use nalgebra::DMatrixViewMut;
-
 use crate::validate::{check_finite, check_vector};
-use crate::{AngleConvention, ArmModel, JointLimits, KinematicsError, Vec2, perp};
+use crate::{AngleConvention, ArmModel, JointLimits, KinematicsError, MatrixViewMut, Vec2, perp};
 
 /// `n` revolute links in the plane, each a segment of fixed length, the first
 /// attached to a fixed base point.
@@ -137,7 +135,7 @@ impl PlanarChain {
         ws: &PlanarWorkspace,
         link: usize,
         point: &Vec2,
-        mut out: DMatrixViewMut<'_, f64>,
+        mut out: MatrixViewMut<'_>,
     ) {
         let n = self.dof();
         assert_eq!(out.shape(), (3, n), "frame Jacobian must be 3 x {n}");
@@ -251,7 +249,7 @@ impl ArmModel<2> for PlanarChain {
         ws: &PlanarWorkspace,
         link: usize,
         point: &Vec2,
-        mut out: DMatrixViewMut<'_, f64>,
+        mut out: MatrixViewMut<'_>,
     ) {
         let n = self.dof();
         assert!(link < n, "link {link} out of range (arm has {n} links)");

@@ -1,10 +1,12 @@
 //! Spatial serial chains of revolute and prismatic joints.
 
-use nalgebra::{DMatrixViewMut, Rotation3, Translation3};
+use nalgebra::{Rotation3, Translation3};
 
 use crate::planar_chain::check_limits;
 use crate::validate::{check_finite, check_vector};
-use crate::{ArmModel, JointKind, JointLimits, KinematicsError, Pose3, SpatialJoint, Vec3};
+use crate::{
+    ArmModel, JointKind, JointLimits, KinematicsError, MatrixViewMut, Pose3, SpatialJoint, Vec3,
+};
 
 /// The frame in which a 6-row frame Jacobian is expressed (linear rows first).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -159,7 +161,7 @@ impl SpatialChain {
         link: usize,
         world_from_frame: &Pose3,
         reference: FrameReference,
-        mut out: DMatrixViewMut<'_, f64>,
+        mut out: MatrixViewMut<'_>,
     ) {
         let n = self.joints.len();
         assert!(link < n, "link {link} out of range (arm has {n} bodies)");
@@ -191,7 +193,7 @@ impl SpatialChain {
         &self,
         ws: &SpatialWorkspace,
         reference: FrameReference,
-        out: DMatrixViewMut<'_, f64>,
+        out: MatrixViewMut<'_>,
     ) {
         let tip = ws.world_from_tip;
         self.frame_jacobian(ws, self.joints.len() - 1, &tip, reference, out);
@@ -299,7 +301,7 @@ impl ArmModel<3> for SpatialChain {
         ws: &SpatialWorkspace,
         link: usize,
         point: &Vec3,
-        mut out: DMatrixViewMut<'_, f64>,
+        mut out: MatrixViewMut<'_>,
     ) {
         let n = self.joints.len();
         assert!(link < n, "link {link} out of range (arm has {n} bodies)");

@@ -30,7 +30,7 @@ impl<const D: usize, A: ArmModel<D>> Task<D, A> for AvoidanceTask<D> {
 
     fn write(&self, arm: &A, ws: &A::Workspace, _q: &[f64], out: &mut TaskRows) {
         let c = &self.clearance;
-        arm.point_jacobian(ws, c.link, &c.arm_point, out.jacobian.as_view_mut());
+        arm.point_jacobian(ws, c.link, &c.arm_point, out.jacobian_mut());
         let v = avoidance_velocity(
             &c.arm_to_obstacle(),
             c.distance,

@@ -56,7 +56,7 @@ impl<const D: usize, A: ArmModel<D>> Task<D, A> for EndEffectorTask<D> {
 
     fn write(&self, arm: &A, ws: &A::Workspace, _q: &[f64], out: &mut TaskRows) {
         let tip = arm.tip_position(ws);
-        arm.point_jacobian(ws, arm.link_count() - 1, &tip, out.jacobian.as_view_mut());
+        arm.point_jacobian(ws, arm.link_count() - 1, &tip, out.jacobian_mut());
         out.rate.copy_from_slice(self.velocity(&tip).as_slice());
     }
 }

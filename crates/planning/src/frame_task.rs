@@ -28,7 +28,7 @@ impl Task<3, SpatialChain> for FrameTask {
         _q: &[f64],
         out: &mut TaskRows,
     ) {
-        arm.tip_jacobian(ws, FrameReference::WorldAligned, out.jacobian.as_view_mut());
+        arm.tip_jacobian(ws, FrameReference::WorldAligned, out.jacobian_mut());
         let tip = ws.world_from_tip();
         let dp = (self.target.translation.vector - tip.translation.vector) * self.linear_gain;
         let dr = (self.target.rotation * tip.rotation.inverse()).scaled_axis() * self.angular_gain;

@@ -24,7 +24,7 @@ impl<const D: usize, A: ArmModel<D>> Task<D, A> for PointPositionTask<D> {
 
     fn write(&self, arm: &A, ws: &A::Workspace, _q: &[f64], out: &mut TaskRows) {
         let p = arm.point_on_link(ws, self.link, self.fraction);
-        arm.point_jacobian(ws, self.link, &p, out.jacobian.as_view_mut());
+        arm.point_jacobian(ws, self.link, &p, out.jacobian_mut());
         out.rate
             .copy_from_slice(((self.target - p) * self.gain).as_slice());
     }

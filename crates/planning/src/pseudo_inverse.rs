@@ -138,13 +138,13 @@ pub fn pseudo_inverse(
     );
     assert_eq!(c_t.len(), n * m, "C must be {m} x {n}");
     assert_eq!(out.len(), n * m, "C+ must be {n} x {m}");
-    out.fill(0.0);
     if m == 0 {
-        return InverseReport {
-            active: false,
-            ..InverseReport::default()
-        };
+        return InverseReport::default();
     }
+    if let (InverseMethod::Closed { det_tol }, 2) = (method, m) {
+        return closed_two_rows(c_t, n, det_tol, Some(rank_tolerances), out);
+    }
+    out.fill(0.0);
     // Gram matrix G = C Cᵀ and its determinant (the listing's Inv2 for m = 2).
     let g = &mut scratch.g[..m * m];
     for i in 0..m {
@@ -239,6 +239,60 @@ pub fn pseudo_inverse(
             };
             damped(scratch, m, out, damping, rank_tolerances)
         }
+    }
+}
+
+/// The listing's PseudoInv + Inv2 for a 2-row matrix, written out. Without
+/// rank tolerances the singular values are not computed (NaN, rank 0): three
+/// square roots on the critical path of the thesis planner's step.
+pub(crate) fn closed_two_rows(
+    c_t: &[f64],
+    n: usize,
+    det_tol: f64,
+    rank_tolerances: Option<(f64, f64)>,
+    out: &mut [f64],
+) -> InverseReport {
+    let (c0, c1) = (column(c_t, n, 0), column(c_t, n, 1));
+    let (g00, g01, g11) = (dot(c0, c0), dot(c0, c1), dot(c1, c1));
+    let det = g00 * g11 - g01 * g01;
+    let (sigma_min, sigma_max, rank) = match rank_tolerances {
+        Some(tolerances) => {
+            let mean = 0.5 * (g00 + g11);
+            let half_diff = 0.5 * (g00 - g11);
+            let radius = (half_diff * half_diff + g01 * g01).sqrt();
+            let (smin, smax) = (
+                (mean - radius).max(0.0).sqrt(),
+                (mean + radius).max(0.0).sqrt(),
+            );
+            let cut = rank_cut(smax, tolerances);
+            (
+                smin,
+                smax,
+                usize::from(smax > cut) + usize::from(smin > cut),
+            )
+        }
+        None => (f64::NAN, f64::NAN, 0),
+    };
+    let active = det.abs() > det_tol;
+    let (out0, out1) = out.split_at_mut(n);
+    if active {
+        // Inv2: the adjugate divided element-wise by the determinant; C⁺ = Cᵀ G⁻¹.
+        let (i00, i01, i11) = (g11 / det, -g01 / det, g00 / det);
+        for k in 0..n {
+            out0[k] = c0[k] * i00 + c1[k] * i01;
+            out1[k] = c0[k] * i01 + c1[k] * i11;
+        }
+    } else {
+        out0.fill(0.0);
+        out1.fill(0.0);
+    }
+    InverseReport {
+        det: det.abs(),
+        sigma_min,
+        sigma_max,
+        rank,
+        damping: 0.0,
+        active,
     }
 }
 

@@ -189,6 +189,8 @@ impl PseudoInversePlanner {
         let settings = TaskPrioritySettings {
             null_update: options.null_update,
             inverse: options.inverse,
+            // The planner reports determinants and activity only.
+            singular_values: false,
             ..TaskPrioritySettings::default()
         };
         let solver = TaskPriority::new(n, &[2, 2, 2], settings)?;

@@ -16,7 +16,8 @@ use crate::TaskRows;
 use crate::dense::{axpy, column, column_mut, dot};
 use crate::error::PlanningError;
 use crate::pseudo_inverse::{
-    DEFAULT_RANK_TOLERANCES, InverseMethod, InverseReport, InverseScratch, pseudo_inverse,
+    DEFAULT_RANK_TOLERANCES, InverseMethod, InverseReport, InverseScratch, closed_two_rows,
+    pseudo_inverse,
 };
 
 /// Which null-space update the recursion uses (Q-P2).
@@ -39,6 +40,10 @@ pub struct TaskPrioritySettings {
     pub inverse: InverseMethod,
     /// `(rtol, atol)` of the reported rank.
     pub rank_tolerances: (f64, f64),
+    /// Report σ_min, σ_max and the rank of every level. With `false`, the
+    /// closed form skips them for 2-row levels (NaN and 0 are reported): the
+    /// thesis planner's step is latency-bound and does not need them.
+    pub singular_values: bool,
 }
 
 impl Default for TaskPrioritySettings {
@@ -47,6 +52,7 @@ impl Default for TaskPrioritySettings {
             null_update: NullSpaceUpdate::Eq,
             inverse: InverseMethod::THESIS,
             rank_tolerances: DEFAULT_RANK_TOLERANCES,
+            singular_values: true,
         }
     }
 }
@@ -94,10 +100,10 @@ struct Level {
 /// use manip_planning::{TaskPriority, TaskPrioritySettings, TaskRows};
 /// // Two scalar tasks on 3 coordinates: x0 + x1 = 1 first, then x2 = 2.
 /// let mut first = TaskRows::new(1, 3);
-/// first.jacobian.copy_from_slice(&[1.0, 1.0, 0.0]);
+/// first.row_mut(0).copy_from_slice(&[1.0, 1.0, 0.0]);
 /// first.rate[0] = 1.0;
 /// let mut second = TaskRows::new(1, 3);
-/// second.jacobian.copy_from_slice(&[0.0, 0.0, 1.0]);
+/// second.row_mut(0).copy_from_slice(&[0.0, 0.0, 1.0]);
 /// second.rate[0] = 2.0;
 /// let mut solver = TaskPriority::new(3, &[1, 1], TaskPrioritySettings::default())?;
 /// let qdot = solver.solve(&[first, second]);
@@ -181,14 +187,13 @@ impl TaskPriority {
             let (done, rest) = self.levels.split_at_mut(i);
             let level = &mut rest[0];
             let m = level.rows;
-            assert_eq!(task.jacobian.shape(), (m, n), "task {i} must be {m} x {n}");
-            // Jᵀ: row r of J becomes the contiguous column r.
-            for r in 0..m {
-                let col = column_mut(&mut level.j_t, n, r);
-                for (c, value) in col.iter_mut().enumerate() {
-                    *value = task.jacobian[(r, c)];
-                }
-            }
+            assert_eq!(
+                (task.rows(), task.dof()),
+                (m, n),
+                "task {i} must be {m} x {n}"
+            );
+            // Jᵀ column-major is J row-major: each row of J is contiguous.
+            level.j_t.copy_from_slice(task.jacobian_rows());
             // C_i = J_i Π_{j<i} (I − N_j⁺ N_j), row by row.
             level.c_t.copy_from_slice(&level.j_t);
             for previous in done.iter() {
@@ -210,14 +215,19 @@ impl TaskPriority {
             for r in 0..m {
                 level.v[r] = task.rate[r] - dot(column(&level.j_t, n, r), &self.qdot);
             }
-            level.report.inverse = pseudo_inverse(
-                settings.inverse,
-                &level.c_t,
-                m,
-                settings.rank_tolerances,
-                &mut self.scratch,
-                &mut level.c_pinv,
-            );
+            level.report.inverse = match (settings.inverse, m, settings.singular_values) {
+                (InverseMethod::Closed { det_tol }, 2, false) => {
+                    closed_two_rows(&level.c_t, n, det_tol, None, &mut level.c_pinv)
+                }
+                _ => pseudo_inverse(
+                    settings.inverse,
+                    &level.c_t,
+                    m,
+                    settings.rank_tolerances,
+                    &mut self.scratch,
+                    &mut level.c_pinv,
+                ),
+            };
             for r in 0..m {
                 axpy(level.v[r], column(&level.c_pinv, n, r), &mut self.qdot);
             }

@@ -12,7 +12,9 @@ use manip_testdata::{assert_close, cases_of, check_field, flat, load_cases, tole
 use nalgebra::DMatrix;
 use serde_json::Value;
 
-fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
+fn row_major<S: nalgebra::RawStorage<f64, nalgebra::Dyn, nalgebra::Dyn>>(
+    m: &nalgebra::Matrix<f64, nalgebra::Dyn, nalgebra::Dyn, S>,
+) -> Vec<f64> {
     (0..m.nrows())
         .flat_map(|r| (0..m.ncols()).map(move |c| m[(r, c)]))
         .collect()
@@ -58,13 +60,13 @@ fn check_intermediate(case: &Value, planner: &PseudoInversePlanner) {
     assert_eq!(tasks.len(), planner.report().task_count, "{id}: task count");
     for (i, t) in tasks.iter().enumerate() {
         let rows = planner.task(i);
-        compare(&format!("task{i}.J"), &row_major(&rows.jacobian), &t["J"]);
+        compare(&format!("task{i}.J"), &row_major(&rows.jacobian()), &t["J"]);
         compare(
             &format!("task{i}.v"),
             rows.rate.as_slice(),
             &t["task_velocity_m_per_s"],
         );
-        let mut cm = DMatrix::zeros(2, rows.jacobian.ncols());
+        let mut cm = DMatrix::zeros(2, rows.dof());
         planner.solver().task_matrix(i, &mut cm);
         compare(&format!("task{i}.C"), &row_major(&cm), &t["C"]);
         if let Some(active) = t["active"].as_bool() {

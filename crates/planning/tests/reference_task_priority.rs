@@ -19,9 +19,7 @@ fn tasks_of(case: &Value) -> Vec<TaskRows> {
             let (m, n) = (rows.len(), rows[0].len());
             let mut t = TaskRows::new(m, n);
             for r in 0..m {
-                for c in 0..n {
-                    t.jacobian[(r, c)] = rows[r][c];
-                }
+                t.row_mut(r).copy_from_slice(&rows[r][..n]);
             }
             t.rate.copy_from_slice(&flat(p));
             t
@@ -54,7 +52,7 @@ fn task_priority_cases() {
     let cases = load_cases("task_priority.json");
     for case in cases_of(&cases, "task_priority") {
         let tasks = tasks_of(case);
-        let n = tasks[0].jacobian.ncols();
+        let n = tasks[0].dof();
         let rows: Vec<usize> = tasks.iter().map(TaskRows::rows).collect();
         let mut solver = TaskPriority::new(n, &rows, settings_of(case)).unwrap();
         let qdot = solver.solve(&tasks).to_vec();
