@@ -20,10 +20,9 @@ impl<const D: usize, A: ArmModel<D>> Task<D, A> for PostureTask {
 
     fn write(&self, arm: &A, _ws: &A::Workspace, q: &[f64], out: &mut TaskRows) {
         let n = arm.dof();
+        out.jacobian.fill(0.0);
         for i in 0..n {
-            let row = out.row_mut(i);
-            row.fill(0.0);
-            row[i] = 1.0;
+            out.jacobian[(i, i)] = 1.0;
             out.rate[i] = self.gain * (self.reference[i] - q[i]);
         }
     }
@@ -43,12 +42,11 @@ impl<const D: usize, A: ArmModel<D>> Task<D, A> for JointCenteringTask {
     }
 
     fn write(&self, arm: &A, _ws: &A::Workspace, q: &[f64], out: &mut TaskRows) {
+        out.jacobian.fill(0.0);
         out.rate.fill(0.0);
         for (i, l) in arm.joint_limits().iter().enumerate() {
-            let row = out.row_mut(i);
-            row.fill(0.0);
             if l.lower.is_finite() && l.upper.is_finite() {
-                row[i] = 1.0;
+                out.jacobian[(i, i)] = 1.0;
                 out.rate[i] = self.gain * (0.5 * (l.lower + l.upper) - q[i]);
             }
         }

@@ -2,19 +2,14 @@
 //! (m).
 
 use manip_kinematics::ArmModel;
-use nalgebra::{DMatrixView, DMatrixViewMut, DVector, Dyn};
+use manip_kinematics::MatrixViewMut;
+use nalgebra::{DMatrix, DVector};
 
 /// The rows one task contributes: `J q̇ = ṗ` is what it asks for.
-///
-/// `J` is stored row by row, so that each row is a contiguous slice for the
-/// resolvers; [`TaskRows::jacobian`] and [`TaskRows::jacobian_mut`] give it as
-/// an ordinary m × n matrix view.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TaskRows {
-    rows: usize,
-    cols: usize,
-    /// Row-major `J`.
-    data: Vec<f64>,
+    /// `J`, m × n.
+    pub jacobian: DMatrix<f64>,
     /// `ṗ`, m.
     pub rate: DVector<f64>,
 }
@@ -23,65 +18,25 @@ impl TaskRows {
     /// Zeroed rows for a task of `rows` rows on `dof` coordinates.
     pub fn new(rows: usize, dof: usize) -> TaskRows {
         TaskRows {
-            rows,
-            cols: dof,
-            data: vec![0.0; rows * dof],
+            jacobian: DMatrix::zeros(rows, dof),
             rate: DVector::zeros(rows),
         }
     }
 
     /// Number of rows `m`.
     pub fn rows(&self) -> usize {
-        self.rows
+        self.rate.len()
     }
 
     /// Number of coordinates `n`.
     pub fn dof(&self) -> usize {
-        self.cols
+        self.jacobian.ncols()
     }
 
-    /// `J` as an m × n view.
-    pub fn jacobian(&self) -> DMatrixView<'_, f64, Dyn, Dyn> {
-        DMatrixView::from_slice_with_strides_generic(
-            &self.data,
-            Dyn(self.rows),
-            Dyn(self.cols),
-            Dyn(self.cols),
-            Dyn(1),
-        )
-    }
-
-    /// `J` as a mutable m × n view (what [`manip_kinematics::ArmModel`]'s
-    /// Jacobian methods write into).
-    pub fn jacobian_mut(&mut self) -> DMatrixViewMut<'_, f64, Dyn, Dyn> {
-        DMatrixViewMut::from_slice_with_strides_generic(
-            &mut self.data,
-            Dyn(self.rows),
-            Dyn(self.cols),
-            Dyn(self.cols),
-            Dyn(1),
-        )
-    }
-
-    /// Row `r` of `J`.
-    ///
-    /// # Panics
-    /// If `r >= rows()`.
-    pub fn row(&self, r: usize) -> &[f64] {
-        &self.data[r * self.cols..(r + 1) * self.cols]
-    }
-
-    /// Row `r` of `J`, mutable.
-    ///
-    /// # Panics
-    /// If `r >= rows()`.
-    pub fn row_mut(&mut self, r: usize) -> &mut [f64] {
-        &mut self.data[r * self.cols..(r + 1) * self.cols]
-    }
-
-    /// `J` row by row (row-major), `m · n` values.
-    pub fn jacobian_rows(&self) -> &[f64] {
-        &self.data
+    /// `J` as a view for the Jacobian methods of
+    /// [`manip_kinematics::ArmModel`] to write into.
+    pub fn jacobian_mut(&mut self) -> MatrixViewMut<'_> {
+        self.jacobian.as_view_mut()
     }
 
     /// `|J q̇ − ṗ|`: how far the rate `qdot` is from what the task asks.
@@ -89,10 +44,12 @@ impl TaskRows {
     /// # Panics
     /// If `qdot` does not have one entry per column.
     pub fn residual(&self, qdot: &[f64]) -> f64 {
-        assert_eq!(qdot.len(), self.cols, "qdot length");
-        (0..self.rows)
+        assert_eq!(qdot.len(), self.dof(), "qdot length");
+        (0..self.rows())
             .map(|r| {
-                let row: f64 = self.row(r).iter().zip(qdot).map(|(j, v)| j * v).sum();
+                let row: f64 = (0..qdot.len())
+                    .map(|c| self.jacobian[(r, c)] * qdot[c])
+                    .sum();
                 (row - self.rate[r]).powi(2)
             })
             .sum::<f64>()

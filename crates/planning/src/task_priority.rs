@@ -100,10 +100,10 @@ struct Level {
 /// use manip_planning::{TaskPriority, TaskPrioritySettings, TaskRows};
 /// // Two scalar tasks on 3 coordinates: x0 + x1 = 1 first, then x2 = 2.
 /// let mut first = TaskRows::new(1, 3);
-/// first.row_mut(0).copy_from_slice(&[1.0, 1.0, 0.0]);
+/// first.jacobian.copy_from_slice(&[1.0, 1.0, 0.0]);
 /// first.rate[0] = 1.0;
 /// let mut second = TaskRows::new(1, 3);
-/// second.row_mut(0).copy_from_slice(&[0.0, 0.0, 1.0]);
+/// second.jacobian.copy_from_slice(&[0.0, 0.0, 1.0]);
 /// second.rate[0] = 2.0;
 /// let mut solver = TaskPriority::new(3, &[1, 1], TaskPrioritySettings::default())?;
 /// let qdot = solver.solve(&[first, second]);
@@ -192,8 +192,14 @@ impl TaskPriority {
                 (m, n),
                 "task {i} must be {m} x {n}"
             );
-            // Jᵀ column-major is J row-major: each row of J is contiguous.
-            level.j_t.copy_from_slice(task.jacobian_rows());
+            // Jᵀ: row r of J (strided in the column-major J) becomes the
+            // contiguous column r.
+            let j = task.jacobian.as_slice();
+            for (c, chunk) in j.chunks_exact(m).enumerate() {
+                for (r, value) in chunk.iter().enumerate() {
+                    level.j_t[r * n + c] = *value;
+                }
+            }
             // C_i = J_i Π_{j<i} (I − N_j⁺ N_j), row by row.
             level.c_t.copy_from_slice(&level.j_t);
             for previous in done.iter() {

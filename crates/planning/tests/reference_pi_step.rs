@@ -60,7 +60,7 @@ fn check_intermediate(case: &Value, planner: &PseudoInversePlanner) {
     assert_eq!(tasks.len(), planner.report().task_count, "{id}: task count");
     for (i, t) in tasks.iter().enumerate() {
         let rows = planner.task(i);
-        compare(&format!("task{i}.J"), &row_major(&rows.jacobian()), &t["J"]);
+        compare(&format!("task{i}.J"), &row_major(&rows.jacobian), &t["J"]);
         compare(
             &format!("task{i}.v"),
             rows.rate.as_slice(),

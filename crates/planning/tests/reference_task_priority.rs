@@ -19,7 +19,9 @@ fn tasks_of(case: &Value) -> Vec<TaskRows> {
             let (m, n) = (rows.len(), rows[0].len());
             let mut t = TaskRows::new(m, n);
             for r in 0..m {
-                t.row_mut(r).copy_from_slice(&rows[r][..n]);
+                for c in 0..n {
+                    t.jacobian[(r, c)] = rows[r][c];
+                }
             }
             t.rate.copy_from_slice(&flat(p));
             t

@@ -1,0 +1,185 @@
+//! The planner step and the resolver allocate nothing once made.
+// A counting global allocator needs `unsafe impl GlobalAlloc`; it only
+// counts and forwards to the system allocator.
+#![allow(unsafe_code)]
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use manip_kinematics::{
+    ArmModel, Pose3, ProximityWorkspace, SpatialObstacle, Vec2, Vec3,
+    compute_spatial_link_clearances,
+};
+use manip_planning::{
+    AvoidanceTask, DualArmPlanner, FrameTask, InverseMethod, JointCenteringTask, NullSpaceUpdate,
+    PlannerState, PostureTask, Preset, PseudoInverseGains, PseudoInverseOptions,
+    PseudoInversePlanner, Task, TaskPriority, TaskPrioritySettings, TaskRows,
+};
+use nalgebra::{Rotation3, Translation3};
+
+struct Counting;
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
+
+const GAINS: PseudoInverseGains = PseudoInverseGains {
+    k1: 0.3,
+    k2: 0.2,
+    k3: 0.2,
+    k4: 0.2,
+    dta: 0.08,
+    dug: 0.25,
+    dsoi: 0.4,
+};
+
+#[test]
+fn planner_steps_do_not_allocate() {
+    let goal = Vec2::new(0.545, 0.94);
+    let obstacles = [Vec2::new(0.865, 0.692), Vec2::new(0.325, 0.797)];
+    let inverses = [
+        InverseMethod::THESIS,
+        InverseMethod::Svd {
+            rtol: 1e-12,
+            atol: 1e-6,
+        },
+        InverseMethod::Damped { damping: 0.05 },
+        InverseMethod::Adaptive {
+            max_damping: 0.05,
+            threshold: 0.05,
+        },
+    ];
+    for preset in [Preset::Corrected, Preset::ThesisCode] {
+        for inverse in inverses {
+            let options = PseudoInverseOptions {
+                inverse,
+                ..PseudoInverseOptions::preset(preset)
+            };
+            let mut planner =
+                PseudoInversePlanner::new(manip_models::thesis_8link(), GAINS, options, 0.01)
+                    .unwrap();
+            let mut state = PlannerState::at_rest(&manip_models::THESIS_8LINK_Q0);
+            let before = allocations();
+            for _ in 0..300 {
+                planner.step(&mut state, &goal, &obstacles).unwrap();
+            }
+            assert_eq!(
+                allocations() - before,
+                0,
+                "{preset:?} {inverse:?} allocated"
+            );
+        }
+    }
+}
+
+#[test]
+fn dual_arm_steps_do_not_allocate_after_the_first() {
+    let left = PseudoInversePlanner::new(
+        manip_models::thesis_8link(),
+        GAINS,
+        PseudoInverseOptions::default(),
+        0.01,
+    )
+    .unwrap();
+    let right_arm =
+        manip_kinematics::PlanarChain::new(&[0.3; 4], Vec2::new(1.5, 0.3), Default::default())
+            .unwrap();
+    let right =
+        PseudoInversePlanner::new(right_arm, GAINS, PseudoInverseOptions::default(), 0.01).unwrap();
+    let mut dual = DualArmPlanner::new([left, right], 2).unwrap();
+    let mut states = [
+        PlannerState::at_rest(&manip_models::THESIS_8LINK_Q0),
+        PlannerState::at_rest(&[2.2, 2.6, 2.9, -2.9]),
+    ];
+    let goals = [Vec2::new(0.545, 0.94), Vec2::new(1.0, 0.9)];
+    let extra = [Vec2::new(0.865, 0.692)];
+    dual.step(&mut states, [&goals[0], &goals[1]], [&extra, &[]])
+        .unwrap();
+    let before = allocations();
+    for _ in 0..100 {
+        dual.step(&mut states, [&goals[0], &goals[1]], [&extra, &[]])
+            .unwrap();
+    }
+    assert_eq!(allocations() - before, 0);
+}
+
+#[test]
+fn spatial_tasks_and_resolver_do_not_allocate() {
+    let arm = manip_models::panda();
+    let mut ws = arm.new_workspace();
+    let target = Pose3::from_parts(
+        Translation3::new(0.45, 0.1, 0.4),
+        Rotation3::from_euler_angles(3.1, 0.0, 0.3),
+    );
+    let frame = FrameTask {
+        target,
+        linear_gain: 1.0,
+        angular_gain: 1.0,
+    };
+    let ball = [SpatialObstacle::ball(Vec3::new(0.3, -0.2, 0.9), 0.08).unwrap()];
+    let mut proximity = ProximityWorkspace::new(7);
+    let posture = PostureTask {
+        reference: vec![0.0, -0.5, 0.0, -2.0, 0.0, 1.5, 0.8],
+        gain: 0.5,
+    };
+    let centring = JointCenteringTask { gain: 0.2 };
+    let mut tasks = [
+        TaskRows::new(6, 7),
+        TaskRows::new(3, 7),
+        TaskRows::new(7, 7),
+        TaskRows::new(7, 7),
+    ];
+    for update in [NullSpaceUpdate::Eq, NullSpaceUpdate::Code] {
+        let settings = TaskPrioritySettings {
+            null_update: update,
+            inverse: InverseMethod::Adaptive {
+                max_damping: 0.05,
+                threshold: 0.05,
+            },
+            ..Default::default()
+        };
+        let mut solver = TaskPriority::new(7, &[6, 3, 7, 7], settings).unwrap();
+        let mut q = [0.1, -0.4, 0.3, -2.0, 0.2, 1.6, 0.7];
+        let before = allocations();
+        for _ in 0..100 {
+            arm.update(&mut ws, &q).unwrap();
+            compute_spatial_link_clearances(&arm, &ws, &[0.05; 7], &ball, &mut proximity);
+            frame.write(&arm, &ws, &q, &mut tasks[0]);
+            AvoidanceTask {
+                clearance: *proximity.nearest(0),
+                vmax: 0.2,
+                dta: 0.08,
+                dug: 0.25,
+            }
+            .write(&arm, &ws, &q, &mut tasks[1]);
+            posture.write(&arm, &ws, &q, &mut tasks[2]);
+            centring.write(&arm, &ws, &q, &mut tasks[3]);
+            let qdot = solver.solve(&tasks);
+            for (qi, v) in q.iter_mut().zip(qdot) {
+                *qi += 0.01 * v;
+            }
+        }
+        assert_eq!(allocations() - before, 0, "{update:?}");
+    }
+}
