@@ -339,6 +339,11 @@ impl TaskPriority {
 /// `X ← X (I − N⁺ N)` for the `rows` rows of `X` stored as columns of `x_t`
 /// (n each), with `N` (`basis_rows` × n) given as `Nᵀ` and `N⁺` (n ×
 /// `basis_rows`).
+///
+/// A row that the projection shrinks by more than a factor 100 is projected
+/// once more ("twice is enough"): the rounding left in it is relative to the
+/// row before projection, and a later inverse would amplify it by the
+/// inverse of the small result.
 fn project_rows(
     x_t: &mut [f64],
     rows: usize,
@@ -350,11 +355,17 @@ fn project_rows(
 ) {
     for r in 0..rows {
         let x = column_mut(x_t, n, r);
-        for k in 0..basis_rows {
-            coefficients[k] = dot(x, column(basis_pinv, n, k));
-        }
-        for k in 0..basis_rows {
-            axpy(-coefficients[k], column(basis_t, n, k), x);
+        let before = dot(x, x);
+        for pass in 0..2 {
+            for k in 0..basis_rows {
+                coefficients[k] = dot(x, column(basis_pinv, n, k));
+            }
+            for k in 0..basis_rows {
+                axpy(-coefficients[k], column(basis_t, n, k), x);
+            }
+            if pass == 0 && dot(x, x) >= 1e-4 * before {
+                break;
+            }
         }
     }
 }

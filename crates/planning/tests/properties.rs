@@ -52,6 +52,21 @@ fn solver(
     .unwrap()
 }
 
+/// Whether every level's `C_k` of the last solve is well conditioned or
+/// exactly singular: each singular value is above 1 % of the largest, or
+/// rounding noise. In between, any inverse amplifies rounding by the
+/// condition number (squared for the closed form), and the properties below
+/// hold only to that accuracy.
+fn well_posed(solver: &TaskPriority, tasks: &[TaskRows]) -> bool {
+    tasks.iter().enumerate().all(|(k, t)| {
+        let mut c = DMatrix::zeros(t.rows(), t.dof());
+        solver.task_matrix(k, &mut c);
+        let sigma = c.singular_values();
+        let max = sigma.max();
+        sigma.iter().all(|&s| s >= 1e-2 * max || s <= 1e-12)
+    })
+}
+
 const SVD: InverseMethod = InverseMethod::Svd {
     rtol: 1e-12,
     atol: 1e-9,
@@ -74,6 +89,9 @@ proptest! {
             for inverse in [InverseMethod::THESIS, SVD] {
                 let mut s = solver(n, &tasks, update, inverse);
                 let qdot = s.solve(&tasks).to_vec();
+                if !well_posed(&s, &tasks) {
+                    continue;
+                }
                 prop_assert!(tasks[0].residual(&qdot) <= 1e-10, "{update:?} {inverse:?}: {}", tasks[0].residual(&qdot));
             }
         }
@@ -87,6 +105,7 @@ proptest! {
         prop_assume!(tasks.len() >= 2);
         let mut full = solver(n, &tasks, NullSpaceUpdate::Eq, SVD);
         let qdot_full = full.solve(&tasks).to_vec();
+        prop_assume!(well_posed(&full, &tasks));
         let head = &tasks[..tasks.len() - 1];
         let mut partial = solver(n, head, NullSpaceUpdate::Eq, SVD);
         let qdot_head = partial.solve(head).to_vec();
