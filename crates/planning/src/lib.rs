@@ -14,6 +14,8 @@ mod point_position_task;
 mod profiles;
 mod pseudo_inverse;
 mod pseudo_inverse_planner;
+mod steepest_descent;
+mod steepest_descent_planner;
 mod task;
 mod task_priority;
 
@@ -37,5 +39,10 @@ pub use pseudo_inverse_planner::{
     EndEffectorObstacleModel, Preset, PseudoInverseGains, PseudoInverseOptions,
     PseudoInversePlanner, PseudoInverseReport,
 };
+pub use steepest_descent::{
+    Fig213Variant, ObstaclePotential, ObstacleTerms, SteepestDescentGains, SteepestDescentOptions,
+    schedule, steepest_descent_rate,
+};
+pub use steepest_descent_planner::{SteepestDescentPlanner, SteepestDescentReport};
 pub use task::{Task, TaskRows};
 pub use task_priority::{LevelReport, NullSpaceUpdate, TaskPriority, TaskPrioritySettings};

@@ -183,3 +183,50 @@ fn spatial_tasks_and_resolver_do_not_allocate() {
         assert_eq!(allocations() - before, 0, "{update:?}");
     }
 }
+
+#[test]
+fn steepest_descent_steps_do_not_allocate() {
+    use manip_planning::{
+        Fig213Variant, SteepestDescentGains, SteepestDescentOptions, SteepestDescentPlanner,
+    };
+    let gains = SteepestDescentGains {
+        k1: 1.0,
+        k2: 0.02,
+        d1: 0.05,
+        d2: 0.3,
+        a: 10.0,
+    };
+    let goal = Vec2::new(0.545, 0.94);
+    let obstacles = [Vec2::new(0.865, 0.692), Vec2::new(0.325, 0.797)];
+    for variant in [Fig213Variant::V1, Fig213Variant::V3, Fig213Variant::V6] {
+        let mut planner = SteepestDescentPlanner::new(
+            manip_models::thesis_8link(),
+            gains,
+            SteepestDescentOptions::variant(variant),
+            0.01,
+        )
+        .unwrap();
+        let mut state = PlannerState::at_rest(&manip_models::THESIS_8LINK_Q0);
+        let before = allocations();
+        for _ in 0..300 {
+            planner.step(&mut state, &goal, &obstacles).unwrap();
+        }
+        assert_eq!(allocations() - before, 0, "{variant:?}");
+    }
+    let mut spatial = SteepestDescentPlanner::new(
+        manip_models::panda(),
+        gains,
+        SteepestDescentOptions::default(),
+        0.01,
+    )
+    .unwrap();
+    let mut state = PlannerState::at_rest(&[0.1, -0.4, 0.3, -2.0, 0.2, 1.6, 0.7]);
+    let ball = [SpatialObstacle::ball(Vec3::new(0.3, -0.2, 1.2), 0.08).unwrap()];
+    let before = allocations();
+    for _ in 0..100 {
+        spatial
+            .step(&mut state, &Vec3::new(0.45, 0.1, 0.4), &ball, &[0.05; 7])
+            .unwrap();
+    }
+    assert_eq!(allocations() - before, 0, "spatial");
+}

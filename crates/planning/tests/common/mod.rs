@@ -65,3 +65,31 @@ pub fn pi_gains(p: &Value) -> PseudoInverseGains {
         dsoi: num(&p["dsoi_m_unused"]),
     }
 }
+
+pub fn sd_options(o: &Value) -> manip_planning::SteepestDescentOptions {
+    use manip_planning::{ObstaclePotential, ObstacleTerms, SteepestDescentOptions};
+    SteepestDescentOptions {
+        obstacle_terms: match o["obstacle_terms"].as_str().unwrap() {
+            "all_links" => ObstacleTerms::AllLinks,
+            "nearest_link" => ObstacleTerms::NearestLink,
+            other => panic!("{other}"),
+        },
+        obstacle_potential: match o["obstacle_potential"].as_str().unwrap() {
+            "code" => ObstaclePotential::Code,
+            "inverse" => ObstaclePotential::Inverse,
+            other => panic!("{other}"),
+        },
+        gain_schedule: o["gain_schedule"].as_bool().unwrap(),
+        use_filter: o["use_filter"].as_bool().unwrap(),
+    }
+}
+
+pub fn sd_gains(p: &Value) -> manip_planning::SteepestDescentGains {
+    manip_planning::SteepestDescentGains {
+        k1: num(&p["k1_goal_gain_rad_per_s_per_m_per_rad"]),
+        k2: num(&p["k2_obstacle_gain"]),
+        d1: num(&p["d1_m"]),
+        d2: num(&p["d2_m"]),
+        a: num(&p["a_filter_rad_per_s"]),
+    }
+}

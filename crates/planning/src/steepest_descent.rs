@@ -1,0 +1,193 @@
+//! The steepest-descent rate of the thesis' index functions (sections
+//! 2.2–2.3, eqs. 2.42/2.44/2.45, Appendix A.1, the steepest-descent listing).
+//!
+//! `u = −sat(d_eg/d2)·k1·∇d_eg + prox(d_eg, d1, d2)·k2·Σ_links ∇ψ(d_i)`
+//! with `ψ = ln d` (the listing, Q-S2) or `ψ = −1/d` (the true gradient of
+//! `k2/d`), so the rate descends `k1 d_eg + k2 Σ (−ψ(d_i))`. The gradients are
+//! `Jᵀ` products (A.8 in absolute angles, A.12 in relative angles and 3D), so
+//! any [`ArmModel`] works.
+
+use manip_kinematics::{
+    ArmModel, ProximityWorkspace, VecD, clearance_gradient, goal_distance_gradient,
+};
+
+use crate::error::{PlanningError, check_non_negative, check_positive};
+use crate::profiles::{prox, sat};
+
+/// Which links contribute an obstacle term (Q-S3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ObstacleTerms {
+    /// Every link with its own nearest obstacle point (eq. 2.44, the listing).
+    #[default]
+    AllLinks,
+    /// Only the nearest link (eq. 2.42 / A.1).
+    NearestLink,
+}
+
+/// The obstacle potential whose gradient is followed (Q-S2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ObstaclePotential {
+    /// The listing: `∇d/d`, the gradient of the log barrier `k2 ln d` (k2 in rad/s).
+    #[default]
+    Code,
+    /// `∇d/d²`: steepest descent of `k2/d` (eq. A.4; k2 in rad·m/s).
+    Inverse,
+}
+
+/// Options of the steepest-descent planner (THESIS-NOTES §5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SteepestDescentOptions {
+    /// Q-S3.
+    pub obstacle_terms: ObstacleTerms,
+    /// Q-S2.
+    pub obstacle_potential: ObstaclePotential,
+    /// The gain schedule of eq. 2.45 / Fig. 2.11 (Q-S4); `false` sets both
+    /// schedules to 1.
+    pub gain_schedule: bool,
+    /// The Tustin low-pass filter of Fig. 2.12 (Q-S1).
+    pub use_filter: bool,
+}
+
+/// The six variants of Fig. 2.13 (Q-S5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Fig213Variant {
+    /// (1) no filter, nearest link only, no schedule.
+    V1,
+    /// (2) filter only.
+    V2,
+    /// (3) filter and schedule.
+    V3,
+    /// (4) all links, no filter, no schedule.
+    V4,
+    /// (5) filter and all links.
+    V5,
+    /// (6) all three: the listing (the default).
+    V6,
+}
+
+impl SteepestDescentOptions {
+    /// The options of a Fig. 2.13 variant.
+    pub fn variant(variant: Fig213Variant) -> SteepestDescentOptions {
+        let (terms, schedule, filter) = match variant {
+            Fig213Variant::V1 => (ObstacleTerms::NearestLink, false, false),
+            Fig213Variant::V2 => (ObstacleTerms::NearestLink, false, true),
+            Fig213Variant::V3 => (ObstacleTerms::NearestLink, true, true),
+            Fig213Variant::V4 => (ObstacleTerms::AllLinks, false, false),
+            Fig213Variant::V5 => (ObstacleTerms::AllLinks, false, true),
+            Fig213Variant::V6 => (ObstacleTerms::AllLinks, true, true),
+        };
+        SteepestDescentOptions {
+            obstacle_terms: terms,
+            obstacle_potential: ObstaclePotential::Code,
+            gain_schedule: schedule,
+            use_filter: filter,
+        }
+    }
+}
+
+impl Default for SteepestDescentOptions {
+    fn default() -> Self {
+        SteepestDescentOptions::variant(Fig213Variant::V6)
+    }
+}
+
+/// Gains and thresholds of the steepest-descent planner (no defaults, Q-G1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SteepestDescentGains {
+    /// Goal gain (rad/s per unit of `∂d_eg/∂q`).
+    pub k1: f64,
+    /// Obstacle gain (rad/s for the code potential, rad·m/s for inverse).
+    pub k2: f64,
+    /// Distance to the goal below which the obstacle term is off (m).
+    pub d1: f64,
+    /// Distance to the goal where both schedules reach 1 (m), `> d1`.
+    pub d2: f64,
+    /// Filter bandwidth (rad/s).
+    pub a: f64,
+}
+
+impl SteepestDescentGains {
+    /// Checks the values.
+    ///
+    /// # Errors
+    /// [`PlanningError::InvalidSetting`] naming the bad value.
+    pub fn validate(&self) -> Result<(), PlanningError> {
+        check_non_negative("k1", self.k1)?;
+        check_non_negative("k2", self.k2)?;
+        check_non_negative("d1", self.d1)?;
+        check_positive("d2", self.d2)?;
+        if self.d2 <= self.d1 {
+            return Err(PlanningError::InvalidSetting {
+                name: "d2",
+                value: self.d2,
+                reason: "d2 must exceed d1",
+            });
+        }
+        check_positive("a", self.a)
+    }
+}
+
+/// The two gains of the schedule at goal distance `deg` (Q-S4): `(sat(deg/d2),
+/// prox(deg, d1, d2))`, or `(1, 1)` without schedule.
+pub fn schedule(deg: f64, gains: &SteepestDescentGains, enabled: bool) -> (f64, f64) {
+    if enabled {
+        (sat(deg / gains.d2), prox(deg, gains.d1, gains.d2))
+    } else {
+        (1.0, 1.0)
+    }
+}
+
+/// Writes the raw (unfiltered) steepest-descent rate into `raw` and returns
+/// the goal distance `d_eg`. `proximity` holds the link clearances at the
+/// same configuration; `scratch` (length `dof`) is overwritten.
+///
+/// Zero divisions (Q-S6): at the goal the goal term is 0; a link in contact
+/// (`d = 0`) or without obstacle contributes nothing.
+///
+/// # Panics
+/// If `raw` or `scratch` do not have `dof` entries.
+pub fn steepest_descent_rate<const D: usize, A: ArmModel<D>>(
+    arm: &A,
+    ws: &A::Workspace,
+    goal: &VecD<D>,
+    proximity: &ProximityWorkspace<D>,
+    gains: &SteepestDescentGains,
+    options: &SteepestDescentOptions,
+    raw: &mut [f64],
+    scratch: &mut [f64],
+) -> f64 {
+    let deg = goal_distance_gradient(arm, ws, goal, raw);
+    let (goal_gain, obstacle_gain) = schedule(deg, gains, options.gain_schedule);
+    let g = -goal_gain * gains.k1;
+    for r in raw.iter_mut() {
+        *r *= g;
+    }
+    if obstacle_gain == 0.0 || gains.k2 == 0.0 {
+        return deg;
+    }
+    let links = match options.obstacle_terms {
+        ObstacleTerms::AllLinks => proximity.clearances().len(),
+        ObstacleTerms::NearestLink => 1,
+    };
+    for rank in 0..links {
+        let c = match options.obstacle_terms {
+            ObstacleTerms::AllLinks => &proximity.clearances()[rank],
+            ObstacleTerms::NearestLink => proximity.nearest(rank),
+        };
+        let d = c.distance;
+        if c.obstacle.is_none() || d.is_nan() || d <= 0.0 || d.is_infinite() {
+            continue;
+        }
+        clearance_gradient(arm, ws, c, scratch);
+        let weight = obstacle_gain
+            * gains.k2
+            * match options.obstacle_potential {
+                ObstaclePotential::Code => 1.0 / d,
+                ObstaclePotential::Inverse => 1.0 / (d * d),
+            };
+        for (r, s) in raw.iter_mut().zip(scratch.iter()) {
+            *r += weight * s;
+        }
+    }
+    deg
+}

@@ -1,0 +1,238 @@
+//! The thesis' steepest-descent planner (Fig. 2.12, the listing's
+//! DesiredTrajectory), for planar arms among obstacle points and spatial arms
+//! among solid obstacles.
+//!
+//! Each step has the same state semantics as the pseudo-inverse planner
+//! (Q-P9): advance `q_d` with the previous rate and acceleration; geometry at
+//! the advanced `q_d`; the raw rate `u_n` of [`steepest_descent_rate`]; the
+//! Tustin filter `q̇_n = ((2 − a dt) q̇_{n−1} + a dt (u_n + u_{n−1}))/(2 + a dt)`
+//! with the raw rate kept as persistent state (Q-S1), or `q̇_n = u_n` without
+//! filter; `q̈_n = (q̇_n − q̇_{n−1})/dt`.
+
+use manip_kinematics::{
+    ArmModel, PlanarChain, ProximityWorkspace, SpatialChain, SpatialObstacle, Vec2, Vec3,
+    compute_link_clearances_to_points, compute_spatial_link_clearances,
+};
+
+use crate::error::{PlanningError, check_finite, check_positive};
+use crate::profiles::tustin_lowpass;
+use crate::{PlannerState, SteepestDescentGains, SteepestDescentOptions, steepest_descent_rate};
+
+/// What a step found, at the advanced configuration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SteepestDescentReport {
+    /// Distance from the end effector to the goal (m).
+    pub goal_distance: f64,
+    /// Smallest link clearance (m), `+∞` without obstacles.
+    pub clearance: f64,
+    /// The nearest link, `None` without obstacles.
+    pub nearest_link: Option<usize>,
+    /// The goal gain of the schedule, `sat(d_eg/d2)` (1 without schedule).
+    pub goal_gain: f64,
+    /// The obstacle gain of the schedule, `prox(d_eg, d1, d2)`.
+    pub obstacle_gain: f64,
+}
+
+/// The steepest-descent planner for an arm of dimension `D`.
+///
+/// # Examples
+/// ```
+/// use manip_kinematics::Vec2;
+/// use manip_planning::{PlannerState, SteepestDescentGains, SteepestDescentOptions, SteepestDescentPlanner};
+/// let gains = SteepestDescentGains { k1: 1.0, k2: 0.02, d1: 0.05, d2: 0.3, a: 10.0 };
+/// let mut planner = SteepestDescentPlanner::new(manip_models::thesis_8link(), gains, SteepestDescentOptions::default(), 0.01)?;
+/// let mut state = PlannerState::at_rest(&manip_models::THESIS_8LINK_Q0);
+/// let (goal, obstacles) = (Vec2::new(0.545, 0.94), [Vec2::new(0.865, 0.692), Vec2::new(0.325, 0.797)]);
+/// for _ in 0..600 {
+///     planner.step(&mut state, &goal, &obstacles)?;
+/// }
+/// assert!(planner.report().goal_distance < 5e-3);
+/// # Ok::<(), manip_planning::PlanningError>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct SteepestDescentPlanner<A: ArmModel<D>, const D: usize> {
+    arm: A,
+    gains: SteepestDescentGains,
+    options: SteepestDescentOptions,
+    dt: f64,
+    ws: A::Workspace,
+    proximity: ProximityWorkspace<D>,
+    raw: Vec<f64>,
+    scratch: Vec<f64>,
+    report: SteepestDescentReport,
+}
+
+impl<A: ArmModel<D>, const D: usize> SteepestDescentPlanner<A, D> {
+    /// A planner for `arm` with time step `dt` (s).
+    ///
+    /// # Errors
+    /// Invalid gains or time step.
+    pub fn new(
+        arm: A,
+        gains: SteepestDescentGains,
+        options: SteepestDescentOptions,
+        dt: f64,
+    ) -> Result<SteepestDescentPlanner<A, D>, PlanningError> {
+        gains.validate()?;
+        check_positive("dt", dt)?;
+        let n = arm.dof();
+        Ok(SteepestDescentPlanner {
+            ws: arm.new_workspace(),
+            proximity: ProximityWorkspace::new(arm.link_count()),
+            raw: vec![0.0; n],
+            scratch: vec![0.0; n],
+            arm,
+            gains,
+            options,
+            dt,
+            report: SteepestDescentReport {
+                goal_distance: f64::NAN,
+                clearance: f64::INFINITY,
+                nearest_link: None,
+                goal_gain: 1.0,
+                obstacle_gain: 1.0,
+            },
+        })
+    }
+
+    /// The arm.
+    pub fn arm(&self) -> &A {
+        &self.arm
+    }
+
+    /// The gains.
+    pub fn gains(&self) -> &SteepestDescentGains {
+        &self.gains
+    }
+
+    /// The options.
+    pub fn options(&self) -> &SteepestDescentOptions {
+        &self.options
+    }
+
+    /// The time step (s).
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// The report of the last step.
+    pub fn report(&self) -> &SteepestDescentReport {
+        &self.report
+    }
+
+    /// The kinematics of the last step's advanced configuration.
+    pub fn workspace(&self) -> &A::Workspace {
+        &self.ws
+    }
+
+    /// The link clearances of the last step.
+    pub fn proximity(&self) -> &ProximityWorkspace<D> {
+        &self.proximity
+    }
+
+    /// Advances `state` and updates the kinematics (first half of a step).
+    fn begin(&mut self, state: &mut PlannerState) -> Result<(), PlanningError> {
+        state.validate(self.arm.dof())?;
+        state.advance(self.dt);
+        self.arm.update(&mut self.ws, &state.q)?;
+        Ok(())
+    }
+
+    /// Rate, filter and report (second half of a step), once the clearances
+    /// are in `self.proximity`.
+    fn finish(
+        &mut self,
+        state: &mut PlannerState,
+        goal: &manip_kinematics::VecD<D>,
+        has_obstacles: bool,
+    ) -> Result<(), PlanningError> {
+        let deg = steepest_descent_rate(
+            &self.arm,
+            &self.ws,
+            goal,
+            &self.proximity,
+            &self.gains,
+            &self.options,
+            &mut self.raw,
+            &mut self.scratch,
+        );
+        check_finite("raw rate", &self.raw)?;
+        let (a, dt) = (self.gains.a, self.dt);
+        // The filtered rate goes into `scratch`, then into the state.
+        for i in 0..self.raw.len() {
+            self.scratch[i] = if self.options.use_filter {
+                tustin_lowpass(state.dq[i], self.raw[i], state.raw_rate[i], a, dt)
+            } else {
+                self.raw[i]
+            };
+        }
+        state.raw_rate.copy_from_slice(&self.raw);
+        state.set_rate(&self.scratch, dt);
+        let (goal_gain, obstacle_gain) =
+            crate::steepest_descent::schedule(deg, &self.gains, self.options.gain_schedule);
+        self.report = SteepestDescentReport {
+            goal_distance: deg,
+            clearance: self.proximity.min_distance(),
+            nearest_link: if has_obstacles {
+                Some(self.proximity.order()[0])
+            } else {
+                None
+            },
+            goal_gain,
+            obstacle_gain,
+        };
+        Ok(())
+    }
+}
+
+impl SteepestDescentPlanner<PlanarChain, 2> {
+    /// One step towards `goal` among obstacle points (positions at this
+    /// step's time).
+    ///
+    /// # Errors
+    /// A state of the wrong length or with non-finite entries, a non-finite
+    /// goal or obstacle, or a non-finite rate.
+    pub fn step(
+        &mut self,
+        state: &mut PlannerState,
+        goal: &Vec2,
+        obstacles: &[Vec2],
+    ) -> Result<&SteepestDescentReport, PlanningError> {
+        check_finite("goal", goal.as_slice())?;
+        for p in obstacles {
+            check_finite("obstacle", p.as_slice())?;
+        }
+        self.begin(state)?;
+        compute_link_clearances_to_points(&self.arm, &self.ws, obstacles, &mut self.proximity);
+        self.finish(state, goal, !obstacles.is_empty())?;
+        Ok(&self.report)
+    }
+}
+
+impl SteepestDescentPlanner<SpatialChain, 3> {
+    /// One step of a spatial arm towards `goal` among solid obstacles, its
+    /// links modelled as capsules of `link_radii` (m).
+    ///
+    /// # Errors
+    /// As the planar step; a radii list of the wrong length.
+    pub fn step(
+        &mut self,
+        state: &mut PlannerState,
+        goal: &Vec3,
+        obstacles: &[SpatialObstacle],
+        link_radii: &[f64],
+    ) -> Result<&SteepestDescentReport, PlanningError> {
+        check_finite("goal", goal.as_slice())?;
+        crate::error::check_length("link_radii", link_radii, self.arm.link_count())?;
+        self.begin(state)?;
+        compute_spatial_link_clearances(
+            &self.arm,
+            &self.ws,
+            link_radii,
+            obstacles,
+            &mut self.proximity,
+        );
+        self.finish(state, goal, !obstacles.is_empty())?;
+        Ok(&self.report)
+    }
+}
