@@ -90,7 +90,7 @@ proptest! {
                     qq[c] += sign * h;
                     arm.update(&mut ws, &qq).unwrap();
                     compute_link_clearances(&arm, &ws, &points, &mut prox);
-                    f[k] = index((arm.tip_position(&ws) - goal).norm(), &prox, &options);
+                    f[k] = index((arm.tip_position(&ws) - goal).norm(), &prox, options);
                 }
                 let fd = (f[0] - f[1]) / (2.0 * h);
                 prop_assert!((raw[c] + fd).abs() < 1e-5 * (1.0 + fd.abs()), "{options:?} column {c}: rate {} vs −∇f {}", raw[c], -fd);
@@ -125,7 +125,7 @@ proptest! {
                     qq[c] += sign * h;
                     arm.update(&mut ws, &qq).unwrap();
                     compute_spatial_link_clearances(&arm, &ws, &radii, &obstacles, &mut prox);
-                    f[k] = index((arm.tip_position(&ws) - goal).norm(), &prox, &options);
+                    f[k] = index((arm.tip_position(&ws) - goal).norm(), &prox, options);
                 }
                 let fd = (f[0] - f[1]) / (2.0 * h);
                 prop_assert!((raw[c] + fd).abs() < 1e-5 * (1.0 + fd.abs()), "{options:?} column {c}: rate {} vs −∇f {}", raw[c], -fd);
