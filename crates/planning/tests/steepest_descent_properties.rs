@@ -25,7 +25,7 @@ const GAINS: SteepestDescentGains = SteepestDescentGains {
 fn index<const D: usize>(
     deg: f64,
     proximity: &ProximityWorkspace<D>,
-    options: &SteepestDescentOptions,
+    options: SteepestDescentOptions,
 ) -> f64 {
     let distances: Vec<f64> = match options.obstacle_terms {
         ObstacleTerms::AllLinks => proximity.clearances().iter().map(|c| c.distance).collect(),
