@@ -2,6 +2,7 @@
 //!
 //! Exit codes: 0 success, 1 a run failed, 2 bad input.
 
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
@@ -23,9 +24,96 @@ struct Cli {
 enum Command {
     /// List the bundled arms.
     Models,
-    /// Show every bundled arm's forward kinematics and tip Jacobian at a
-    /// sample configuration (the scenario runner will extend this).
-    Demo,
+    /// Run every bundled scenario and write its trajectory and summary under
+    /// DIR/NAME/, then print a table of the outcomes.
+    Demo {
+        /// Output folder.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+    },
+    /// Run a scenario file and write trajectory.csv and summary.json.
+    Run {
+        /// The scenario (TOML, see SCENARIO-FORMAT.md), or a bundled name.
+        scenario: String,
+        /// Output folder.
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+    },
+    /// Validate a scenario file without running it.
+    Check {
+        /// The scenario file.
+        scenario: PathBuf,
+    },
+    /// List the bundled scenarios.
+    Scenarios,
+    /// Print a bundled scenario (a template for your own).
+    Show {
+        /// The scenario's name (see `manip scenarios`).
+        name: String,
+    },
+}
+
+/// The exit code of a failure: 1 for a failed run, 2 for bad input.
+struct Failure {
+    code: u8,
+    message: String,
+}
+
+impl From<manip_sim::ScenarioError> for Failure {
+    fn from(e: manip_sim::ScenarioError) -> Failure {
+        Failure {
+            code: e.exit_code(),
+            message: e.to_string(),
+        }
+    }
+}
+
+fn load_scenario(scenario: &str) -> Result<manip_sim::Scenario, Failure> {
+    let path = Path::new(scenario);
+    if let (false, Some(b)) = (path.exists(), manip_sim::bundled(scenario)) {
+        return Ok(manip_sim::Scenario::from_toml(b.text, Path::new("."))?);
+    }
+    Ok(manip_sim::Scenario::load(path)?)
+}
+
+fn run_command(scenario: &str, out: &Path) -> Result<(), Failure> {
+    let scenario = load_scenario(scenario)?;
+    let run = manip_sim::run(&scenario)?;
+    manip_sim::write_run(out, &run)?;
+    let s = manip_sim::summary_json(&run);
+    println!("{}", serde_json::to_string_pretty(&s).unwrap_or_default());
+    Ok(())
+}
+
+fn demo(out: &Path) -> Result<(), Failure> {
+    println!(
+        "manip demo: the bundled thesis scenarios (outputs under {})\n",
+        out.display()
+    );
+    println!(
+        "{:<22} {:>6} {:>12} {:>12} {:>12} {:>8} {:>8}",
+        "scenario", "steps", "final d_eg", "min d_co", "max |dq|", "reached", "time"
+    );
+    for b in manip_sim::BUNDLED {
+        let scenario = manip_sim::Scenario::from_toml(b.text, Path::new("."))?;
+        let run = manip_sim::run(&scenario)?;
+        manip_sim::write_run(&out.join(b.name), &run)?;
+        for arm in &run.arms {
+            let s = &arm.summary;
+            println!(
+                "{:<22} {:>6} {:>10.5} m {:>10.5} m {:>7.3} rad/s {:>8} {:>6.1} ms",
+                b.name,
+                s.steps,
+                s.final_goal_distance,
+                s.min_clearance,
+                s.max_joint_rate,
+                if s.reached { "yes" } else { "no" },
+                s.wall_seconds * 1e3
+            );
+        }
+    }
+    println!();
+    kinematics_tour().map_err(|message| Failure { code: 1, message })
 }
 
 /// The sample configuration of `manip demo`: `0.4 sin(0.9 i + 0.5)` rad,
@@ -64,8 +152,8 @@ fn models() {
     }
 }
 
-fn demo() -> Result<(), String> {
-    println!("manip demo: forward kinematics of the bundled arms at a sample configuration\n");
+fn kinematics_tour() -> Result<(), String> {
+    println!("Bundled arms at a sample configuration:\n");
     for m in MODELS {
         let arm = load(m.name).map_err(|e| e.to_string())?;
         let q = match &arm {
@@ -113,13 +201,46 @@ fn main() -> ExitCode {
             models();
             Ok(())
         }
-        Command::Demo => demo(),
+        Command::Demo { out } => demo(&out),
+        Command::Run { scenario, out } => run_command(&scenario, &out),
+        Command::Check { scenario } => manip_sim::Scenario::load(&scenario)
+            .map(|s| {
+                let arms: Vec<String> = s
+                    .arms
+                    .iter()
+                    .map(|a| format!("{} dof, {} steps", a.arm.dof(), a.steps))
+                    .collect();
+                println!("{}: ok ({})", s.name, arms.join("; "));
+            })
+            .map_err(Failure::from),
+        Command::Scenarios => {
+            for b in manip_sim::BUNDLED {
+                let description = manip_sim::Scenario::from_toml(b.text, Path::new("."))
+                    .map(|s| s.description)
+                    .unwrap_or_default();
+                println!("{:<22} {description}", b.name);
+            }
+            Ok(())
+        }
+        Command::Show { name } => match manip_sim::bundled(&name) {
+            Some(b) => {
+                print!("{}", b.text);
+                Ok(())
+            }
+            None => Err(Failure {
+                code: 2,
+                message: format!(
+                    "unknown scenario `{name}`; scenarios are: {}",
+                    manip_sim::BUNDLED.map(|b| b.name).join(", ")
+                ),
+            }),
+        },
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
-        Err(message) => {
-            eprintln!("manip: {message}");
-            ExitCode::from(1)
+        Err(failure) => {
+            eprintln!("manip: {}", failure.message);
+            ExitCode::from(failure.code)
         }
     }
 }

@@ -1,0 +1,280 @@
+//! The `manip` binary: commands, outputs, exit codes, and a corpus of
+//! malformed scenarios that must each exit 2 naming the key — never panic.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn manip(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_manip"))
+        .args(args)
+        .output()
+        .expect("manip runs")
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("manip-cli-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn template() -> String {
+    let out = manip(&["show", "thesis-pi-corrected"]);
+    assert!(out.status.success());
+    String::from_utf8(out.stdout).unwrap()
+}
+
+#[test]
+fn run_writes_the_trajectory_and_summary() {
+    let dir = temp_dir("run");
+    let file = dir.join("scenario.toml");
+    std::fs::write(&file, template()).unwrap();
+    let out_dir = dir.join("out");
+    let out = manip(&[
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let csv = std::fs::read_to_string(out_dir.join("trajectory.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(header.starts_with("t,q0,q1,"));
+    assert!(header.ends_with("goal_distance,clearance,ee_clearance,nearest_link,det1,det2,det3"));
+    assert_eq!(csv.lines().count(), 601);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out_dir.join("summary.json")).unwrap())
+            .unwrap();
+    for key in [
+        "scenario",
+        "steps",
+        "final_goal_distance",
+        "min_goal_distance",
+        "min_clearance",
+        "max_joint_rate",
+        "max_limit_violation",
+        "reached",
+        "collided",
+        "wall_seconds",
+    ] {
+        assert!(summary.get(key).is_some(), "summary.json lacks {key}");
+    }
+    assert_eq!(summary["reached"], true);
+    assert_eq!(summary["steps"], 600);
+}
+
+#[test]
+fn dual_arm_writes_one_trajectory_per_arm() {
+    let dir = temp_dir("dual");
+    let out = manip(&["run", "dual-arm", "--out", dir.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(dir.join("trajectory-arm0.csv").exists() && dir.join("trajectory-arm1.csv").exists());
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["arms"].as_array().unwrap().len(), 2);
+}
+
+#[test]
+fn listing_commands_work() {
+    let out = manip(&["scenarios"]);
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("thesis-pi-code") && text.contains("thesis-sd-v1"));
+    let out = manip(&["models"]);
+    assert!(String::from_utf8(out.stdout).unwrap().contains("panda"));
+    let out = manip(&["show", "nope"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        String::from_utf8(out.stderr)
+            .unwrap()
+            .contains("thesis-pi-corrected")
+    );
+    for command in ["run", "check", "demo", "show", "models", "scenarios"] {
+        assert!(
+            manip(&[command, "--help"]).status.success(),
+            "{command} --help"
+        );
+    }
+}
+
+/// An edit of the template scenario.
+type Edit = Box<dyn Fn(&str) -> String>;
+
+/// (description, edit of the template, text the error must contain).
+fn corpus() -> Vec<(&'static str, Edit, &'static str)> {
+    vec![
+        (
+            "unknown key",
+            Box::new(|t: &str| t.replace("dug = 0.25", "dug = 0.25\nnul_update = \"eq\"")),
+            "planner.pseudo_inverse.nul_update",
+        ),
+        (
+            "misspelt key suggests the right one",
+            Box::new(|t: &str| t.replace("dug = 0.25", "dug = 0.25\nnul_update = \"eq\"")),
+            "did you mean null_update",
+        ),
+        (
+            "wrong type",
+            Box::new(|t: &str| t.replace("dt = 0.01", "dt = \"fast\"")),
+            "planner.dt",
+        ),
+        (
+            "missing arm",
+            Box::new(|t: &str| {
+                t.replace("[arm]\nkind = \"planar\"", "[unused]\nkind = \"planar\"")
+            }),
+            "unused",
+        ),
+        (
+            "no arm table at all",
+            Box::new(|t: &str| {
+                let start = t.find("[arm]").unwrap();
+                let end = t.find("[initial]").unwrap();
+                format!("{}{}", &t[..start], &t[end..])
+            }),
+            "arm",
+        ),
+        (
+            "negative dt",
+            Box::new(|t: &str| t.replace("dt = 0.01", "dt = -0.01")),
+            "planner.dt",
+        ),
+        (
+            "zero steps",
+            Box::new(|t: &str| t.replace("steps = 600", "steps = 0")),
+            "planner.steps",
+        ),
+        (
+            "NaN in q",
+            Box::new(|t: &str| t.replace("q = [1.82,", "q = [nan,")),
+            "initial.q[0]",
+        ),
+        (
+            "q shorter than the arm",
+            Box::new(|t: &str| t.replace("q = [1.82, ", "q = [")),
+            "initial.q",
+        ),
+        (
+            "dq of the wrong length",
+            Box::new(|t: &str| t.replace("[initial]\n", "[initial]\ndq = [0.0]\n")),
+            "initial.dq",
+        ),
+        (
+            "unknown model",
+            Box::new(|t: &str| t.replace("kind = \"planar\"", "kind = \"pand\"")),
+            "arm.kind",
+        ),
+        (
+            "unknown method",
+            Box::new(|t: &str| {
+                t.replace("method = \"pseudo-inverse\"", "method = \"pseudoinverse\"")
+            }),
+            "planner.method",
+        ),
+        (
+            "unknown option value",
+            Box::new(|t: &str| t.replace("dug = 0.25", "dug = 0.25\npinv = \"magic\"")),
+            "planner.pseudo_inverse.pinv",
+        ),
+        (
+            "table of another method",
+            Box::new(|t: &str| {
+                format!(
+                    "{t}\n[planner.steepest_descent]\nk1 = 1.0\nk2 = 0.02\nd1 = 0.05\nd2 = 0.3\na = 10.0\n"
+                )
+            }),
+            "planner.steepest_descent",
+        ),
+        (
+            "missing gain",
+            Box::new(|t: &str| t.replace("k1 = 0.3\n", "")),
+            "planner.pseudo_inverse.k1",
+        ),
+        (
+            "dug below dta",
+            Box::new(|t: &str| t.replace("dug = 0.25", "dug = 0.05")),
+            "dug",
+        ),
+        (
+            "goal with three coordinates on a planar arm",
+            Box::new(|t: &str| {
+                t.replace("position = [0.545, 0.94]", "position = [0.545, 0.94, 0.0]")
+            }),
+            "goal.position",
+        ),
+        (
+            "negative link length",
+            Box::new(|t: &str| t.replace("link_lengths = [0.35,", "link_lengths = [-0.35,")),
+            "arm.link_lengths",
+        ),
+        (
+            "tracking is not available",
+            Box::new(|t: &str| format!("{t}\n[tracking]\ncontroller = \"sliding\"\n")),
+            "tracking",
+        ),
+        (
+            "qp is not available",
+            Box::new(|t: &str| t.replace("method = \"pseudo-inverse\"", "method = \"qp\"")),
+            "planner.method",
+        ),
+        (
+            "bad TOML syntax",
+            Box::new(|t: &str| t.replace("steps = 600", "steps = = 600")),
+            "line",
+        ),
+        (
+            "obstacle without position",
+            Box::new(|t: &str| t.replace("position = [0.865, 0.692]", "velocity = [0.0, 0.0]")),
+            "position",
+        ),
+    ]
+}
+
+#[test]
+fn malformed_scenarios_exit_2_naming_the_key() {
+    let dir = temp_dir("corpus");
+    let template = template();
+    for (i, (what, edit, needle)) in corpus().into_iter().enumerate() {
+        let text = edit(&template);
+        assert_ne!(text, template, "{what}: the edit changed nothing");
+        let file = dir.join(format!("bad{i}.toml"));
+        std::fs::write(&file, &text).unwrap();
+        for command in ["check", "run"] {
+            let out = manip(
+                &[
+                    command,
+                    file.to_str().unwrap(),
+                    "--out",
+                    dir.join("o").to_str().unwrap(),
+                ][..if command == "check" { 2 } else { 4 }],
+            );
+            let stderr = String::from_utf8_lossy(&out.stderr);
+            assert_eq!(
+                out.status.code(),
+                Some(2),
+                "{what} ({command}): exit {:?}, stderr {stderr}",
+                out.status.code()
+            );
+            assert!(
+                stderr.contains(needle),
+                "{what} ({command}): `{needle}` not in: {stderr}"
+            );
+            assert!(!stderr.contains("panicked"), "{what}: panic");
+        }
+    }
+}
+
+#[test]
+fn missing_file_is_bad_input() {
+    let out = manip(&["check", "/no/such/scenario.toml"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("/no/such/scenario.toml"));
+}

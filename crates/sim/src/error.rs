@@ -1,0 +1,174 @@
+//! Errors of scenario loading and running.
+
+use thiserror::Error;
+
+/// What went wrong with a scenario. `exit_code` maps it to the command line's
+/// codes: 2 for bad input, 1 for a run that failed.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum ScenarioError {
+    /// The file could not be read or written.
+    #[error("{path}: {message}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The system's message.
+        message: String,
+    },
+    /// The TOML does not match the format (syntax, types, unknown or missing keys).
+    #[error("{message}{} at line {line}, column {column}{}", if key.is_empty() { String::new() } else { format!(" (key {key})") }, suggestion.as_ref().map(|s| format!("; did you mean {s}?")).unwrap_or_default())]
+    Parse {
+        /// The key path, like `planner.pseudo_inverse.null_update` (empty if unknown).
+        key: String,
+        /// 1-based line.
+        line: usize,
+        /// 1-based column.
+        column: usize,
+        /// What the parser said.
+        message: String,
+        /// The closest valid key or value, for a misspelling.
+        suggestion: Option<String>,
+    },
+    /// A value is out of range or inconsistent with the rest.
+    #[error("{key}: {message}")]
+    Invalid {
+        /// The key path.
+        key: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A valid request this version cannot run.
+    #[error("{key}: {message}")]
+    Unsupported {
+        /// The key path.
+        key: String,
+        /// What is missing.
+        message: String,
+    },
+    /// The run itself failed (a planner error mid-run).
+    #[error("run failed at step {step}: {message}")]
+    Run {
+        /// The step.
+        step: usize,
+        /// The planner's message.
+        message: String,
+    },
+}
+
+impl ScenarioError {
+    /// The command-line exit code: 1 for a failed run, 2 for bad input.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            ScenarioError::Run { .. } | ScenarioError::Io { .. } => 1,
+            _ => 2,
+        }
+    }
+
+    pub(crate) fn invalid(key: impl Into<String>, message: impl Into<String>) -> ScenarioError {
+        ScenarioError::Invalid {
+            key: key.into(),
+            message: message.into(),
+        }
+    }
+}
+
+/// Levenshtein distance (for "did you mean").
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut previous = row[0];
+        row[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let substitution = previous + usize::from(ca != *cb);
+            previous = row[j + 1];
+            row[j + 1] = substitution.min(row[j] + 1).min(previous + 1);
+        }
+    }
+    row[b.len()]
+}
+
+/// The backquoted words of a parser message: the first is the offending one,
+/// the rest the valid choices (serde's "unknown field `x`, expected one of `a`, `b`").
+fn quoted(message: &str) -> Vec<&str> {
+    message.split('`').skip(1).step_by(2).collect()
+}
+
+/// The key path of a byte offset: the last table header before it plus the
+/// key on its line.
+fn key_path(text: &str, offset: usize) -> String {
+    let before = &text[..offset.min(text.len())];
+    let mut table = String::new();
+    for line in before.lines() {
+        let t = line.trim();
+        if let Some(rest) = t.strip_prefix('[') {
+            let name = rest
+                .trim_start_matches('[')
+                .split(']')
+                .next()
+                .unwrap_or("")
+                .trim();
+            name.clone_into(&mut table);
+        }
+    }
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    let line = text[line_start..].lines().next().unwrap_or("");
+    if let Some(rest) = line.trim().strip_prefix('[') {
+        // The error points at a table header: the table itself.
+        return rest
+            .trim_start_matches('[')
+            .split(']')
+            .next()
+            .unwrap_or("")
+            .trim()
+            .to_owned();
+    }
+    let key = line.split('=').next().unwrap_or("").trim();
+    if line.contains('=') && !key.starts_with('[') && !key.is_empty() {
+        if table.is_empty() {
+            key.to_owned()
+        } else {
+            format!("{table}.{key}")
+        }
+    } else {
+        table
+    }
+}
+
+/// Turns a TOML error into a [`ScenarioError::Parse`] with line, column, key
+/// path and a suggestion.
+pub(crate) fn parse_error(text: &str, error: &toml::de::Error) -> ScenarioError {
+    let message = error.message().trim().to_owned();
+    let offset = error.span().map_or(0, |s| s.start);
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let column = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+    let words = quoted(&message);
+    let mut key = key_path(text, offset);
+    let mut suggestion = None;
+    if let Some((bad, choices)) = words.split_first() {
+        if message.starts_with("unknown field") || message.starts_with("missing field") {
+            let table = key.rsplit_once('.').map(|(t, _)| t.to_owned());
+            let leaf_is_bad = key.ends_with(bad);
+            key = match (&table, leaf_is_bad) {
+                (_, true) => key.clone(),
+                (Some(t), false) if message.starts_with("unknown") => format!("{t}.{bad}"),
+                _ if key.is_empty() => (*bad).to_owned(),
+                _ => format!("{key}.{bad}"),
+            };
+        }
+        suggestion = choices
+            .iter()
+            .map(|c| (edit_distance(bad, c), *c))
+            .filter(|(d, c)| *d <= 3 && *d < c.len())
+            .min()
+            .map(|(_, c)| c.to_owned());
+    }
+    ScenarioError::Parse {
+        key,
+        line,
+        column,
+        message,
+        suggestion,
+    }
+}

@@ -1,0 +1,30 @@
+//! Scenario files, the runner and its recordings (`manip run`).
+//!
+//! A scenario (`SCENARIO-FORMAT.md`) names an arm, its start, the goal and
+//! obstacles, and a planner; [`Scenario::from_toml`] validates it with errors
+//! that name the key, the line and the column; [`run`] steps the planner and
+//! records every step; [`write_run`] writes `trajectory.csv` and
+//! `summary.json`.
+//!
+//! ```
+//! let text = manip_sim::bundled("thesis-pi-corrected").unwrap().text;
+//! let scenario = manip_sim::Scenario::from_toml(text, std::path::Path::new("."))?;
+//! let run = manip_sim::run(&scenario)?;
+//! assert!(run.arms[0].summary.reached);
+//! # Ok::<(), manip_sim::ScenarioError>(())
+//! ```
+#![warn(missing_docs)]
+
+mod bundled;
+mod error;
+mod output;
+mod runner;
+mod scenario;
+mod scenario_file;
+
+pub use bundled::{BUNDLED, BundledScenario, bundled};
+pub use error::ScenarioError;
+pub use output::{summary_json, trajectory_csv, write_run};
+pub use runner::{ArmRun, RunOutput, Summary, Trajectory, run};
+pub use scenario::{ArmSetup, MovingPoint, PlannerChoice, Scenario, ScenarioArm};
+pub use scenario_file::ScenarioFile;

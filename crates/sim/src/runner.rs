@@ -1,0 +1,379 @@
+//! Running a scenario: environment → planner → recorder.
+
+use std::time::Instant;
+
+use manip_kinematics::{ArmModel, SpatialObstacle, Vec2, Vec3, distance_to_points};
+use manip_planning::{DualArmPlanner, PseudoInversePlanner, SteepestDescentPlanner};
+
+use crate::error::ScenarioError;
+use crate::scenario::{ArmSetup, PlannerChoice, Scenario, ScenarioArm, limit_violation};
+
+/// The recorded trajectory of one arm: one row per planner step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory {
+    /// Column names (SCENARIO-FORMAT.md).
+    pub columns: Vec<String>,
+    /// Row-major values; `nearest_link` is −1 without obstacles.
+    pub values: Vec<f64>,
+    /// Number of coordinates.
+    pub dof: usize,
+}
+
+impl Trajectory {
+    fn new(dof: usize, dets: bool, steps: usize) -> Trajectory {
+        let mut columns = vec!["t".to_owned()];
+        for prefix in ["q", "dq", "ddq"] {
+            columns.extend((0..dof).map(|i| format!("{prefix}{i}")));
+        }
+        columns.extend(
+            ["goal_distance", "clearance", "ee_clearance", "nearest_link"].map(str::to_owned),
+        );
+        if dets {
+            columns.extend(["det1", "det2", "det3"].map(str::to_owned));
+        }
+        let width = columns.len();
+        Trajectory {
+            columns,
+            values: Vec::with_capacity(width * steps),
+            dof,
+        }
+    }
+
+    /// Number of rows.
+    pub fn rows(&self) -> usize {
+        self.values.len() / self.columns.len()
+    }
+
+    /// Row `r`.
+    pub fn row(&self, r: usize) -> &[f64] {
+        let w = self.columns.len();
+        &self.values[r * w..(r + 1) * w]
+    }
+
+    /// The values of the column called `name`.
+    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
+        let c = self.columns.iter().position(|x| x == name)?;
+        Some((0..self.rows()).map(|r| self.row(r)[c]).collect())
+    }
+}
+
+/// The summary of one arm's run (SCENARIO-FORMAT.md `summary.json`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Summary {
+    /// Scenario name.
+    pub scenario: String,
+    /// Planner steps.
+    pub steps: usize,
+    /// Goal distance after the last step (m).
+    pub final_goal_distance: f64,
+    /// Smallest goal distance over the run (m).
+    pub min_goal_distance: f64,
+    /// Smallest link clearance over the run (m); `null` without obstacles.
+    pub min_clearance: f64,
+    /// Largest |q̇| over joints and steps (rad/s).
+    pub max_joint_rate: f64,
+    /// Largest excursion beyond the position limits (rad); 0 without limits.
+    pub max_limit_violation: f64,
+    /// Final goal distance below 1 cm.
+    pub reached: bool,
+    /// A clearance reached 0.
+    pub collided: bool,
+    /// Wall-clock time of the run (s).
+    pub wall_seconds: f64,
+}
+
+/// One arm's recording.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ArmRun {
+    /// The trajectory.
+    pub trajectory: Trajectory,
+    /// Its summary.
+    pub summary: Summary,
+}
+
+/// What a run produced: one recording per arm.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunOutput {
+    /// Scenario name.
+    pub scenario: String,
+    /// One per arm.
+    pub arms: Vec<ArmRun>,
+}
+
+/// Accumulates the summary while recording.
+struct Recorder {
+    trajectory: Trajectory,
+    min_goal: f64,
+    min_clearance: f64,
+    max_rate: f64,
+    max_violation: f64,
+    last_goal: f64,
+}
+
+impl Recorder {
+    fn new(setup: &ArmSetup) -> Recorder {
+        let dets = matches!(setup.planner, PlannerChoice::PseudoInverse(..));
+        Recorder {
+            trajectory: Trajectory::new(setup.arm.dof(), dets, setup.steps),
+            min_goal: f64::INFINITY,
+            min_clearance: f64::INFINITY,
+            max_rate: 0.0,
+            max_violation: 0.0,
+            last_goal: f64::NAN,
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn record(
+        &mut self,
+        arm: &ScenarioArm,
+        t: f64,
+        state: &manip_planning::PlannerState,
+        goal_distance: f64,
+        clearance: f64,
+        ee_clearance: f64,
+        nearest: Option<usize>,
+        dets: Option<[f64; 3]>,
+    ) {
+        let v = &mut self.trajectory.values;
+        v.push(t);
+        v.extend_from_slice(&state.q);
+        v.extend_from_slice(&state.dq);
+        v.extend_from_slice(&state.ddq);
+        v.extend_from_slice(&[
+            goal_distance,
+            clearance,
+            ee_clearance,
+            nearest.map_or(-1.0, |l| l as f64),
+        ]);
+        if let Some(d) = dets {
+            v.extend_from_slice(&d);
+        }
+        self.min_goal = self.min_goal.min(goal_distance);
+        self.min_clearance = self.min_clearance.min(clearance);
+        self.max_rate = state.dq.iter().fold(self.max_rate, |m, x| m.max(x.abs()));
+        self.max_violation = self.max_violation.max(limit_violation(arm, &state.q));
+        self.last_goal = goal_distance;
+    }
+
+    fn finish(self, name: &str, steps: usize, seconds: f64) -> ArmRun {
+        ArmRun {
+            summary: Summary {
+                scenario: name.to_owned(),
+                steps,
+                final_goal_distance: self.last_goal,
+                min_goal_distance: self.min_goal,
+                min_clearance: self.min_clearance,
+                max_joint_rate: self.max_rate,
+                max_limit_violation: self.max_violation,
+                reached: self.last_goal < 0.01,
+                collided: self.min_clearance <= 0.0,
+                wall_seconds: seconds,
+            },
+            trajectory: self.trajectory,
+        }
+    }
+}
+
+fn run_error(step: usize) -> impl Fn(manip_planning::PlanningError) -> ScenarioError {
+    move |e| ScenarioError::Run {
+        step,
+        message: e.to_string(),
+    }
+}
+
+/// Runs a scenario.
+///
+/// # Errors
+/// [`ScenarioError::Run`] if a planner step fails (non-finite rates).
+pub fn run(scenario: &Scenario) -> Result<RunOutput, ScenarioError> {
+    let arms = if scenario.arms.len() == 2 {
+        run_dual(scenario)?
+    } else {
+        vec![run_single(&scenario.name, &scenario.arms[0])?]
+    };
+    Ok(RunOutput {
+        scenario: scenario.name.clone(),
+        arms,
+    })
+}
+
+fn run_single(name: &str, setup: &ArmSetup) -> Result<ArmRun, ScenarioError> {
+    let start = Instant::now();
+    let mut recorder = Recorder::new(setup);
+    let mut state = setup.initial.clone();
+    let dt = setup.dt;
+    match (&setup.arm, &setup.planner) {
+        (ScenarioArm::Planar(arm), PlannerChoice::PseudoInverse(gains, options)) => {
+            let mut planner = PseudoInversePlanner::new(arm.clone(), *gains, *options, dt)
+                .map_err(run_error(0))?;
+            let mut obstacles = vec![Vec2::zeros(); setup.obstacles.len()];
+            for n in 0..setup.steps {
+                let t = n as f64 * dt;
+                for (o, m) in obstacles.iter_mut().zip(&setup.obstacles) {
+                    *o = m.at::<2>(t);
+                }
+                let r = *planner
+                    .step(&mut state, &setup.goal.at::<2>(t), &obstacles)
+                    .map_err(run_error(n))?;
+                recorder.record(
+                    &setup.arm,
+                    t,
+                    &state,
+                    r.goal_distance,
+                    r.clearance,
+                    r.ee_clearance,
+                    r.nearest_link,
+                    Some(r.dets),
+                );
+            }
+        }
+        (ScenarioArm::Planar(arm), PlannerChoice::SteepestDescent(gains, options)) => {
+            let mut planner = SteepestDescentPlanner::new(arm.clone(), *gains, *options, dt)
+                .map_err(run_error(0))?;
+            let mut obstacles = vec![Vec2::zeros(); setup.obstacles.len()];
+            for n in 0..setup.steps {
+                let t = n as f64 * dt;
+                for (o, m) in obstacles.iter_mut().zip(&setup.obstacles) {
+                    *o = m.at::<2>(t);
+                }
+                let r = *planner
+                    .step(&mut state, &setup.goal.at::<2>(t), &obstacles)
+                    .map_err(run_error(n))?;
+                let tip = arm.tip_position(planner.workspace());
+                let ee = distance_to_points(&tip, &obstacles).distance;
+                recorder.record(
+                    &setup.arm,
+                    t,
+                    &state,
+                    r.goal_distance,
+                    r.clearance,
+                    ee,
+                    r.nearest_link,
+                    None,
+                );
+            }
+        }
+        (ScenarioArm::Spatial(arm, radius), PlannerChoice::SteepestDescent(gains, options)) => {
+            let mut planner = SteepestDescentPlanner::new(arm.clone(), *gains, *options, dt)
+                .map_err(run_error(0))?;
+            let radii = vec![*radius; arm.link_count()];
+            let mut solids: Vec<SpatialObstacle> = setup
+                .obstacles
+                .iter()
+                .map(|o| SpatialObstacle::ball(o.at::<3>(0.0), o.radius))
+                .collect::<Result<_, _>>()
+                .map_err(|e| ScenarioError::invalid("obstacles", e.to_string()))?;
+            for n in 0..setup.steps {
+                let t = n as f64 * dt;
+                for (s, m) in solids.iter_mut().zip(&setup.obstacles) {
+                    let c: Vec3 = m.at::<3>(t);
+                    s.set_pose(&manip_kinematics::Pose3::from_parts(
+                        c.into(),
+                        Default::default(),
+                    ))
+                    .map_err(|e| ScenarioError::Run {
+                        step: n,
+                        message: e.to_string(),
+                    })?;
+                }
+                let r = *planner
+                    .step(&mut state, &setup.goal.at::<3>(t), &solids, &radii)
+                    .map_err(run_error(n))?;
+                let tip = arm.tip_position(planner.workspace());
+                let ee = setup
+                    .obstacles
+                    .iter()
+                    .map(|o| (tip - o.at::<3>(t)).norm() - o.radius)
+                    .fold(f64::INFINITY, f64::min);
+                recorder.record(
+                    &setup.arm,
+                    t,
+                    &state,
+                    r.goal_distance,
+                    r.clearance,
+                    ee,
+                    r.nearest_link,
+                    None,
+                );
+            }
+        }
+        (ScenarioArm::Spatial(..), PlannerChoice::PseudoInverse(..)) => {
+            return Err(ScenarioError::Unsupported {
+                key: "planner.method".into(),
+                message: "the pseudo-inverse planner runs planar arms".into(),
+            });
+        }
+    }
+    Ok(recorder.finish(name, setup.steps, start.elapsed().as_secs_f64()))
+}
+
+fn run_dual(scenario: &Scenario) -> Result<Vec<ArmRun>, ScenarioError> {
+    let start = Instant::now();
+    let mut planners = Vec::new();
+    for setup in &scenario.arms {
+        let (ScenarioArm::Planar(arm), PlannerChoice::PseudoInverse(gains, options)) =
+            (&setup.arm, &setup.planner)
+        else {
+            return Err(ScenarioError::Unsupported {
+                key: "arms".into(),
+                message: "dual-arm scenarios run two planar pseudo-inverse planners".into(),
+            });
+        };
+        planners.push(
+            PseudoInversePlanner::new(arm.clone(), *gains, *options, setup.dt)
+                .map_err(run_error(0))?,
+        );
+    }
+    let right = planners.pop().expect("two planners");
+    let left = planners.pop().expect("two planners");
+    let mut dual =
+        DualArmPlanner::new([left, right], scenario.points_per_link).map_err(run_error(0))?;
+    let mut states = [
+        scenario.arms[0].initial.clone(),
+        scenario.arms[1].initial.clone(),
+    ];
+    let mut recorders = [
+        Recorder::new(&scenario.arms[0]),
+        Recorder::new(&scenario.arms[1]),
+    ];
+    let mut extra = [
+        vec![Vec2::zeros(); scenario.arms[0].obstacles.len()],
+        vec![Vec2::zeros(); scenario.arms[1].obstacles.len()],
+    ];
+    let (dt, steps) = (scenario.arms[0].dt, scenario.arms[0].steps);
+    for n in 0..steps {
+        let t = n as f64 * dt;
+        for (k, setup) in scenario.arms.iter().enumerate() {
+            for (o, m) in extra[k].iter_mut().zip(&setup.obstacles) {
+                *o = m.at::<2>(t);
+            }
+        }
+        let goals = [
+            scenario.arms[0].goal.at::<2>(t),
+            scenario.arms[1].goal.at::<2>(t),
+        ];
+        let reports = dual
+            .step(&mut states, [&goals[0], &goals[1]], [&extra[0], &extra[1]])
+            .map_err(run_error(n))?;
+        for k in 0..2 {
+            let r = &reports[k];
+            recorders[k].record(
+                &scenario.arms[k].arm,
+                t,
+                &states[k],
+                r.goal_distance,
+                r.clearance,
+                r.ee_clearance,
+                r.nearest_link,
+                Some(r.dets),
+            );
+        }
+    }
+    let seconds = start.elapsed().as_secs_f64();
+    let [a, b] = recorders;
+    Ok(vec![
+        a.finish(&scenario.name, steps, seconds),
+        b.finish(&scenario.name, steps, seconds),
+    ])
+}

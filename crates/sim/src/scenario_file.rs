@@ -1,0 +1,309 @@
+//! The scenario file schema (`SCENARIO-FORMAT.md`): plain serde structs.
+//! Unknown keys are errors; absent optional keys take only the defaults the
+//! format writes down.
+
+use serde::Deserialize;
+
+/// A whole scenario file.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    /// Scenario name (used in summaries).
+    pub name: String,
+    /// What the scenario shows.
+    #[serde(default)]
+    pub description: String,
+    /// The arm (single-arm scenarios).
+    pub arm: Option<ArmSpec>,
+    /// Initial planner state.
+    pub initial: Option<InitialSpec>,
+    /// The goal.
+    pub goal: Option<PointMotionSpec>,
+    /// Obstacle points, in order.
+    #[serde(default)]
+    pub obstacles: Vec<ObstacleSpec>,
+    /// The planner.
+    pub planner: Option<PlannerSpec>,
+    /// Tracking (not available in this version).
+    pub tracking: Option<toml::Value>,
+    /// Dual-arm scenarios: one entry per arm.
+    pub arms: Option<Vec<DualArmEntry>>,
+    /// Dual arm: points per link of each arm seen by the other (default 1).
+    pub points_per_link: Option<usize>,
+}
+
+/// `[arm]`.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ArmSpec {
+    /// `planar`, `urdf`, `dh` or a bundled model name.
+    pub kind: String,
+    /// Planar: `absolute` (default) or `relative`.
+    pub angles: Option<AnglesSpec>,
+    /// Planar: link lengths (m).
+    pub link_lengths: Option<Vec<f64>>,
+    /// Planar: base position (m), default `[0, 0]`.
+    pub base: Option<Vec<f64>>,
+    /// Position limits per coordinate (rad).
+    pub position_limits: Option<Vec<[f64; 2]>>,
+    /// Velocity limits per coordinate (rad/s).
+    pub velocity_limits: Option<Vec<f64>>,
+    /// URDF: path relative to the scenario file.
+    pub urdf: Option<String>,
+    /// URDF: base link.
+    pub base_link: Option<String>,
+    /// URDF: tip link.
+    pub tip_link: Option<String>,
+    /// DH: the convention, `standard` or `modified`.
+    pub dh_convention: Option<String>,
+    /// DH: rows `[a, alpha, d, theta_offset]`.
+    pub dh: Option<Vec<[f64; 4]>>,
+    /// Spatial arms: capsule radius of every link (m), default 0.
+    pub link_radius: Option<f64>,
+}
+
+/// Angle convention of a planar arm.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum AnglesSpec {
+    /// λ, from the world x axis.
+    Absolute,
+    /// θ, joint angles.
+    Relative,
+}
+
+/// `[initial]`.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct InitialSpec {
+    /// Coordinates (rad).
+    pub q: Vec<f64>,
+    /// Rates (rad/s), default zeros.
+    pub dq: Option<Vec<f64>>,
+    /// Accelerations (rad/s²), default zeros.
+    pub ddq: Option<Vec<f64>>,
+    /// Steepest-descent filter input state, default zeros.
+    pub raw_rate: Option<Vec<f64>>,
+}
+
+/// `[goal]`: `x(t) = position + velocity·t`.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PointMotionSpec {
+    /// Position at t = 0 (m).
+    pub position: Vec<f64>,
+    /// Velocity (m/s), default zero.
+    pub velocity: Option<Vec<f64>>,
+}
+
+/// `[[obstacles]]`.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ObstacleSpec {
+    /// Position at t = 0 (m).
+    pub position: Vec<f64>,
+    /// Velocity (m/s), default zero.
+    pub velocity: Option<Vec<f64>>,
+    /// Spatial scenarios: ball radius (m), default 0 (a point).
+    pub radius: Option<f64>,
+}
+
+/// `planner.method`.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum MethodSpec {
+    /// The task-priority planner.
+    PseudoInverse,
+    /// The steepest-descent planner.
+    SteepestDescent,
+    /// The QP planner (not available in this version).
+    Qp,
+}
+
+/// `planner.preset`.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum PresetSpec {
+    /// Fixes what contradicts the thesis' equations (default).
+    Corrected,
+    /// Reproduces the listing.
+    ThesisCode,
+}
+
+/// `[planner]`.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PlannerSpec {
+    /// The method.
+    pub method: MethodSpec,
+    /// The preset, default `corrected`.
+    pub preset: Option<PresetSpec>,
+    /// Time step (s).
+    pub dt: f64,
+    /// Number of steps.
+    pub steps: usize,
+    /// `[planner.pseudo_inverse]`.
+    pub pseudo_inverse: Option<PseudoInverseSpec>,
+    /// `[planner.steepest_descent]`.
+    pub steepest_descent: Option<SteepestDescentSpec>,
+    /// `[planner.qp]`.
+    pub qp: Option<toml::Value>,
+}
+
+/// `[planner.pseudo_inverse]` (THESIS-NOTES §4).
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PseudoInverseSpec {
+    /// Goal gain.
+    pub k1: f64,
+    /// End-effector avoidance gain.
+    pub k2: f64,
+    /// Nearest-link avoidance speed (m/s).
+    pub k3: f64,
+    /// Second-nearest-link avoidance speed (m/s).
+    pub k4: f64,
+    /// Full-speed distance (m).
+    pub dta: f64,
+    /// Influence distance (m).
+    pub dug: f64,
+    /// Accepted, unused (Q-P8).
+    pub dsoi: f64,
+    /// `eq` | `code`.
+    pub null_update: Option<NullUpdateSpec>,
+    /// `points` | `polyline`.
+    pub ee_obstacle_model: Option<EeModelSpec>,
+    /// `sqrt` | `linear`.
+    pub goal_law: Option<GoalLawSpec>,
+    /// `profile` | `inverse_square`.
+    pub ee_avoid_law: Option<EeAvoidLawSpec>,
+    /// `closed` | `svd` | `damped` | `adaptive`.
+    pub pinv: Option<PinvSpec>,
+    /// Closed form threshold, default 1e-9.
+    pub det_tol: Option<f64>,
+    /// SVD relative tolerance, default 1e-12.
+    pub svd_rtol: Option<f64>,
+    /// SVD absolute tolerance, default 1e-6.
+    pub svd_atol: Option<f64>,
+    /// Damped: λ; adaptive: λ_max. Default 0.05.
+    pub damping: Option<f64>,
+    /// Adaptive: ε, default 0.05.
+    pub sigma_threshold: Option<f64>,
+}
+
+/// `null_update`.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum NullUpdateSpec {
+    /// Eq. 2.30.
+    Eq,
+    /// The listing.
+    Code,
+}
+
+/// `ee_obstacle_model`.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum EeModelSpec {
+    /// Isolated points.
+    Points,
+    /// The polyline through the points.
+    Polyline,
+}
+
+/// `goal_law`.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum GoalLawSpec {
+    /// `k1/√d (x_g − x_e)`.
+    Sqrt,
+    /// `k1 (x_g − x_e)`.
+    Linear,
+}
+
+/// `ee_avoid_law`.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum EeAvoidLawSpec {
+    /// GetV0 profile.
+    Profile,
+    /// Eq. 2.36.
+    InverseSquare,
+}
+
+/// `pinv`.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum PinvSpec {
+    /// The listing's closed form.
+    Closed,
+    /// Truncated SVD.
+    Svd,
+    /// Damped least squares.
+    Damped,
+    /// Variable damping.
+    Adaptive,
+}
+
+/// `[planner.steepest_descent]` (THESIS-NOTES §5).
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SteepestDescentSpec {
+    /// Goal gain.
+    pub k1: f64,
+    /// Obstacle gain.
+    pub k2: f64,
+    /// Obstacle term off below this goal distance (m).
+    pub d1: f64,
+    /// Schedules reach 1 here (m).
+    pub d2: f64,
+    /// Filter bandwidth (rad/s).
+    pub a: f64,
+    /// A Fig. 2.13 variant `1`–`6` (sets the three switches; explicit
+    /// switches below override it).
+    pub variant: Option<u8>,
+    /// `all_links` | `nearest_link`.
+    pub obstacle_terms: Option<ObstacleTermsSpec>,
+    /// `code` | `inverse`.
+    pub obstacle_potential: Option<ObstaclePotentialSpec>,
+    /// Gain schedule, default true.
+    pub gain_schedule: Option<bool>,
+    /// Low-pass filter, default true.
+    pub use_filter: Option<bool>,
+}
+
+/// `obstacle_terms`.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum ObstacleTermsSpec {
+    /// Eq. 2.44.
+    AllLinks,
+    /// Eq. 2.42.
+    NearestLink,
+}
+
+/// `obstacle_potential`.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum ObstaclePotentialSpec {
+    /// The listing's log barrier.
+    Code,
+    /// The gradient of k2/d.
+    Inverse,
+}
+
+/// One `[[arms]]` entry of a dual-arm scenario.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct DualArmEntry {
+    /// The arm.
+    pub arm: ArmSpec,
+    /// Its initial state.
+    pub initial: InitialSpec,
+    /// Its goal.
+    pub goal: PointMotionSpec,
+    /// Its own obstacles (besides the other arm).
+    #[serde(default)]
+    pub obstacles: Vec<ObstacleSpec>,
+    /// Its planner (pseudo-inverse).
+    pub planner: PlannerSpec,
+}

@@ -1,0 +1,63 @@
+//! Every bundled scenario runs and ends as THESIS-NOTES §12 describes.
+
+use std::path::Path;
+
+fn summary(name: &str) -> manip_sim::Summary {
+    let text = manip_sim::bundled(name).unwrap().text;
+    let scenario = manip_sim::Scenario::from_toml(text, Path::new(".")).unwrap();
+    manip_sim::run(&scenario).unwrap().arms.remove(0).summary
+}
+
+#[test]
+fn every_bundled_scenario_runs_without_collision() {
+    for b in manip_sim::BUNDLED {
+        let scenario = manip_sim::Scenario::from_toml(b.text, Path::new(".")).unwrap();
+        let run = manip_sim::run(&scenario).unwrap();
+        for arm in &run.arms {
+            assert!(!arm.summary.collided, "{} collided", b.name);
+            assert!(arm.summary.max_joint_rate.is_finite());
+        }
+    }
+}
+
+#[test]
+fn planners_reach_or_are_held_off_as_the_notes_say() {
+    // PI: 1e-5 m with points, 8 mm with the polyline; min clearance 0.185 / 0.163 m.
+    let s = summary("thesis-pi-corrected");
+    assert!(
+        s.final_goal_distance < 1e-4 && (s.min_clearance - 0.185).abs() < 1e-3,
+        "{s:?}"
+    );
+    let s = summary("thesis-pi-code");
+    assert!(
+        (s.final_goal_distance - 0.0085).abs() < 5e-4 && (s.min_clearance - 0.163).abs() < 1e-3,
+        "{s:?}"
+    );
+    // SD (variant 6): 2.6 mm, min clearance 0.169 m.
+    let s = summary("thesis-sd-v6");
+    assert!(
+        (s.final_goal_distance - 0.0026).abs() < 2e-4 && (s.min_clearance - 0.169).abs() < 1e-3,
+        "{s:?}"
+    );
+    // Moving obstacle: SD still reaches (2.5 mm, min clearance 0.149 m); PI is held 2.9 cm away (0.158 m).
+    let s = summary("moving-obstacle-sd");
+    assert!(
+        s.reached
+            && (s.final_goal_distance - 0.0025).abs() < 3e-4
+            && (s.min_clearance - 0.149).abs() < 1e-3,
+        "{s:?}"
+    );
+    let s = summary("moving-obstacle-pi");
+    assert!(
+        !s.reached
+            && (s.final_goal_distance - 0.029).abs() < 1e-3
+            && (s.min_clearance - 0.158).abs() < 1e-3,
+        "{s:?}"
+    );
+    // Every Fig. 2.13 variant gets within 1 cm.
+    for v in 1..=6 {
+        assert!(summary(&format!("thesis-sd-v{v}")).reached, "variant {v}");
+    }
+    let s = summary("panda-sphere-sd");
+    assert!(s.reached && s.min_clearance > 0.05, "{s:?}");
+}
