@@ -2,6 +2,18 @@
 
 use crate::{JointLimits, KinematicsError, MatrixViewMut, VecD};
 
+/// A force (N, or any vector to be mapped by `Jᵀ`) applied at a world point
+/// rigidly attached to a link.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointForce<const D: usize> {
+    /// The link carrying the point.
+    pub link: usize,
+    /// The point, in world coordinates (m).
+    pub point: VecD<D>,
+    /// The force, in world axes.
+    pub force: VecD<D>,
+}
+
 /// A serial arm whose links move in a space of dimension `D` (2: the plane,
 /// 3: space).
 ///
@@ -83,6 +95,16 @@ pub trait ArmModel<const D: usize> {
         f: &VecD<D>,
         out: &mut [f64],
     );
+
+    /// Writes `Σ_k J_kᵀ f_k` into `out` (length `dof`): the generalised force
+    /// of several point forces, each applied at a point rigidly attached to a
+    /// link. Costs `O(dof · forces)` comparisons and `O(dof + forces)`
+    /// arithmetic (suffix sums of forces and moments), instead of one
+    /// `O(dof)` product per force.
+    ///
+    /// # Panics
+    /// If a force's link is out of range or `out.len() != dof()`.
+    fn generalized_forces(&self, ws: &Self::Workspace, forces: &[PointForce<D>], out: &mut [f64]);
 
     /// Position limits, velocity and effort limits per coordinate.
     fn joint_limits(&self) -> &[JointLimits];

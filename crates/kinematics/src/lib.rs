@@ -9,6 +9,7 @@ mod error;
 mod gradients;
 mod joint_limits;
 mod link_clearances;
+mod link_forces;
 mod math;
 mod planar_chain;
 mod planar_obstacle;
@@ -25,7 +26,7 @@ pub use angle_convention::{
     AngleConvention, absolute_forces_from_joint_torques, absolute_from_relative,
     joint_torques_from_absolute_forces, relative_from_absolute,
 };
-pub use arm_model::ArmModel;
+pub use arm_model::{ArmModel, PointForce};
 pub use clearance::Clearance;
 pub use dh::{DhConvention, DhRow};
 pub use error::KinematicsError;

@@ -1,7 +1,9 @@
 //! Planar serial chains of revolute joints (the thesis arms).
 
 use crate::validate::{check_finite, check_vector};
-use crate::{AngleConvention, ArmModel, JointLimits, KinematicsError, MatrixViewMut, Vec2, perp};
+use crate::{
+    AngleConvention, ArmModel, JointLimits, KinematicsError, MatrixViewMut, PointForce, Vec2, perp,
+};
 
 /// `n` revolute links in the plane, each a segment of fixed length, the first
 /// attached to a fixed base point.
@@ -281,6 +283,44 @@ impl ArmModel<2> for PlanarChain {
                 self.lever(ws, link, point, j).dot(f)
             } else {
                 0.0
+            };
+        }
+    }
+
+    fn generalized_forces(&self, ws: &PlanarWorkspace, forces: &[PointForce<2>], out: &mut [f64]) {
+        let n = self.dof();
+        assert_eq!(out.len(), n, "output must have {n} entries");
+        assert!(
+            forces.iter().all(|f| f.link < n),
+            "a force's link is out of range"
+        );
+        let cross = |a: Vec2, b: Vec2| a.x * b.y - a.y * b.x;
+        let mut on_link = crate::link_forces::LinkForces::new(forces);
+        // Sums over the links beyond j (absolute) or from j on (relative).
+        let mut force_sum = Vec2::zeros();
+        let mut moment_sum = 0.0;
+        for j in (0..n).rev() {
+            let (force_on, moment_on) = on_link.sum(j, Vec2::zeros(), 0.0, |f| {
+                (f.force, cross(f.point, f.force))
+            });
+            let x = ws.joints[j];
+            out[j] = match self.angles {
+                // Column j of GetJ: l_j(−sin λ_j, cos λ_j) for points beyond link j,
+                // perp(p − x_j) for points on it; perp(a)·f = a × f.
+                AngleConvention::Absolute => {
+                    let lever = Vec2::new(
+                        -self.link_lengths[j] * ws.sin[j],
+                        self.link_lengths[j] * ws.cos[j],
+                    );
+                    let beyond = lever.dot(&force_sum);
+                    force_sum += force_on;
+                    moment_on - cross(x, force_on) + beyond
+                }
+                AngleConvention::Relative => {
+                    force_sum += force_on;
+                    moment_sum += moment_on;
+                    moment_sum - cross(x, force_sum)
+                }
             };
         }
     }

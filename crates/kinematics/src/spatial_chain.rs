@@ -5,7 +5,8 @@ use nalgebra::{Rotation3, Translation3};
 use crate::planar_chain::check_limits;
 use crate::validate::{check_finite, check_vector};
 use crate::{
-    ArmModel, JointKind, JointLimits, KinematicsError, MatrixViewMut, Pose3, SpatialJoint, Vec3,
+    ArmModel, JointKind, JointLimits, KinematicsError, MatrixViewMut, PointForce, Pose3,
+    SpatialJoint, Vec3,
 };
 
 /// The frame in which a 6-row frame Jacobian is expressed (linear rows first).
@@ -334,6 +335,35 @@ impl ArmModel<3> for SpatialChain {
                 self.column(ws, j, point).0.dot(f)
             } else {
                 0.0
+            };
+        }
+    }
+
+    fn generalized_forces(&self, ws: &SpatialWorkspace, forces: &[PointForce<3>], out: &mut [f64]) {
+        let n = self.joints.len();
+        assert_eq!(out.len(), n, "output must have {n} entries");
+        assert!(
+            forces.iter().all(|f| f.link < n),
+            "a force's link is out of range"
+        );
+        // Column j is b_j × (p − o_j) (revolute) or b_j (prismatic) for points on
+        // bodies j and beyond: Σ (b_j × (p − o_j))·f = b_j · (Σ p × f − o_j × Σ f).
+        let mut on_link = crate::link_forces::LinkForces::new(forces);
+        let mut force_sum = Vec3::zeros();
+        let mut moment_sum = Vec3::zeros();
+        for j in (0..n).rev() {
+            let (force_on, moment_on) = on_link.sum(j, Vec3::zeros(), Vec3::zeros(), |f| {
+                (f.force, f.point.cross(&f.force))
+            });
+            force_sum += force_on;
+            moment_sum += moment_on;
+            let axis = ws.axes[j];
+            out[j] = match self.joints[j].kind {
+                JointKind::Revolute => {
+                    let origin = ws.world_from_body[j].translation.vector;
+                    axis.dot(&(moment_sum - origin.cross(&force_sum)))
+                }
+                JointKind::Prismatic => axis.dot(&force_sum),
             };
         }
     }

@@ -203,3 +203,52 @@ fn two_link_spatial_chain_matches_closed_form() {
     assert!((j[(0, 1)] + 0.4 * (t1 + t2).sin()).abs() < 1e-15);
     assert!((j[(5, 0)] - 1.0).abs() < 1e-15 && (j[(5, 1)] - 1.0).abs() < 1e-15);
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn generalized_forces_equal_summed_transpose_products(
+        (arm, q) in planar_chain_and_q(),
+        (spatial, qs) in spatial_chain_and_q(),
+        picks in prop::collection::vec((0usize..100, 0.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64), 0..6),
+    ) {
+        let mut ws = arm.new_workspace();
+        arm.update(&mut ws, &q).unwrap();
+        let n = arm.dof();
+        let forces: Vec<manip_kinematics::PointForce<2>> = picks.iter().map(|&(l, s, fx, fy, _)| {
+            let link = l % n;
+            manip_kinematics::PointForce { link, point: arm.point_on_link(&ws, link, s), force: Vec2::new(fx, fy) }
+        }).collect();
+        let mut total = vec![0.0; n];
+        arm.generalized_forces(&ws, &forces, &mut total);
+        let mut expected = vec![0.0; n];
+        let mut one = vec![0.0; n];
+        for f in &forces {
+            arm.jacobian_transpose_mul(&ws, f.link, &f.point, &f.force, &mut one);
+            for (e, o) in expected.iter_mut().zip(&one) { *e += o; }
+        }
+        for (a, b) in total.iter().zip(&expected) {
+            prop_assert!((a - b).abs() < 1e-12, "planar {a} vs {b}");
+        }
+
+        let mut sws = spatial.new_workspace();
+        spatial.update(&mut sws, &qs).unwrap();
+        let m = spatial.dof();
+        let forces3: Vec<manip_kinematics::PointForce<3>> = picks.iter().map(|&(l, s, fx, fy, fz)| {
+            let link = l % m;
+            manip_kinematics::PointForce { link, point: spatial.point_on_link(&sws, link, s), force: Vec3::new(fx, fy, fz) }
+        }).collect();
+        let mut total = vec![0.0; m];
+        spatial.generalized_forces(&sws, &forces3, &mut total);
+        let mut expected = vec![0.0; m];
+        let mut one = vec![0.0; m];
+        for f in &forces3 {
+            spatial.jacobian_transpose_mul(&sws, f.link, &f.point, &f.force, &mut one);
+            for (e, o) in expected.iter_mut().zip(&one) { *e += o; }
+        }
+        for (a, b) in total.iter().zip(&expected) {
+            prop_assert!((a - b).abs() < 1e-11, "spatial {a} vs {b}");
+        }
+    }
+}

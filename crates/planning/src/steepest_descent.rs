@@ -7,9 +7,7 @@
 //! `Jᵀ` products (A.8 in absolute angles, A.12 in relative angles and 3D), so
 //! any [`ArmModel`] works.
 
-use manip_kinematics::{
-    ArmModel, ProximityWorkspace, VecD, clearance_gradient, goal_distance_gradient,
-};
+use manip_kinematics::{ArmModel, PointForce, ProximityWorkspace, VecD};
 
 use crate::error::{PlanningError, check_non_negative, check_positive};
 use crate::profiles::{prox, sat};
@@ -139,13 +137,19 @@ pub fn schedule(deg: f64, gains: &SteepestDescentGains, enabled: bool) -> (f64, 
 
 /// Writes the raw (unfiltered) steepest-descent rate into `raw` and returns
 /// the goal distance `d_eg`. `proximity` holds the link clearances at the
-/// same configuration; `scratch` (length `dof`) is overwritten.
+/// same configuration; `forces` is scratch (cleared; give it a capacity of
+/// `link_count + 1` to stay allocation-free).
+///
+/// Every term is a `Jᵀ` product of a vector at a point (the goal direction at
+/// the tip, each clearance direction at its witness point), so the whole rate
+/// is one [`ArmModel::generalized_forces`] call: `O(n)`, not one `O(n)`
+/// product per link.
 ///
 /// Zero divisions (Q-S6): at the goal the goal term is 0; a link in contact
 /// (`d = 0`) or without obstacle contributes nothing.
 ///
 /// # Panics
-/// If `raw` or `scratch` do not have `dof` entries.
+/// If `raw` does not have `dof` entries.
 pub fn steepest_descent_rate<const D: usize, A: ArmModel<D>>(
     arm: &A,
     ws: &A::Workspace,
@@ -154,40 +158,51 @@ pub fn steepest_descent_rate<const D: usize, A: ArmModel<D>>(
     gains: &SteepestDescentGains,
     options: &SteepestDescentOptions,
     raw: &mut [f64],
-    scratch: &mut [f64],
+    forces: &mut Vec<PointForce<D>>,
 ) -> f64 {
-    let deg = goal_distance_gradient(arm, ws, goal, raw);
+    forces.clear();
+    let tip = arm.tip_position(ws);
+    let offset = tip - goal;
+    let deg = offset.norm();
     let (goal_gain, obstacle_gain) = schedule(deg, gains, options.gain_schedule);
-    let g = -goal_gain * gains.k1;
-    for r in raw.iter_mut() {
-        *r *= g;
-    }
-    if obstacle_gain == 0.0 || gains.k2 == 0.0 {
-        return deg;
-    }
-    let links = match options.obstacle_terms {
-        ObstacleTerms::AllLinks => proximity.clearances().len(),
-        ObstacleTerms::NearestLink => 1,
-    };
-    for rank in 0..links {
-        let c = match options.obstacle_terms {
-            ObstacleTerms::AllLinks => &proximity.clearances()[rank],
-            ObstacleTerms::NearestLink => proximity.nearest(rank),
+    if obstacle_gain != 0.0 && gains.k2 != 0.0 {
+        let links = match options.obstacle_terms {
+            ObstacleTerms::AllLinks => proximity.clearances().len(),
+            ObstacleTerms::NearestLink => 1,
         };
-        let d = c.distance;
-        if c.obstacle.is_none() || d.is_nan() || d <= 0.0 || d.is_infinite() {
-            continue;
-        }
-        clearance_gradient(arm, ws, c, scratch);
-        let weight = obstacle_gain
-            * gains.k2
-            * match options.obstacle_potential {
-                ObstaclePotential::Code => 1.0 / d,
-                ObstaclePotential::Inverse => 1.0 / (d * d),
+        for rank in 0..links {
+            let c = match options.obstacle_terms {
+                ObstacleTerms::AllLinks => &proximity.clearances()[rank],
+                ObstacleTerms::NearestLink => proximity.nearest(rank),
             };
-        for (r, s) in raw.iter_mut().zip(scratch.iter()) {
-            *r += weight * s;
+            let d = c.distance;
+            if c.obstacle.is_none() || d.is_nan() || d <= 0.0 || d.is_infinite() {
+                continue;
+            }
+            let weight = obstacle_gain
+                * gains.k2
+                * match options.obstacle_potential {
+                    ObstaclePotential::Code => 1.0 / d,
+                    ObstaclePotential::Inverse => 1.0 / (d * d),
+                };
+            // +w·∂d/∂q with ∂d/∂q = −J_pᵀ u.
+            forces.push(PointForce {
+                link: c.link,
+                point: c.arm_point,
+                force: c.direction * (-weight),
+            });
         }
     }
+    // Pushed last: the forces stay ordered by link (the tip is on the last
+    // one), which lets `generalized_forces` merge instead of scanning.
+    if deg > 0.0 {
+        // −sat·k1·∂d_eg/∂q, with ∂d_eg/∂q = J_eᵀ (x_e − x_g)/d_eg (A.8, A.12).
+        forces.push(PointForce {
+            link: arm.link_count() - 1,
+            point: tip,
+            force: offset * (-goal_gain * gains.k1 / deg),
+        });
+    }
+    arm.generalized_forces(ws, forces, raw);
     deg
 }

@@ -10,8 +10,8 @@
 //! filter; `q̈_n = (q̇_n − q̇_{n−1})/dt`.
 
 use manip_kinematics::{
-    ArmModel, PlanarChain, ProximityWorkspace, SpatialChain, SpatialObstacle, Vec2, Vec3,
-    compute_link_clearances_to_points, compute_spatial_link_clearances,
+    ArmModel, PlanarChain, PointForce, ProximityWorkspace, SpatialChain, SpatialObstacle, Vec2,
+    Vec3, compute_link_clearances_to_points, compute_spatial_link_clearances,
 };
 
 use crate::error::{PlanningError, check_finite, check_positive};
@@ -58,7 +58,8 @@ pub struct SteepestDescentPlanner<A: ArmModel<D>, const D: usize> {
     ws: A::Workspace,
     proximity: ProximityWorkspace<D>,
     raw: Vec<f64>,
-    scratch: Vec<f64>,
+    filtered: Vec<f64>,
+    forces: Vec<PointForce<D>>,
     report: SteepestDescentReport,
 }
 
@@ -80,7 +81,8 @@ impl<A: ArmModel<D>, const D: usize> SteepestDescentPlanner<A, D> {
             ws: arm.new_workspace(),
             proximity: ProximityWorkspace::new(arm.link_count()),
             raw: vec![0.0; n],
-            scratch: vec![0.0; n],
+            filtered: vec![0.0; n],
+            forces: Vec::with_capacity(arm.link_count() + 1),
             arm,
             gains,
             options,
@@ -154,20 +156,19 @@ impl<A: ArmModel<D>, const D: usize> SteepestDescentPlanner<A, D> {
             &self.gains,
             &self.options,
             &mut self.raw,
-            &mut self.scratch,
+            &mut self.forces,
         );
         check_finite("raw rate", &self.raw)?;
         let (a, dt) = (self.gains.a, self.dt);
-        // The filtered rate goes into `scratch`, then into the state.
         for i in 0..self.raw.len() {
-            self.scratch[i] = if self.options.use_filter {
+            self.filtered[i] = if self.options.use_filter {
                 tustin_lowpass(state.dq[i], self.raw[i], state.raw_rate[i], a, dt)
             } else {
                 self.raw[i]
             };
         }
         state.raw_rate.copy_from_slice(&self.raw);
-        state.set_rate(&self.scratch, dt);
+        state.set_rate(&self.filtered, dt);
         let (goal_gain, obstacle_gain) =
             crate::steepest_descent::schedule(deg, &self.gains, self.options.gain_schedule);
         self.report = SteepestDescentReport {

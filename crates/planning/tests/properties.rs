@@ -52,18 +52,20 @@ fn solver(
     .unwrap()
 }
 
-/// Whether every level's `C_k` of the last solve is well conditioned or
-/// exactly singular: each singular value is above 1 % of the largest, or
-/// rounding noise. In between, any inverse amplifies rounding by the
-/// condition number (squared for the closed form), and the properties below
-/// hold only to that accuracy.
+/// Whether every level's `C_k` of the last solve is well posed: each of its
+/// singular values is either clearly nonzero (≥ 1e-3 for these O(1) entries,
+/// and ≥ 1 % of the largest) or rounding noise (≤ 1e-12). In between, any
+/// inverse amplifies the rounding of the projections by `|J|/σ` (squared
+/// for the closed form), and the properties below hold only to that accuracy.
 fn well_posed(solver: &TaskPriority, tasks: &[TaskRows]) -> bool {
     tasks.iter().enumerate().all(|(k, t)| {
         let mut c = DMatrix::zeros(t.rows(), t.dof());
         solver.task_matrix(k, &mut c);
         let sigma = c.singular_values();
         let max = sigma.max();
-        sigma.iter().all(|&s| s >= 1e-2 * max || s <= 1e-12)
+        sigma
+            .iter()
+            .all(|&s| (s >= 1e-2 * max && s >= 1e-3) || s <= 1e-12)
     })
 }
 

@@ -75,7 +75,7 @@ proptest! {
         let points: Vec<PlanarObstacle> = obstacles.iter().map(|&(x, y)| PlanarObstacle::Point(Vec2::new(x, y))).collect();
         let mut ws = arm.new_workspace();
         let mut prox = ProximityWorkspace::new(n);
-        let (mut raw, mut scratch) = (vec![0.0; n], vec![0.0; n]);
+        let (mut raw, mut scratch) = (vec![0.0; n], Vec::new());
         for options in all_options() {
             arm.update(&mut ws, q).unwrap();
             compute_link_clearances(&arm, &ws, &points, &mut prox);
@@ -110,7 +110,7 @@ proptest! {
         let radii = [0.0; 7];
         let mut ws = arm.new_workspace();
         let mut prox = ProximityWorkspace::new(7);
-        let (mut raw, mut scratch) = (vec![0.0; 7], vec![0.0; 7]);
+        let (mut raw, mut scratch) = (vec![0.0; 7], Vec::new());
         for options in all_options() {
             arm.update(&mut ws, &q).unwrap();
             compute_spatial_link_clearances(&arm, &ws, &radii, &obstacles, &mut prox);
