@@ -1,10 +1,5 @@
 //! The planner step and the resolver allocate nothing once made.
-// A counting global allocator needs `unsafe impl GlobalAlloc`; it only
-// counts and forwards to the system allocator.
-#![allow(unsafe_code)]
-
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+use manip_testdata::{CountingAllocator, allocations};
 
 use manip_kinematics::{
     ArmModel, Pose3, ProximityWorkspace, SpatialObstacle, Vec2, Vec3,
@@ -17,32 +12,8 @@ use manip_planning::{
 };
 use nalgebra::{Rotation3, Translation3};
 
-struct Counting;
-
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.with(|c| c.set(c.get() + 1));
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn allocations() -> usize {
-    ALLOCATIONS.with(Cell::get)
-}
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 const GAINS: PseudoInverseGains = PseudoInverseGains {
     k1: 0.3,

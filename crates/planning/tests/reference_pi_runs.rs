@@ -2,20 +2,10 @@
 
 mod common;
 
-use common::{pi_gains, pi_options, vec2};
-use manip_kinematics::{AngleConvention, PlanarChain, Vec2};
+use common::{motion, pi_gains, pi_options, vec2};
+use manip_kinematics::{AngleConvention, PlanarChain};
 use manip_planning::{Environment, LinearMotion, PlannerState, PseudoInversePlanner};
 use manip_testdata::{assert_close, flat, load_file, num, tolerance};
-use serde_json::Value;
-
-/// `cg[c] = [position, velocity]` of coordinate c → a linear motion.
-fn motion(v: &Value) -> LinearMotion<2> {
-    let c: Vec<Vec<f64>> = v.as_array().unwrap().iter().map(flat).collect();
-    LinearMotion {
-        position: Vec2::new(c[0][0], c[1][0]),
-        velocity: Vec2::new(c[0][1], c[1][1]),
-    }
-}
 
 fn replay(file: &str) {
     let run = load_file(file);

@@ -2,13 +2,12 @@
 
 mod common;
 
-use common::{points, sd_gains, sd_options, vec2};
-use manip_kinematics::{AngleConvention, PlanarChain, Vec2};
+use common::{motion, points, sd_gains, sd_options, vec2};
+use manip_kinematics::{AngleConvention, PlanarChain};
 use manip_planning::{Environment, LinearMotion, PlannerState, SteepestDescentPlanner};
 use manip_testdata::{
     assert_close, cases_of, check_field, flat, load_cases, load_file, num, tolerance,
 };
-use serde_json::Value;
 
 #[test]
 fn sd_step_cases() {
@@ -64,14 +63,6 @@ fn sd_step_cases() {
             num(&inter["obstacle_gain_prox"]),
             tol,
         );
-    }
-}
-
-fn motion(v: &Value) -> LinearMotion<2> {
-    let c: Vec<Vec<f64>> = v.as_array().unwrap().iter().map(flat).collect();
-    LinearMotion {
-        position: Vec2::new(c[0][0], c[1][0]),
-        velocity: Vec2::new(c[0][1], c[1][1]),
     }
 }
 

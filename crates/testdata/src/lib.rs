@@ -86,3 +86,42 @@ pub fn check_field(case: &Value, field: &str, actual: &[f64]) {
         assert_close(id, &format!("{field}[{i}]"), *a, *e, tol);
     }
 }
+
+/// A global allocator that counts allocations per thread and forwards to the
+/// system allocator, for the "allocates nothing in the loop" tests:
+///
+/// ```ignore
+/// #[global_allocator]
+/// static GLOBAL: manip_testdata::CountingAllocator = manip_testdata::CountingAllocator;
+/// let before = manip_testdata::allocations();
+/// // … the loop …
+/// assert_eq!(manip_testdata::allocations() - before, 0);
+/// ```
+pub struct CountingAllocator;
+
+thread_local! {
+    static ALLOCATIONS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+}
+
+/// Allocations (and reallocations) made by this thread so far, when
+/// [`CountingAllocator`] is the global allocator.
+pub fn allocations() -> usize {
+    ALLOCATIONS.with(std::cell::Cell::get)
+}
+
+// A global allocator needs `unsafe impl GlobalAlloc`; this one only counts and
+// forwards every call unchanged to the system allocator.
+#[allow(unsafe_code)]
+unsafe impl std::alloc::GlobalAlloc for CountingAllocator {
+    unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
+        ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        unsafe { std::alloc::System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: std::alloc::Layout) {
+        unsafe { std::alloc::System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: std::alloc::Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        unsafe { std::alloc::System.realloc(ptr, layout, new_size) }
+    }
+}

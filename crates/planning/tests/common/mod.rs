@@ -93,3 +93,12 @@ pub fn sd_gains(p: &Value) -> manip_planning::SteepestDescentGains {
         a: num(&p["a_filter_rad_per_s"]),
     }
 }
+
+/// `cg[c] = [position, velocity]` of coordinate c (OutsideCondition) → a linear motion.
+pub fn motion(v: &Value) -> manip_planning::LinearMotion<2> {
+    let c: Vec<Vec<f64>> = v.as_array().unwrap().iter().map(flat).collect();
+    manip_planning::LinearMotion {
+        position: Vec2::new(c[0][0], c[1][0]),
+        velocity: Vec2::new(c[0][1], c[1][1]),
+    }
+}
