@@ -54,18 +54,20 @@ impl<const D: usize> ProximityWorkspace<D> {
     /// Sorts `order` by distance, stably, in place (insertion sort: no
     /// allocation, and arms have few links).
     pub(crate) fn sort(&mut self) {
-        for (i, o) in self.order.iter_mut().enumerate() {
+        let clearances = &self.clearances;
+        let order = &mut self.order;
+        for (i, o) in order.iter_mut().enumerate() {
             *o = i;
         }
-        for i in 1..self.order.len() {
+        for i in 1..order.len() {
+            let current = order[i];
+            let key = clearances[current].distance;
             let mut j = i;
-            while j > 0
-                && self.clearances[self.order[j - 1]].distance
-                    > self.clearances[self.order[j]].distance
-            {
-                self.order.swap(j - 1, j);
+            while j > 0 && clearances[order[j - 1]].distance > key {
+                order[j] = order[j - 1];
                 j -= 1;
             }
+            order[j] = current;
         }
     }
 }
@@ -112,8 +114,9 @@ pub fn compute_link_clearances_to_points<A: ArmModel<2>>(
     );
     for (link, slot) in out.clearances_mut().iter_mut().enumerate() {
         let (a0, a1) = arm.link_segment(ws, link);
-        let along = a1 - a0;
-        let length_squared = along.norm_squared();
+        let (ax, ay) = (a0.x, a0.y);
+        let (dx, dy) = (a1.x - ax, a1.y - ay);
+        let length_squared = dx * dx + dy * dy;
         let inverse_length_squared = if length_squared == 0.0 {
             0.0
         } else {
@@ -124,9 +127,11 @@ pub fn compute_link_clearances_to_points<A: ArmModel<2>>(
         let mut best_fraction = 0.0;
         let mut best_d2 = f64::INFINITY;
         for (index, p) in points.iter().enumerate() {
+            let (px, py) = (p.x - ax, p.y - ay);
             // NearPt, with k = 0 for a zero-length link (Q-D2).
-            let fraction = ((p - a0).dot(&along) * inverse_length_squared).clamp(0.0, 1.0);
-            let d2 = (a0 + along * fraction - p).norm_squared();
+            let fraction = ((px * dx + py * dy) * inverse_length_squared).clamp(0.0, 1.0);
+            let (ex, ey) = (dx * fraction - px, dy * fraction - py);
+            let d2 = ex * ex + ey * ey;
             if d2 < best_d2 {
                 best_index = index;
                 best_fraction = fraction;
@@ -136,20 +141,17 @@ pub fn compute_link_clearances_to_points<A: ArmModel<2>>(
         *slot = if best_index == usize::MAX {
             Clearance::none(link)
         } else {
-            let arm_point = a0 + along * best_fraction;
+            let arm_point = Vec2::new(ax + dx * best_fraction, ay + dy * best_fraction);
             let obstacle_point = points[best_index];
             let distance = best_d2.sqrt();
+            let inverse = if distance > 0.0 { 1.0 / distance } else { 0.0 };
             Clearance {
                 distance,
                 link,
                 fraction: best_fraction,
                 arm_point,
                 obstacle_point,
-                direction: if distance > 0.0 {
-                    (obstacle_point - arm_point) / distance
-                } else {
-                    Vec2::zeros()
-                },
+                direction: (obstacle_point - arm_point) * inverse,
                 obstacle: Some(best_index),
             }
         };
