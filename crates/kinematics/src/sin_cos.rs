@@ -11,9 +11,9 @@ use std::f64::consts::FRAC_2_PI;
 
 /// π/2 in three parts: the first two have trailing zero bits so that `k·part`
 /// is exact.
-const PIO2_1: f64 = 1.570_796_326_734_125_614_17;
-const PIO2_2: f64 = 6.077_100_506_303_965_976_60e-11;
-const PIO2_3: f64 = 2.022_266_248_711_166_455_80e-21;
+const PIO2_1: f64 = 1.570_796_326_734_125_6;
+const PIO2_2: f64 = 6.077_100_506_303_966e-11;
+const PIO2_3: f64 = 2.022_266_248_711_166_5e-21;
 
 /// `(sin x, cos x)`.
 #[inline]
