@@ -1,0 +1,57 @@
+//! The error type of the dynamics crate.
+
+use thiserror::Error;
+
+/// Bad model parameters or inputs.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum DynamicsError {
+    /// A vector had the wrong number of entries.
+    #[error("{what}: expected {expected} values, got {got}")]
+    WrongLength {
+        /// Which input.
+        what: &'static str,
+        /// The expected length.
+        expected: usize,
+        /// The given length.
+        got: usize,
+    },
+    /// A parameter outside its valid range.
+    #[error("{what}[{index}] = {value} is invalid: {reason}")]
+    InvalidParameter {
+        /// Which parameter.
+        what: &'static str,
+        /// Its position.
+        index: usize,
+        /// Its value.
+        value: f64,
+        /// What is allowed.
+        reason: &'static str,
+    },
+    /// The inertia matrix could not be factored (singular at this state).
+    #[error("the inertia matrix is singular at this state")]
+    SingularInertia,
+}
+
+pub(crate) fn check(
+    what: &'static str,
+    values: &[f64],
+    expected: usize,
+) -> Result<(), DynamicsError> {
+    if values.len() != expected {
+        return Err(DynamicsError::WrongLength {
+            what,
+            expected,
+            got: values.len(),
+        });
+    }
+    match values.iter().position(|v| !v.is_finite()) {
+        Some(index) => Err(DynamicsError::InvalidParameter {
+            what,
+            index,
+            value: values[index],
+            reason: "must be finite",
+        }),
+        None => Ok(()),
+    }
+}

@@ -1,0 +1,408 @@
+//! The thesis' geared planar arm in absolute angles (Appendix A.2, the
+//! tracking listing's GetParameter, DynamicsParameter and dyn), generalised
+//! to `n` links (THESIS-NOTES Q-Y1, Q-Y2, Q-Y3, Q-Y6, Q-Y7).
+//!
+//! Link `i` has length `l_i`, mass `m_i`, centre of mass `d_i` from its
+//! joint and inertia `z_i` about its joint; rotor `i` (inertia `za_i`, gear
+//! ratio `n_i`, negative when the rotor turns against the joint) sits on link
+//! `i − 1`. Horizontal plane, no gravity.
+
+use crate::error::{DynamicsError, check};
+use crate::linear_solve::solve_in_place;
+
+/// Which plant the integrators step (Q-Y3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Plant {
+    /// The listing's `dyn`: the rotor reaction uses a given (desired)
+    /// acceleration, `g = n (u − M1 q̈_m)`, `q̈ = M⁻¹ (D g − h)`.
+    Code,
+    /// The Lagrangian plant: `H_eff q̈ = D diag(n) u − h`.
+    #[default]
+    Exact,
+}
+
+/// The model's constant matrices (GetParameter), row-major `n × n`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GearedPlanarModel {
+    n: usize,
+    link_lengths: Vec<f64>,
+    gear_ratios: Vec<f64>,
+    mq: Vec<f64>,
+    m0: Vec<f64>,
+    m1: Vec<f64>,
+    p0: Vec<f64>,
+    ut: Vec<f64>,
+}
+
+/// State-dependent matrices and scratch of a [`GearedPlanarModel`].
+#[derive(Debug, Clone)]
+pub struct GearedPlanarWorkspace {
+    /// The listing's inertia matrix `M = P0 cos + M0` (not symmetric, Q-Y2).
+    pub m: Vec<f64>,
+    /// `Ch_ij = P0_ij sin(λ_i − λ_j) λ̇_j` (the Coriolis matrix, Q-Y1).
+    pub ch: Vec<f64>,
+    /// `dM_ij = −P0_ij sin(λ_i − λ_j)(λ̇_i − λ̇_j)` = `Ḣ`.
+    pub dm: Vec<f64>,
+    /// `h = Ch λ̇` (A.33).
+    pub h: Vec<f64>,
+    /// The true inertia `H_eff = M + D diag(n) M1` (symmetric).
+    pub h_eff: Vec<f64>,
+    /// Joint torques `g` of the last code-plant evaluation.
+    pub joint_torques: Vec<f64>,
+    /// Generalised forces of the last plant evaluation.
+    pub generalised_forces: Vec<f64>,
+    /// Accelerations of the last plant evaluation.
+    pub acceleration: Vec<f64>,
+    lu: Vec<f64>,
+    rk: Vec<f64>,
+}
+
+impl GearedPlanarModel {
+    /// The model from the listing's data (all slices of the same length `n ≥ 1`).
+    ///
+    /// # Errors
+    /// Mismatched lengths, non-finite values, non-positive lengths, masses or
+    /// link inertias, negative rotor inertias, zero gear ratios.
+    pub fn new(
+        link_lengths: &[f64],
+        masses: &[f64],
+        com_distances: &[f64],
+        inertias: &[f64],
+        rotor_inertias: &[f64],
+        gear_ratios: &[f64],
+    ) -> Result<GearedPlanarModel, DynamicsError> {
+        let n = link_lengths.len();
+        if n == 0 {
+            return Err(DynamicsError::WrongLength {
+                what: "link_lengths",
+                expected: 1,
+                got: 0,
+            });
+        }
+        for (what, v) in [
+            ("link_lengths", link_lengths),
+            ("masses", masses),
+            ("com_distances", com_distances),
+            ("inertias", inertias),
+            ("rotor_inertias", rotor_inertias),
+            ("gear_ratios", gear_ratios),
+        ] {
+            check(what, v, n)?;
+        }
+        let bad = |what, index: usize, value, reason| {
+            Err(DynamicsError::InvalidParameter {
+                what,
+                index,
+                value,
+                reason,
+            })
+        };
+        for i in 0..n {
+            if link_lengths[i] <= 0.0 {
+                return bad("link_lengths", i, link_lengths[i], "must be > 0");
+            }
+            if masses[i] <= 0.0 {
+                return bad("masses", i, masses[i], "must be > 0");
+            }
+            if inertias[i] <= 0.0 {
+                return bad("inertias", i, inertias[i], "must be > 0");
+            }
+            if rotor_inertias[i] < 0.0 {
+                return bad("rotor_inertias", i, rotor_inertias[i], "must be >= 0");
+            }
+            if gear_ratios[i] == 0.0 {
+                return bad("gear_ratios", i, 0.0, "must not be 0");
+            }
+        }
+        let (l, m, d, za, g) = (
+            link_lengths,
+            masses,
+            com_distances,
+            rotor_inertias,
+            gear_ratios,
+        );
+        let beyond = |i: usize| m[i + 1..].iter().sum::<f64>();
+        // Getmq: inertia of link i about its joint plus the outer masses at its end.
+        let mq: Vec<f64> = (0..n)
+            .map(|i| inertias[i] + beyond(i) * l[i] * l[i])
+            .collect();
+        let mut m0 = vec![0.0; n * n];
+        let mut m1 = vec![0.0; n * n];
+        let mut p0 = vec![0.0; n * n];
+        let mut ut = vec![0.0; n * n];
+        for i in 0..n {
+            // GetM0 (upper off-diagonal only, as listed).
+            if i + 1 < n {
+                m0[i * n + i] = mq[i] + (1.0 - g[i + 1]) * za[i + 1];
+                m0[i * n + i + 1] = g[i + 1] * za[i + 1];
+            } else {
+                m0[i * n + i] = mq[i];
+            }
+            // GetM1: row i = za_i ∂(rotor angle)/∂λ.
+            m1[i * n + i] = g[i] * za[i];
+            if i > 0 {
+                m1[i * n + i - 1] = (1.0 - g[i]) * za[i];
+            }
+            // GetP0: P0_ij = l_i (m_j d_j + l_j Σ_{k>j} m_k), i < j, symmetric.
+            for j in i + 1..n {
+                let value = l[i] * (m[j] * d[j] + l[j] * beyond(j));
+                p0[i * n + j] = value;
+                p0[j * n + i] = value;
+            }
+            // GetTransMatrix: UT = diag(1/n) D⁻¹.
+            for j in i..n {
+                ut[i * n + j] = 1.0 / g[i];
+            }
+        }
+        Ok(GearedPlanarModel {
+            n,
+            link_lengths: l.to_vec(),
+            gear_ratios: g.to_vec(),
+            mq,
+            m0,
+            m1,
+            p0,
+            ut,
+        })
+    }
+
+    /// Number of links.
+    pub fn dof(&self) -> usize {
+        self.n
+    }
+
+    /// Link lengths (m).
+    pub fn link_lengths(&self) -> &[f64] {
+        &self.link_lengths
+    }
+
+    /// Gear ratios.
+    pub fn gear_ratios(&self) -> &[f64] {
+        &self.gear_ratios
+    }
+
+    /// `mq` (Getmq), kg·m².
+    pub fn mq(&self) -> &[f64] {
+        &self.mq
+    }
+
+    /// `M0` (GetM0), row-major.
+    pub fn m0(&self) -> &[f64] {
+        &self.m0
+    }
+
+    /// `M1` (GetM1), row-major.
+    pub fn m1(&self) -> &[f64] {
+        &self.m1
+    }
+
+    /// `P0` (GetP0), row-major.
+    pub fn p0(&self) -> &[f64] {
+        &self.p0
+    }
+
+    /// `UT = diag(1/n) D⁻¹` (GetTransMatrix), row-major: motor torques from
+    /// generalised forces, `u = UT Q`.
+    pub fn ut(&self) -> &[f64] {
+        &self.ut
+    }
+
+    /// A workspace for this model.
+    pub fn new_workspace(&self) -> GearedPlanarWorkspace {
+        let n = self.n;
+        GearedPlanarWorkspace {
+            m: vec![0.0; n * n],
+            ch: vec![0.0; n * n],
+            dm: vec![0.0; n * n],
+            h: vec![0.0; n],
+            h_eff: vec![0.0; n * n],
+            joint_torques: vec![0.0; n],
+            generalised_forces: vec![0.0; n],
+            acceleration: vec![0.0; n],
+            lu: vec![0.0; n * n],
+            rk: vec![0.0; 10 * n],
+        }
+    }
+
+    /// DynamicsParameter at `(λ, λ̇)`: fills `m`, `ch`, `dm`, `h` and `h_eff`.
+    ///
+    /// # Errors
+    /// Wrong lengths or non-finite values.
+    pub fn update(
+        &self,
+        ws: &mut GearedPlanarWorkspace,
+        q: &[f64],
+        dq: &[f64],
+    ) -> Result<(), DynamicsError> {
+        check("q", q, self.n)?;
+        check("dq", dq, self.n)?;
+        self.fill(ws, q, dq);
+        Ok(())
+    }
+
+    fn fill(&self, ws: &mut GearedPlanarWorkspace, q: &[f64], dq: &[f64]) {
+        let n = self.n;
+        for i in 0..n {
+            ws.h[i] = 0.0;
+            for j in 0..n {
+                let k = i * n + j;
+                if i == j {
+                    ws.m[k] = self.m0[k];
+                    ws.ch[k] = 0.0;
+                    ws.dm[k] = 0.0;
+                    continue;
+                }
+                let (s, c) = (q[i] - q[j]).sin_cos();
+                let p = self.p0[k];
+                ws.m[k] = p * c + self.m0[k];
+                ws.ch[k] = p * s * dq[j];
+                ws.dm[k] = -p * s * (dq[i] - dq[j]);
+                ws.h[i] += p * s * dq[j] * dq[j];
+            }
+        }
+        // H_eff = M + D diag(n) M1, (D x)_i = x_i − x_{i+1}.
+        for i in 0..n {
+            for j in 0..n {
+                let own = self.gear_ratios[i] * self.m1[i * n + j];
+                let next = if i + 1 < n {
+                    self.gear_ratios[i + 1] * self.m1[(i + 1) * n + j]
+                } else {
+                    0.0
+                };
+                ws.h_eff[i * n + j] = ws.m[i * n + j] + own - next;
+            }
+        }
+    }
+
+    /// One plant evaluation: accelerations for motor torques `u` (N·m) at
+    /// `(λ, λ̇)`; `ddq_m` is the acceleration the code plant uses for the
+    /// rotor reaction (ignored by the exact plant). Results in `ws`.
+    ///
+    /// # Errors
+    /// Wrong lengths, non-finite values, a singular inertia matrix.
+    pub fn acceleration(
+        &self,
+        ws: &mut GearedPlanarWorkspace,
+        plant: Plant,
+        q: &[f64],
+        dq: &[f64],
+        u: &[f64],
+        ddq_m: &[f64],
+    ) -> Result<(), DynamicsError> {
+        check("q", q, self.n)?;
+        check("dq", dq, self.n)?;
+        check("u", u, self.n)?;
+        check("ddq_m", ddq_m, self.n)?;
+        self.evaluate(ws, plant, q, dq, u, ddq_m)
+    }
+
+    fn evaluate(
+        &self,
+        ws: &mut GearedPlanarWorkspace,
+        plant: Plant,
+        q: &[f64],
+        dq: &[f64],
+        u: &[f64],
+        ddq_m: &[f64],
+    ) -> Result<(), DynamicsError> {
+        let n = self.n;
+        self.fill(ws, q, dq);
+        match plant {
+            Plant::Code => {
+                for i in 0..n {
+                    let reaction: f64 = (0..n).map(|j| self.m1[i * n + j] * ddq_m[j]).sum();
+                    ws.joint_torques[i] = self.gear_ratios[i] * (u[i] - reaction);
+                }
+                ws.lu.copy_from_slice(&ws.m);
+            }
+            Plant::Exact => {
+                for i in 0..n {
+                    ws.joint_torques[i] = self.gear_ratios[i] * u[i];
+                }
+                ws.lu.copy_from_slice(&ws.h_eff);
+            }
+        }
+        for i in 0..n {
+            let next = if i + 1 < n {
+                ws.joint_torques[i + 1]
+            } else {
+                0.0
+            };
+            ws.generalised_forces[i] = ws.joint_torques[i] - next;
+            ws.acceleration[i] = ws.generalised_forces[i] - ws.h[i];
+        }
+        solve_in_place(&mut ws.lu, n, &mut ws.acceleration)
+    }
+
+    /// `V = sᵀ M s` with the listing's `M` at the last update (GetV, Q-Y5).
+    ///
+    /// # Panics
+    /// If `s` does not have `dof` entries.
+    pub fn lyapunov(&self, ws: &GearedPlanarWorkspace, s: &[f64]) -> f64 {
+        let n = self.n;
+        assert_eq!(s.len(), n, "s length");
+        (0..n)
+            .map(|i| s[i] * (0..n).map(|j| ws.m[i * n + j] * s[j]).sum::<f64>())
+            .sum()
+    }
+
+    /// Kinetic energy `½ λ̇ᵀ H_eff λ̇` (J) at the last update.
+    ///
+    /// # Panics
+    /// If `dq` does not have `dof` entries.
+    pub fn kinetic_energy(&self, ws: &GearedPlanarWorkspace, dq: &[f64]) -> f64 {
+        let n = self.n;
+        assert_eq!(dq.len(), n, "dq length");
+        0.5 * (0..n)
+            .map(|i| dq[i] * (0..n).map(|j| ws.h_eff[i * n + j] * dq[j]).sum::<f64>())
+            .sum::<f64>()
+    }
+
+    /// `max |(Ḣ − 2C) + (Ḣ − 2C)ᵀ|` at the last update (0 for a true Coriolis
+    /// matrix), with `Ḣ = dM` and `C = Ch`.
+    pub fn skew_symmetry_residual(&self, ws: &GearedPlanarWorkspace) -> f64 {
+        let n = self.n;
+        let mut worst: f64 = 0.0;
+        for i in 0..n {
+            for j in 0..n {
+                let a = ws.dm[i * n + j] - 2.0 * ws.ch[i * n + j];
+                let b = ws.dm[j * n + i] - 2.0 * ws.ch[j * n + i];
+                worst = worst.max((a + b).abs());
+            }
+        }
+        worst
+    }
+
+    /// One integration step of length `dt` with the motor torques `u` and
+    /// the rotor-reaction acceleration `ddq_m` held constant (Q-R1).
+    ///
+    /// # Errors
+    /// Wrong lengths, non-finite values, a singular inertia matrix.
+    #[allow(clippy::too_many_arguments)]
+    pub fn step(
+        &self,
+        ws: &mut GearedPlanarWorkspace,
+        integrator: crate::Integrator,
+        plant: Plant,
+        dt: f64,
+        q: &mut [f64],
+        dq: &mut [f64],
+        u: &[f64],
+        ddq_m: &[f64],
+    ) -> Result<(), DynamicsError> {
+        check("q", q, self.n)?;
+        check("dq", dq, self.n)?;
+        check("u", u, self.n)?;
+        check("ddq_m", ddq_m, self.n)?;
+        let n = self.n;
+        let mut rk = std::mem::take(&mut ws.rk);
+        let result =
+            crate::integrators::integrate(integrator, n, dt, q, dq, &mut rk, |qq, vv, out| {
+                self.evaluate(ws, plant, qq, vv, u, ddq_m)?;
+                out.copy_from_slice(&ws.acceleration);
+                Ok(())
+            });
+        ws.rk = rk;
+        result
+    }
+}

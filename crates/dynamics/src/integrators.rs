@@ -1,0 +1,113 @@
+//! Second-order integrators for `q̈ = f(q, q̇)` (THESIS-NOTES Q-R1).
+
+use crate::DynamicsError;
+
+/// Which scheme steps the plant.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Integrator {
+    /// The listing's RungeKutta: `k3` from `k2/8`, and `k4` in the position
+    /// update — first order (THESIS-NOTES Q-R1).
+    Code,
+    /// Runge–Kutta–Nyström, Abramowitz & Stegun 25.5.20 (fourth order).
+    #[default]
+    Nystrom,
+    /// Classical fourth-order Runge–Kutta on `(q, q̇)`.
+    Rk4,
+}
+
+/// One step of `integrator` on `(q, dq)`; `accel(q, dq, out)` writes `q̈`.
+/// `scratch` needs `10 n` entries.
+pub(crate) fn integrate(
+    integrator: Integrator,
+    n: usize,
+    dt: f64,
+    q: &mut [f64],
+    dq: &mut [f64],
+    scratch: &mut [f64],
+    mut accel: impl FnMut(&[f64], &[f64], &mut [f64]) -> Result<(), DynamicsError>,
+) -> Result<(), DynamicsError> {
+    let (qp, rest) = scratch.split_at_mut(n);
+    let (vp, rest) = rest.split_at_mut(n);
+    let (k1, rest) = rest.split_at_mut(n);
+    let (k2, rest) = rest.split_at_mut(n);
+    let (k3, rest) = rest.split_at_mut(n);
+    let (k4, rest) = rest.split_at_mut(n);
+    let (l1, rest) = rest.split_at_mut(n);
+    let (l2, rest) = rest.split_at_mut(n);
+    let (l3, _) = rest.split_at_mut(n);
+    // k_i are velocity increments dt·q̈ (the listing's dyn multiplies by dt).
+    let mut stage = |qq: &[f64], vv: &[f64], out: &mut [f64]| -> Result<(), DynamicsError> {
+        accel(qq, vv, out)?;
+        for o in out.iter_mut() {
+            *o *= dt;
+        }
+        Ok(())
+    };
+    match integrator {
+        Integrator::Code | Integrator::Nystrom => {
+            stage(q, dq, k1)?;
+            for j in 0..n {
+                qp[j] = q[j] + dt * dq[j] / 2.0 + dt * k1[j] / 8.0;
+                vp[j] = dq[j] + k1[j] / 2.0;
+            }
+            stage(qp, vp, k2)?;
+            // The listing uses k2/8 here; A&S 25.5.20 uses k1/8.
+            let from = if integrator == Integrator::Code {
+                &*k2
+            } else {
+                &*k1
+            };
+            for j in 0..n {
+                qp[j] = q[j] + dt * dq[j] / 2.0 + dt * from[j] / 8.0;
+                vp[j] = dq[j] + k2[j] / 2.0;
+            }
+            stage(qp, vp, k3)?;
+            for j in 0..n {
+                qp[j] = q[j] + dt * dq[j] + dt * k3[j] / 2.0;
+                vp[j] = dq[j] + k3[j];
+            }
+            stage(qp, vp, k4)?;
+            for j in 0..n {
+                let position = if integrator == Integrator::Code {
+                    k1[j] + k2[j] + k3[j] + k4[j]
+                } else {
+                    k1[j] + k2[j] + k3[j]
+                };
+                q[j] += dt * (dq[j] + position / 6.0);
+                dq[j] += (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]) / 6.0;
+            }
+        }
+        Integrator::Rk4 => {
+            // y = (q, v), y' = (v, a): l = dt·v increments, k = dt·a increments.
+            stage(q, dq, k1)?;
+            for j in 0..n {
+                l1[j] = dt * dq[j];
+                qp[j] = q[j] + l1[j] / 2.0;
+                vp[j] = dq[j] + k1[j] / 2.0;
+            }
+            for j in 0..n {
+                l2[j] = dt * vp[j];
+            }
+            stage(qp, vp, k2)?;
+            for j in 0..n {
+                qp[j] = q[j] + l2[j] / 2.0;
+                vp[j] = dq[j] + k2[j] / 2.0;
+            }
+            for j in 0..n {
+                l3[j] = dt * vp[j];
+            }
+            stage(qp, vp, k3)?;
+            for j in 0..n {
+                qp[j] = q[j] + l3[j];
+                vp[j] = dq[j] + k3[j];
+            }
+            stage(qp, vp, k4)?;
+            for j in 0..n {
+                let l4 = dt * vp[j];
+                q[j] += (l1[j] + 2.0 * l2[j] + 2.0 * l3[j] + l4) / 6.0;
+                dq[j] += (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]) / 6.0;
+            }
+        }
+    }
+    Ok(())
+}
