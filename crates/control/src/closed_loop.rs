@@ -1,0 +1,192 @@
+//! The closed loop of the tracking listing: desired trajectory → controller
+//! → actuator uncertainty → plant and integrator, recording every step.
+
+use manip_dynamics::{GearedPlanarModel, Integrator, Plant};
+
+use crate::{ActuatorUncertainty, ControlError, ControlLaw, Controller, Desired, Quintic};
+
+/// Plant, integrator and time grid of a tracking run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrackingSettings {
+    /// The plant (Q-Y3).
+    pub plant: Plant,
+    /// The integrator (Q-R1).
+    pub integrator: Integrator,
+    /// Control period (s).
+    pub dt: f64,
+    /// Number of control steps.
+    pub steps: usize,
+}
+
+/// One row per control step, taken at `t_k = k·dt` before that step's
+/// integration; vectors are flattened `steps × n`.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct TrackingRecord {
+    /// Coordinates.
+    pub dof: usize,
+    /// `t_k` (s).
+    pub t: Vec<f64>,
+    /// Desired angles (rad).
+    pub q_des: Vec<f64>,
+    /// Measured angles (rad).
+    pub q: Vec<f64>,
+    /// Measured rates (rad/s).
+    pub dq: Vec<f64>,
+    /// Sliding variable (rad/s).
+    pub s: Vec<f64>,
+    /// Commanded motor torques (N·m).
+    pub u: Vec<f64>,
+    /// Applied motor torques after the uncertainty (N·m).
+    pub u_applied: Vec<f64>,
+    /// Boundary layer used (rad/s).
+    pub phi: Vec<f64>,
+    /// `V = sᵀ M s`.
+    pub v: Vec<f64>,
+}
+
+/// Error statistics of a run (over all steps, before each step).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrackingSummary {
+    /// `max_k |q_i − q_d,i|` per joint (rad).
+    pub max_abs_error: Vec<f64>,
+    /// RMS of `q_i − q_d,i` per joint (rad).
+    pub rms_error: Vec<f64>,
+    /// Largest error over joints and steps (rad).
+    pub max_tracking_error: f64,
+    /// RMS over joints and steps (rad).
+    pub rms_tracking_error: f64,
+}
+
+/// Runs the loop from `(q0, dq0)` along the quintic.
+///
+/// # Errors
+/// Bad settings (non-positive dt, zero steps, λ·dt > 1 with the adaptive
+/// layer), wrong initial-state lengths, or a plant failure.
+pub fn run_tracking(
+    model: &GearedPlanarModel,
+    controller: &mut Controller,
+    uncertainty: &mut ActuatorUncertainty,
+    trajectory: &Quintic,
+    q0: &[f64],
+    dq0: &[f64],
+    settings: &TrackingSettings,
+) -> Result<(TrackingRecord, TrackingSummary), ControlError> {
+    let n = model.dof();
+    let dt = settings.dt;
+    if !(dt.is_finite() && dt > 0.0) {
+        return Err(ControlError::InvalidSetting {
+            name: "dt",
+            value: dt,
+            reason: "must be finite and > 0",
+        });
+    }
+    if settings.steps == 0 {
+        return Err(ControlError::InvalidSetting {
+            name: "steps",
+            value: 0.0,
+            reason: "must be at least 1",
+        });
+    }
+    if let ControlLaw::Sliding {
+        lambda,
+        adaptive_phi: true,
+        ..
+    } = controller.law()
+        && lambda * dt > 1.0
+    {
+        return Err(ControlError::InvalidSetting {
+            name: "lambda",
+            value: *lambda,
+            reason: "the adaptive boundary layer needs lambda·dt <= 1 to stay non-negative (Q-C1)",
+        });
+    }
+    for (name, v) in [
+        ("q0", q0),
+        ("dq0", dq0),
+        ("trajectory.start", &trajectory.start[..]),
+        ("trajectory.end", &trajectory.end[..]),
+    ] {
+        if v.len() != n {
+            return Err(ControlError::WrongLength {
+                name,
+                expected: n,
+                got: v.len(),
+            });
+        }
+    }
+    let mut ws = model.new_workspace();
+    let (mut q, mut dq) = (q0.to_vec(), dq0.to_vec());
+    let (mut qd, mut dqd, mut ddqd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let mut applied = vec![0.0; n];
+    let steps = settings.steps;
+    let mut record = TrackingRecord {
+        dof: n,
+        ..TrackingRecord::default()
+    };
+    for v in [
+        &mut record.q_des,
+        &mut record.q,
+        &mut record.dq,
+        &mut record.s,
+        &mut record.u,
+        &mut record.u_applied,
+        &mut record.phi,
+    ] {
+        v.reserve(steps * n);
+    }
+    record.t.reserve(steps);
+    record.v.reserve(steps);
+    let mut max_abs = vec![0.0f64; n];
+    let mut sum_sq = vec![0.0f64; n];
+    for k in 0..steps {
+        let t = k as f64 * dt;
+        trajectory.sample(t, &mut qd, &mut dqd, &mut ddqd);
+        model.update(&mut ws, &q, &dq)?;
+        let u = controller.compute(
+            model,
+            &ws,
+            &q,
+            &dq,
+            Desired {
+                q: &qd,
+                dq: &dqd,
+                ddq: &ddqd,
+            },
+            dt,
+        );
+        uncertainty.apply(u, &mut applied);
+        record.t.push(t);
+        record.q_des.extend_from_slice(&qd);
+        record.q.extend_from_slice(&q);
+        record.dq.extend_from_slice(&dq);
+        record.s.extend_from_slice(&controller.s);
+        record.u.extend_from_slice(&controller.motor);
+        record.u_applied.extend_from_slice(&applied);
+        record.phi.extend_from_slice(&controller.phi);
+        record.v.push(controller.lyapunov);
+        for i in 0..n {
+            let e = q[i] - qd[i];
+            max_abs[i] = max_abs[i].max(e.abs());
+            sum_sq[i] += e * e;
+        }
+        // RungeKutta with the applied torques and ddqm = the desired acceleration (Q-Y3).
+        model.step(
+            &mut ws,
+            settings.integrator,
+            settings.plant,
+            dt,
+            &mut q,
+            &mut dq,
+            &applied,
+            &ddqd,
+        )?;
+    }
+    let rms: Vec<f64> = sum_sq.iter().map(|s| (s / steps as f64).sqrt()).collect();
+    let summary = TrackingSummary {
+        max_tracking_error: max_abs.iter().copied().fold(0.0, f64::max),
+        rms_tracking_error: (sum_sq.iter().sum::<f64>() / (steps * n) as f64).sqrt(),
+        max_abs_error: max_abs,
+        rms_error: rms,
+    };
+    Ok((record, summary))
+}

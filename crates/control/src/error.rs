@@ -1,0 +1,99 @@
+//! The error type of the control crate.
+
+use thiserror::Error;
+
+use crate::ControlLaw;
+
+/// Bad controller settings or a failed closed-loop step.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum ControlError {
+    /// A setting outside its valid range.
+    #[error("{name} = {value} is invalid: {reason}")]
+    InvalidSetting {
+        /// The setting.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// What is allowed.
+        reason: &'static str,
+    },
+    /// A gain vector of the wrong length.
+    #[error("{name}: expected {expected} values, got {got}")]
+    WrongLength {
+        /// The setting.
+        name: &'static str,
+        /// One per coordinate.
+        expected: usize,
+        /// Given.
+        got: usize,
+    },
+    /// The plant failed.
+    #[error(transparent)]
+    Dynamics(#[from] manip_dynamics::DynamicsError),
+}
+
+fn finite(name: &'static str, value: f64) -> Result<(), ControlError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(ControlError::InvalidSetting {
+            name,
+            value,
+            reason: "must be finite",
+        })
+    }
+}
+
+fn vector(name: &'static str, v: &[f64], n: usize) -> Result<(), ControlError> {
+    if v.len() != n {
+        return Err(ControlError::WrongLength {
+            name,
+            expected: n,
+            got: v.len(),
+        });
+    }
+    v.iter().try_for_each(|x| finite(name, *x))
+}
+
+pub(crate) fn check_gains(law: &ControlLaw, n: usize) -> Result<(), ControlError> {
+    match law {
+        ControlLaw::Sliding { lambda, k, phi, .. } => {
+            finite("lambda", *lambda)?;
+            if *lambda <= 0.0 {
+                return Err(ControlError::InvalidSetting {
+                    name: "lambda",
+                    value: *lambda,
+                    reason: "must be > 0",
+                });
+            }
+            vector("k", k, n)?;
+            vector("phi", phi, n)
+        }
+        ControlLaw::ComputedTorque { kp, kd, ki, .. } => {
+            finite("kp", *kp)?;
+            finite("kd", *kd)?;
+            finite("ki", *ki)
+        }
+        ControlLaw::Pid {
+            kp,
+            kd,
+            ki,
+            integral_limit,
+        } => {
+            finite("kp", *kp)?;
+            finite("kd", *kd)?;
+            finite("ki", *ki)?;
+            if let Some(l) = integral_limit
+                && !(l.is_finite() && *l > 0.0)
+            {
+                return Err(ControlError::InvalidSetting {
+                    name: "integral_limit",
+                    value: *l,
+                    reason: "must be finite and > 0",
+                });
+            }
+            Ok(())
+        }
+    }
+}
