@@ -91,17 +91,27 @@ fn demo(out: &Path) -> Result<(), Failure> {
         out.display()
     );
     println!(
-        "{:<22} {:>6} {:>12} {:>12} {:>12} {:>8} {:>8}",
+        "{:<32} {:>6} {:>12} {:>12} {:>12} {:>8} {:>8}",
         "scenario", "steps", "final d_eg", "min d_co", "max |dq|", "reached", "time"
     );
     for b in manip_sim::BUNDLED {
         let scenario = manip_sim::Scenario::from_toml(b.text, Path::new("."))?;
         let run = manip_sim::run(&scenario)?;
         manip_sim::write_run(&out.join(b.name), &run)?;
+        if let Some(t) = &run.tracking {
+            println!(
+                "{:<32} {:>6} tracking: max |q - q_d| {:.3e} rad, rms {:.3e} rad {:>14.1} ms",
+                b.name,
+                t.steps,
+                t.summary.max_tracking_error,
+                t.summary.rms_tracking_error,
+                t.wall_seconds * 1e3
+            );
+        }
         for arm in &run.arms {
             let s = &arm.summary;
             println!(
-                "{:<22} {:>6} {:>10.5} m {:>10.5} m {:>7.3} rad/s {:>8} {:>6.1} ms",
+                "{:<32} {:>6} {:>10.5} m {:>10.5} m {:>7.3} rad/s {:>8} {:>6.1} ms",
                 b.name,
                 s.steps,
                 s.final_goal_distance,
@@ -218,7 +228,7 @@ fn main() -> ExitCode {
                 let description = manip_sim::Scenario::from_toml(b.text, Path::new("."))
                     .map(|s| s.description)
                     .unwrap_or_default();
-                println!("{:<22} {description}", b.name);
+                println!("{:<32} {description}", b.name);
             }
             Ok(())
         }

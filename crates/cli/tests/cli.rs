@@ -278,3 +278,64 @@ fn missing_file_is_bad_input() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("/no/such/scenario.toml"));
 }
+
+#[test]
+fn tracking_scenarios_write_tracking_csv() {
+    let dir = temp_dir("tracking");
+    let out = manip(&[
+        "run",
+        "thesis-track-sliding-60",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let csv = std::fs::read_to_string(dir.join("tracking.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(
+        header.starts_with("t,q_des0,q_des1,q_des2,q_des3,q0,"),
+        "{header}"
+    );
+    assert!(header.ends_with(",phi3,V"));
+    assert_eq!(csv.lines().count(), 3001);
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    let max = summary["max_tracking_error"].as_f64().unwrap();
+    assert!(max > 1e-4 && max < 3e-3, "{max}");
+    assert!(summary["rms_tracking_error"].as_f64().unwrap() < max);
+}
+
+#[test]
+fn bad_tracking_values_exit_2() {
+    let dir = temp_dir("bad-tracking");
+    let good = String::from_utf8(manip(&["show", "thesis-track-sliding-0"]).stdout).unwrap();
+    for (edit, needle) in [
+        (
+            good.replace("lambda = 10.0", "lambda = 2000.0"),
+            "tracking.lambda",
+        ),
+        (
+            good.replace("k = [1.0, 0.8, 0.4, 0.1]", "k = [1.0, 0.8]"),
+            "tracking.k",
+        ),
+        (
+            good.replace("model = \"thesis-4link\"", "model = \"thesis-9link\""),
+            "tracking.model",
+        ),
+        (good.replace("dt = 0.001", "dt = -0.001"), "tracking.dt"),
+        (
+            good.replace("controller = \"sliding\"", "controller = \"slide\""),
+            "tracking.controller",
+        ),
+    ] {
+        let file = dir.join("bad.toml");
+        std::fs::write(&file, &edit).unwrap();
+        let out = manip(&["check", file.to_str().unwrap()]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{needle}: {stderr}");
+        assert!(stderr.contains(needle), "`{needle}` not in {stderr}");
+    }
+}

@@ -5,6 +5,9 @@ use manip_dynamics::{GearedPlanarModel, Integrator, Plant};
 
 use crate::{ActuatorUncertainty, ControlError, ControlLaw, Controller, Desired, Quintic};
 
+/// A desired trajectory: `desired(t, q_d, q̇_d, q̈_d)` writes the reference at `t`.
+pub type DesiredFn<'a> = dyn Fn(f64, &mut [f64], &mut [f64], &mut [f64]) + 'a;
+
 /// Plant, integrator and time grid of a tracking run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TrackingSettings {
@@ -72,6 +75,47 @@ pub fn run_tracking(
     settings: &TrackingSettings,
 ) -> Result<(TrackingRecord, TrackingSummary), ControlError> {
     let n = model.dof();
+    for (name, v) in [
+        ("trajectory.start", &trajectory.start[..]),
+        ("trajectory.end", &trajectory.end[..]),
+    ] {
+        if v.len() != n {
+            return Err(ControlError::WrongLength {
+                name,
+                expected: n,
+                got: v.len(),
+            });
+        }
+    }
+    let sample =
+        |t: f64, q: &mut [f64], dq: &mut [f64], ddq: &mut [f64]| trajectory.sample(t, q, dq, ddq);
+    run_tracking_with(
+        model,
+        controller,
+        uncertainty,
+        &sample,
+        Some(q0),
+        Some(dq0),
+        settings,
+    )
+}
+
+/// Runs the loop along any desired trajectory: `desired(t, q_d, q̇_d, q̈_d)`
+/// writes the reference at time `t`. The start defaults to the desired state
+/// at `t = 0` (eq. 3.13).
+///
+/// # Errors
+/// As [`run_tracking`].
+pub fn run_tracking_with(
+    model: &GearedPlanarModel,
+    controller: &mut Controller,
+    uncertainty: &mut ActuatorUncertainty,
+    desired: &DesiredFn<'_>,
+    q0: Option<&[f64]>,
+    dq0: Option<&[f64]>,
+    settings: &TrackingSettings,
+) -> Result<(TrackingRecord, TrackingSummary), ControlError> {
+    let n = model.dof();
     let dt = settings.dt;
     if !(dt.is_finite() && dt > 0.0) {
         return Err(ControlError::InvalidSetting {
@@ -100,12 +144,11 @@ pub fn run_tracking(
             reason: "the adaptive boundary layer needs lambda·dt <= 1 to stay non-negative (Q-C1)",
         });
     }
-    for (name, v) in [
-        ("q0", q0),
-        ("dq0", dq0),
-        ("trajectory.start", &trajectory.start[..]),
-        ("trajectory.end", &trajectory.end[..]),
-    ] {
+    let (mut qd, mut dqd, mut ddqd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    desired(0.0, &mut qd, &mut dqd, &mut ddqd);
+    let q0 = q0.unwrap_or(&qd).to_vec();
+    let dq0 = dq0.unwrap_or(&dqd).to_vec();
+    for (name, v) in [("q0", &q0), ("dq0", &dq0)] {
         if v.len() != n {
             return Err(ControlError::WrongLength {
                 name,
@@ -115,8 +158,7 @@ pub fn run_tracking(
         }
     }
     let mut ws = model.new_workspace();
-    let (mut q, mut dq) = (q0.to_vec(), dq0.to_vec());
-    let (mut qd, mut dqd, mut ddqd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    let (mut q, mut dq) = (q0, dq0);
     let mut applied = vec![0.0; n];
     let steps = settings.steps;
     let mut record = TrackingRecord {
@@ -140,7 +182,7 @@ pub fn run_tracking(
     let mut sum_sq = vec![0.0f64; n];
     for k in 0..steps {
         let t = k as f64 * dt;
-        trajectory.sample(t, &mut qd, &mut dqd, &mut ddqd);
+        desired(t, &mut qd, &mut dqd, &mut ddqd);
         model.update(&mut ws, &q, &dq)?;
         let u = controller.compute(
             model,

@@ -32,7 +32,9 @@ mod ms_rand;
 mod trajectory;
 mod uncertainty;
 
-pub use closed_loop::{TrackingRecord, TrackingSettings, TrackingSummary, run_tracking};
+pub use closed_loop::{
+    TrackingRecord, TrackingSettings, TrackingSummary, run_tracking, run_tracking_with,
+};
 pub use controller::{ControlLaw, Controller, ControllerModel, Desired, sat_over};
 pub use error::ControlError;
 pub use ms_rand::MsRand;

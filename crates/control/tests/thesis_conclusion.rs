@@ -4,8 +4,8 @@
 //! integrator accuracy, and the closed-loop step allocates nothing.
 
 use manip_control::{
-    ActuatorUncertainty, ControlLaw, Controller, ControllerModel, Desired, NoiseMode, Quintic, TrackingSettings,
-    run_tracking,
+    ActuatorUncertainty, ControlLaw, Controller, ControllerModel, Desired, NoiseMode, Quintic,
+    TrackingSettings, run_tracking,
 };
 use manip_dynamics::{GearedPlanarModel, Integrator, Plant};
 use manip_testdata::{CountingAllocator, allocations};
@@ -26,15 +26,30 @@ fn thesis() -> GearedPlanarModel {
 }
 
 fn path() -> Quintic {
-    Quintic { start: vec![0.3, 0.9, 1.5, 2.0], end: vec![1.1, 0.3, 2.4, 1.3], duration: 2.0 }
+    Quintic {
+        start: vec![0.3, 0.9, 1.5, 2.0],
+        end: vec![1.1, 0.3, 2.4, 1.3],
+        duration: 2.0,
+    }
 }
 
 fn sliding() -> ControlLaw {
-    ControlLaw::Sliding { lambda: 10.0, k: vec![1.0, 0.8, 0.4, 0.1], phi: vec![0.1; 4], adaptive_phi: true, model: ControllerModel::Listing }
+    ControlLaw::Sliding {
+        lambda: 10.0,
+        k: vec![1.0, 0.8, 0.4, 0.1],
+        phi: vec![0.1; 4],
+        adaptive_phi: true,
+        model: ControllerModel::Listing,
+    }
 }
 
 fn computed(model: ControllerModel) -> ControlLaw {
-    ControlLaw::ComputedTorque { kp: 100.0, kd: 20.0, ki: 0.0, model }
+    ControlLaw::ComputedTorque {
+        kp: 100.0,
+        kd: 20.0,
+        ki: 0.0,
+        model,
+    }
 }
 
 fn max_error(law: ControlLaw, noise: f64, plant: Plant, integrator: Integrator) -> f64 {
@@ -42,8 +57,24 @@ fn max_error(law: ControlLaw, noise: f64, plant: Plant, integrator: Integrator) 
     let mut controller = Controller::new(law, 4, 10.0).unwrap();
     let mut uncertainty = ActuatorUncertainty::new(noise, NoiseMode::Code, 1);
     let p = path();
-    let settings = TrackingSettings { plant, integrator, dt: 1e-3, steps: 3000 };
-    run_tracking(&model, &mut controller, &mut uncertainty, &p, &p.start, &[0.0; 4], &settings).unwrap().1.max_tracking_error
+    let settings = TrackingSettings {
+        plant,
+        integrator,
+        dt: 1e-3,
+        steps: 3000,
+    };
+    run_tracking(
+        &model,
+        &mut controller,
+        &mut uncertainty,
+        &p,
+        &p.start,
+        &[0.0; 4],
+        &settings,
+    )
+    .unwrap()
+    .1
+    .max_tracking_error
 }
 
 #[test]
@@ -53,15 +84,26 @@ fn sliding_beats_computed_torque_under_uncertainty() {
     let sliding_60 = max_error(sliding(), 0.6, plant, rk);
     let computed_60 = max_error(computed(ControllerModel::Listing), 0.6, plant, rk);
     // THESIS-NOTES §12: 1.0e-3 (0 %), 1.5e-3 (60 %) against 0.078 rad for computed torque.
-    assert!(computed_60 >= 20.0 * sliding_60, "sliding {sliding_60:e} vs computed {computed_60:e}");
-    assert!(sliding_60 < 2.5 * sliding_0, "sliding degrades from {sliding_0:e} to {sliding_60:e}");
+    assert!(
+        computed_60 >= 20.0 * sliding_60,
+        "sliding {sliding_60:e} vs computed {computed_60:e}"
+    );
+    assert!(
+        sliding_60 < 2.5 * sliding_0,
+        "sliding degrades from {sliding_0:e} to {sliding_60:e}"
+    );
 }
 
 #[test]
 fn exact_model_computed_torque_tracks_to_integrator_accuracy() {
     // With H_eff (rotor feed-forward, Q-Y4), the exact plant and no noise the
     // only error left is the zero-order hold of the torques over dt.
-    let e = max_error(computed(ControllerModel::Effective), 0.0, Plant::Exact, Integrator::Rk4);
+    let e = max_error(
+        computed(ControllerModel::Effective),
+        0.0,
+        Plant::Exact,
+        Integrator::Rk4,
+    );
     assert!(e < 1e-4, "max error {e:e}");
 }
 
@@ -73,14 +115,37 @@ fn closed_loop_step_does_not_allocate() {
     let mut uncertainty = ActuatorUncertainty::new(0.6, NoiseMode::Uniform, 1);
     let p = path();
     let (mut q, mut dq) = (p.start.clone(), vec![0.0; 4]);
-    let (mut qd, mut dqd, mut ddqd, mut applied) = (vec![0.0; 4], vec![0.0; 4], vec![0.0; 4], vec![0.0; 4]);
+    let (mut qd, mut dqd, mut ddqd, mut applied) =
+        (vec![0.0; 4], vec![0.0; 4], vec![0.0; 4], vec![0.0; 4]);
     let before = allocations();
-    for k in 0..500 {
-        p.sample(k as f64 * 1e-3, &mut qd, &mut dqd, &mut ddqd);
+    for k in 0..500u32 {
+        p.sample(f64::from(k) * 1e-3, &mut qd, &mut dqd, &mut ddqd);
         model.update(&mut ws, &q, &dq).unwrap();
-        let u = controller.compute(&model, &ws, &q, &dq, Desired { q: &qd, dq: &dqd, ddq: &ddqd }, 1e-3);
+        let u = controller.compute(
+            &model,
+            &ws,
+            &q,
+            &dq,
+            Desired {
+                q: &qd,
+                dq: &dqd,
+                ddq: &ddqd,
+            },
+            1e-3,
+        );
         uncertainty.apply(u, &mut applied);
-        model.step(&mut ws, Integrator::Nystrom, Plant::Exact, 1e-3, &mut q, &mut dq, &applied, &ddqd).unwrap();
+        model
+            .step(
+                &mut ws,
+                Integrator::Nystrom,
+                Plant::Exact,
+                1e-3,
+                &mut q,
+                &mut dq,
+                &applied,
+                &ddqd,
+            )
+            .unwrap();
     }
     assert_eq!(allocations() - before, 0);
 }

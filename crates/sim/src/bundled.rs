@@ -10,7 +10,7 @@ pub struct BundledScenario {
 }
 
 /// Every bundled scenario, in the order `manip demo` runs them.
-pub const BUNDLED: [BundledScenario; 12] = [
+pub const BUNDLED: [BundledScenario; 16] = [
     BundledScenario {
         name: "thesis-pi-corrected",
         text: include_str!("../scenarios/thesis-pi-corrected.toml"),
@@ -58,6 +58,22 @@ pub const BUNDLED: [BundledScenario; 12] = [
     BundledScenario {
         name: "panda-sphere-sd",
         text: include_str!("../scenarios/panda-sphere-sd.toml"),
+    },
+    BundledScenario {
+        name: "thesis-track-sliding-0",
+        text: include_str!("../scenarios/thesis-track-sliding-0.toml"),
+    },
+    BundledScenario {
+        name: "thesis-track-sliding-60",
+        text: include_str!("../scenarios/thesis-track-sliding-60.toml"),
+    },
+    BundledScenario {
+        name: "thesis-track-computed-torque-0",
+        text: include_str!("../scenarios/thesis-track-computed-torque-0.toml"),
+    },
+    BundledScenario {
+        name: "thesis-track-computed-torque-60",
+        text: include_str!("../scenarios/thesis-track-computed-torque-60.toml"),
     },
 ];
 

@@ -21,10 +21,12 @@ mod output;
 mod runner;
 mod scenario;
 mod scenario_file;
+mod tracking;
 
 pub use bundled::{BUNDLED, BundledScenario, bundled};
 pub use error::ScenarioError;
-pub use output::{summary_json, trajectory_csv, write_run};
-pub use runner::{ArmRun, RunOutput, Summary, Trajectory, run};
+pub use output::{summary_json, tracking_csv, trajectory_csv, write_run};
+pub use runner::{ArmRun, RunOutput, Summary, TrackingRun, Trajectory, run};
 pub use scenario::{ArmSetup, MovingPoint, PlannerChoice, Scenario, ScenarioArm};
 pub use scenario_file::ScenarioFile;
+pub use tracking::{DesiredChoice, TrackingSetup};

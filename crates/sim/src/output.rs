@@ -36,9 +36,47 @@ pub fn trajectory_csv(trajectory: &Trajectory) -> String {
 }
 
 /// The `summary.json` value of a run: the summary of a single arm, or for two
-/// arms the worst case over both with the per-arm summaries under `arms`.
+/// arms the worst case over both with the per-arm summaries under `arms`;
+/// tracking runs add `max_tracking_error` and `rms_tracking_error` (and, for
+/// tracking-only scenarios, the planner fields are `null`).
 pub fn summary_json(run: &RunOutput) -> serde_json::Value {
+    let mut value = planner_summary(run);
+    if let (Some(t), serde_json::Value::Object(map)) = (&run.tracking, &mut value) {
+        map.insert(
+            "max_tracking_error".into(),
+            serde_json::json!(t.summary.max_tracking_error),
+        );
+        map.insert(
+            "rms_tracking_error".into(),
+            serde_json::json!(t.summary.rms_tracking_error),
+        );
+        map.insert(
+            "max_abs_error".into(),
+            serde_json::json!(t.summary.max_abs_error),
+        );
+        map.insert("rms_error".into(), serde_json::json!(t.summary.rms_error));
+        if run.arms.is_empty() {
+            map.insert("steps".into(), serde_json::json!(t.steps));
+            map.insert("wall_seconds".into(), serde_json::json!(t.wall_seconds));
+        }
+    }
+    value
+}
+
+fn planner_summary(run: &RunOutput) -> serde_json::Value {
     let to_value = |s| serde_json::to_value(s).unwrap_or(serde_json::Value::Null);
+    if run.arms.is_empty() {
+        return serde_json::json!({
+            "scenario": run.scenario,
+            "final_goal_distance": null,
+            "min_goal_distance": null,
+            "min_clearance": null,
+            "max_joint_rate": null,
+            "max_limit_violation": 0.0,
+            "reached": null,
+            "collided": false,
+        });
+    }
     if run.arms.len() == 1 {
         return to_value(&run.arms[0].summary);
     }
@@ -97,6 +135,43 @@ pub fn write_run(dir: &Path, run: &RunOutput) -> Result<(), ScenarioError> {
             )?;
         }
     }
+    if let Some(t) = &run.tracking {
+        write(&dir.join("tracking.csv"), &tracking_csv(&t.record))?;
+    }
     let json = serde_json::to_string_pretty(&summary_json(run)).unwrap_or_default();
     write(&dir.join("summary.json"), &(json + "\n"))
+}
+
+/// The CSV text of a tracking record (SCENARIO-FORMAT.md `tracking.csv`).
+pub fn tracking_csv(record: &manip_control::TrackingRecord) -> String {
+    let n = record.dof;
+    let groups: [(&str, &Vec<f64>); 7] = [
+        ("q_des", &record.q_des),
+        ("q", &record.q),
+        ("dq", &record.dq),
+        ("s", &record.s),
+        ("u", &record.u),
+        ("u_applied", &record.u_applied),
+        ("phi", &record.phi),
+    ];
+    let mut header = vec!["t".to_owned()];
+    for (name, _) in &groups {
+        header.extend((0..n).map(|i| format!("{name}{i}")));
+    }
+    header.push("V".to_owned());
+    let mut out = header.join(",");
+    out.push('\n');
+    for k in 0..record.t.len() {
+        out.push_str(&number(record.t[k]));
+        for (_, values) in &groups {
+            for v in &values[k * n..(k + 1) * n] {
+                out.push(',');
+                out.push_str(&number(*v));
+            }
+        }
+        out.push(',');
+        out.push_str(&number(record.v[k]));
+        out.push('\n');
+    }
+    out
 }

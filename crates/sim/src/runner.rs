@@ -91,13 +91,28 @@ pub struct ArmRun {
     pub summary: Summary,
 }
 
-/// What a run produced: one recording per arm.
+/// What a tracking run produced.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrackingRun {
+    /// Every control step.
+    pub record: manip_control::TrackingRecord,
+    /// Error statistics.
+    pub summary: manip_control::TrackingSummary,
+    /// Control steps.
+    pub steps: usize,
+    /// Wall-clock time (s).
+    pub wall_seconds: f64,
+}
+
+/// What a run produced: one recording per planned arm, and the tracking run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunOutput {
     /// Scenario name.
     pub scenario: String,
-    /// One per arm.
+    /// One per arm (empty for tracking-only scenarios).
     pub arms: Vec<ArmRun>,
+    /// The tracking run, if the scenario has one.
+    pub tracking: Option<TrackingRun>,
 }
 
 /// Accumulates the summary while recording.
@@ -187,14 +202,29 @@ fn run_error(step: usize) -> impl Fn(manip_planning::PlanningError) -> ScenarioE
 /// # Errors
 /// [`ScenarioError::Run`] if a planner step fails (non-finite rates).
 pub fn run(scenario: &Scenario) -> Result<RunOutput, ScenarioError> {
-    let arms = if scenario.arms.len() == 2 {
-        run_dual(scenario)?
-    } else {
-        vec![run_single(&scenario.name, &scenario.arms[0])?]
+    let arms = match scenario.arms.len() {
+        0 => Vec::new(),
+        2 => run_dual(scenario)?,
+        _ => vec![run_single(&scenario.name, &scenario.arms[0])?],
+    };
+    let tracking = match &scenario.tracking {
+        None => None,
+        Some(setup) => {
+            let start = Instant::now();
+            let plan = arms.first().map(|a| (&a.trajectory, scenario.arms[0].dt));
+            let (record, summary) = crate::tracking::run_tracking(setup, plan)?;
+            Some(TrackingRun {
+                record,
+                summary,
+                steps: setup.settings.steps,
+                wall_seconds: start.elapsed().as_secs_f64(),
+            })
+        }
     };
     Ok(RunOutput {
         scenario: scenario.name.clone(),
         arms,
+        tracking,
     })
 }
 

@@ -125,6 +125,8 @@ pub struct Scenario {
     pub arms: Vec<ArmSetup>,
     /// Dual arm: points per link each arm sees of the other.
     pub points_per_link: usize,
+    /// Tracking control, if the scenario has a `[tracking]` table.
+    pub tracking: Option<crate::tracking::TrackingSetup>,
 }
 
 impl Scenario {
@@ -156,13 +158,22 @@ impl Scenario {
     }
 
     fn from_file(file: &ScenarioFile, base_dir: &Path) -> Result<Scenario, ScenarioError> {
-        if file.tracking.is_some() {
-            return Err(ScenarioError::Unsupported {
-                key: "tracking".into(),
-                message: "tracking control is not available in this version of manip; remove the [tracking] table".into(),
-            });
-        }
-        let arms = if let Some(entries) = &file.arms {
+        let tracking_only = file.tracking.is_some() && file.arm.is_none() && file.arms.is_none();
+        let arms = if tracking_only {
+            for (key, present) in [
+                ("initial", file.initial.is_some()),
+                ("goal", file.goal.is_some()),
+                ("planner", file.planner.is_some()),
+            ] {
+                if present {
+                    return Err(ScenarioError::invalid(
+                        key,
+                        "a tracking-only scenario has no [arm]; give [arm] too, or remove this table",
+                    ));
+                }
+            }
+            Vec::new()
+        } else if let Some(entries) = &file.arms {
             for key in ["arm", "initial", "goal", "planner"] {
                 let present = match key {
                     "arm" => file.arm.is_some(),
@@ -238,11 +249,16 @@ impl Scenario {
                 "must be at least 1",
             ));
         }
+        let tracking = match &file.tracking {
+            Some(spec) => Some(crate::tracking::build_tracking(spec, arms.first())?),
+            None => None,
+        };
         Ok(Scenario {
             name: file.name.clone(),
             description: file.description.clone(),
             arms,
             points_per_link,
+            tracking,
         })
     }
 }

@@ -24,8 +24,8 @@ pub struct ScenarioFile {
     pub obstacles: Vec<ObstacleSpec>,
     /// The planner.
     pub planner: Option<PlannerSpec>,
-    /// Tracking (not available in this version).
-    pub tracking: Option<toml::Value>,
+    /// Tracking control of a geared planar arm.
+    pub tracking: Option<TrackingSpec>,
     /// Dual-arm scenarios: one entry per arm.
     pub arms: Option<Vec<DualArmEntry>>,
     /// Dual arm: points per link of each arm seen by the other (default 1).
@@ -306,4 +306,161 @@ pub struct DualArmEntry {
     pub obstacles: Vec<ObstacleSpec>,
     /// Its planner (pseudo-inverse).
     pub planner: PlannerSpec,
+}
+
+/// `[tracking]`.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct TrackingSpec {
+    /// `exact` (default) | `code`.
+    pub plant: Option<PlantSpec>,
+    /// A bundled dynamic model name (`thesis-4link`) or an inline table.
+    pub model: ModelSpec,
+    /// `code` | `nystrom` (default) | `rk4`.
+    pub integrator: Option<IntegratorSpec>,
+    /// Control period (s).
+    pub dt: f64,
+    /// Control steps.
+    pub steps: usize,
+    /// `"plan"` or `{ quintic = { from, to, duration } }`.
+    pub desired: DesiredSpec,
+    /// `sliding` | `computed-torque` | `pid`.
+    pub controller: ControllerSpec,
+    /// Sliding: λ (1/s); also used to record `s` and `V` for the other laws (default 10).
+    pub lambda: Option<f64>,
+    /// Sliding: robust gains (N·m).
+    pub k: Option<Vec<f64>>,
+    /// Sliding: boundary layer (rad/s), initial value when adaptive.
+    pub phi: Option<Vec<f64>>,
+    /// Sliding: the listing's adaptive layer (default true).
+    pub adaptive_phi: Option<bool>,
+    /// Computed torque / PID: k_P.
+    pub kp: Option<f64>,
+    /// Computed torque / PID: k_D.
+    pub kd: Option<f64>,
+    /// Computed torque / PID: k_I (default 0).
+    pub ki: Option<f64>,
+    /// PID: anti-windup clamp of the integral (rad·s).
+    pub integral_limit: Option<f64>,
+    /// Model-based laws: `listing` (default, M and Ch) | `effective` (H_eff).
+    pub controller_model: Option<ControllerModelSpec>,
+    /// Actuator uncertainty (default 0).
+    pub noise: Option<f64>,
+    /// `code` (default) | `uniform` | `gain`.
+    pub noise_mode: Option<NoiseModeSpec>,
+    /// Seed of the Microsoft C generator (default 1).
+    pub seed: Option<u32>,
+    /// Actual start (default: the desired start, eq. 3.13).
+    pub q0: Option<Vec<f64>>,
+    /// Actual start rate (default: the desired rate at t = 0).
+    pub dq0: Option<Vec<f64>>,
+}
+
+/// `tracking.model`.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(untagged)]
+pub enum ModelSpec {
+    /// A bundled model.
+    Named(String),
+    /// The listing's GetParameter data.
+    Inline(InlineModelSpec),
+}
+
+/// `[tracking.model]`.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct InlineModelSpec {
+    /// Link lengths (m).
+    pub link_lengths: Vec<f64>,
+    /// Masses (kg).
+    pub masses: Vec<f64>,
+    /// Joint to centre of mass (m).
+    pub com_distances: Vec<f64>,
+    /// Inertias about the joints (kg·m²).
+    pub inertias: Vec<f64>,
+    /// Rotor inertias (kg·m²).
+    pub rotor_inertias: Vec<f64>,
+    /// Gear ratios.
+    pub gear_ratios: Vec<f64>,
+}
+
+/// `tracking.desired`.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(untagged)]
+pub enum DesiredSpec {
+    /// `"plan"`.
+    Plan(String),
+    /// `{ quintic = { … } }`.
+    Quintic {
+        /// The quintic.
+        quintic: QuinticSpec,
+    },
+}
+
+/// A rest-to-rest quintic.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct QuinticSpec {
+    /// Start (rad).
+    pub from: Vec<f64>,
+    /// End (rad).
+    pub to: Vec<f64>,
+    /// Move time (s).
+    pub duration: f64,
+}
+
+/// `tracking.plant`.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum PlantSpec {
+    /// Lagrangian.
+    Exact,
+    /// The listing's dyn.
+    Code,
+}
+
+/// `tracking.integrator`.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum IntegratorSpec {
+    /// The listing's RungeKutta.
+    Code,
+    /// A&S 25.5.20.
+    Nystrom,
+    /// Classical RK4.
+    Rk4,
+}
+
+/// `tracking.controller`.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum ControllerSpec {
+    /// Sliding surface.
+    Sliding,
+    /// Computed torque.
+    ComputedTorque,
+    /// PID.
+    Pid,
+}
+
+/// `tracking.controller_model`.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum ControllerModelSpec {
+    /// M and Ch of the listing.
+    Listing,
+    /// H_eff.
+    Effective,
+}
+
+/// `tracking.noise_mode`.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum NoiseModeSpec {
+    /// Integer division (the listing).
+    Code,
+    /// Uniform draw.
+    Uniform,
+    /// Constant gain.
+    Gain,
 }

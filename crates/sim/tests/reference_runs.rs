@@ -87,3 +87,71 @@ fn corrected_scenario_reproduces_its_reference_run() {
 fn steepest_descent_scenario_reproduces_its_reference_run() {
     replay("thesis-sd-v6", "run_sd_8link.json", false);
 }
+
+/// The bundled computed-torque scenario reproduces `run_track_thesis_computed_torque_noise0`
+/// point by point from `tracking.csv` (every 10th step is recorded there).
+#[test]
+fn tracking_scenario_reproduces_its_reference_run() {
+    let text = manip_sim::bundled("thesis-track-computed-torque-0")
+        .unwrap()
+        .text;
+    let scenario = manip_sim::Scenario::from_toml(text, Path::new(".")).unwrap();
+    let run = manip_sim::run(&scenario).unwrap();
+    let csv = manip_sim::tracking_csv(&run.tracking.as_ref().unwrap().record);
+    let (header, rows) = parse_csv(&csv);
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| h == name)
+            .unwrap_or_else(|| panic!("column {name}"))
+    };
+    let reference = load_file("run_track_thesis_computed_torque_noise0.json");
+    let records = &reference["records"];
+    let every = reference["records_every_steps"].as_u64().unwrap() as usize;
+    for (row, t) in records["t_s"].as_array().unwrap().iter().enumerate() {
+        let r = &rows[row * every];
+        assert_close(
+            "tracking",
+            "t",
+            r[col("t")],
+            t.as_f64().unwrap(),
+            (1e-12, 0.0),
+        );
+        for (field, prefix) in [
+            ("q_rad", "q"),
+            ("s_rad_per_s", "s"),
+            ("u_motor_Nm", "u"),
+            ("u1_motor_Nm", "u_applied"),
+        ] {
+            let expected = flat(&records[field][row]);
+            for i in 0..4 {
+                let a = r[col(&format!("{prefix}{i}"))];
+                assert_close(
+                    "tracking",
+                    &format!("row {row} {prefix}{i}"),
+                    a,
+                    expected[i],
+                    tolerance(&reference, field),
+                );
+            }
+        }
+        assert_close(
+            "tracking",
+            "V",
+            r[col("V")],
+            records["V"][row].as_f64().unwrap(),
+            tolerance(&reference, "V"),
+        );
+    }
+    let summary = manip_sim::summary_json(&run);
+    let expected = reference["summary"]["max_abs_e_all_joints_rad"]
+        .as_f64()
+        .unwrap();
+    assert_close(
+        "tracking",
+        "max_tracking_error",
+        summary["max_tracking_error"].as_f64().unwrap(),
+        expected,
+        (1e-9, 1e-7),
+    );
+}
