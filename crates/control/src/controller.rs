@@ -92,6 +92,7 @@ pub struct Controller {
     pub lyapunov: f64,
     reference: Vec<f64>,
     reference_rate: Vec<f64>,
+    belief: Option<(GearedPlanarModel, GearedPlanarWorkspace)>,
 }
 
 /// `sat(s/φ)`, and `sgn(s)` (with `sgn(0) = 0`) for `φ ≤ 0` (Q-C1).
@@ -135,7 +136,29 @@ impl Controller {
             lyapunov: 0.0,
             reference: vec![0.0; n],
             reference_rate: vec![0.0; n],
+            belief: None,
         })
+    }
+
+    /// The same controller computing with its own model of the arm (for
+    /// example [`GearedPlanarModel::with_parameter_errors`] of the plant):
+    /// `M`, `Ch`, `H_eff`, `UT` and `V` then come from this model at the
+    /// measured state, whatever workspace `compute` is given.
+    ///
+    /// # Errors
+    /// [`ControlError::WrongLength`] if the model has another number of
+    /// coordinates than the controller.
+    pub fn with_model(mut self, model: GearedPlanarModel) -> Result<Controller, ControlError> {
+        if model.dof() != self.s.len() {
+            return Err(ControlError::WrongLength {
+                name: "controller model",
+                expected: self.s.len(),
+                got: model.dof(),
+            });
+        }
+        let ws = model.new_workspace();
+        self.belief = Some((model, ws));
+        Ok(self)
     }
 
     /// The law.
@@ -146,6 +169,10 @@ impl Controller {
     /// Computes the motor torques for the measured `(q, q̇)`; `ws` must hold
     /// the model at `(q, q̇)` (after `GearedPlanarModel::update`). `dt` (s)
     /// advances the adaptive layer and the integral.
+    ///
+    /// # Panics
+    /// If a model set with [`Controller::with_model`] has another size than
+    /// the state.
     pub fn compute(
         &mut self,
         model: &GearedPlanarModel,
@@ -155,6 +182,31 @@ impl Controller {
         desired: Desired<'_>,
         dt: f64,
     ) -> &[f64] {
+        let mut belief = self.belief.take();
+        let (model, ws) = match &mut belief {
+            Some((own, own_ws)) => {
+                // The measured state is finite (the plant produced it); a
+                // failure here would be a length mismatch, a programmer error.
+                own.update(own_ws, q, dq)
+                    .expect("controller model of the plant's size");
+                (&*own, &*own_ws)
+            }
+            None => (model, ws),
+        };
+        self.compute_with(model, ws, q, dq, desired, dt);
+        self.belief = belief;
+        &self.motor
+    }
+
+    fn compute_with(
+        &mut self,
+        model: &GearedPlanarModel,
+        ws: &GearedPlanarWorkspace,
+        q: &[f64],
+        dq: &[f64],
+        desired: Desired<'_>,
+        dt: f64,
+    ) {
         let n = model.dof();
         let lambda = self.lambda_for_s;
         for i in 0..n {
@@ -235,6 +287,5 @@ impl Controller {
             self.motor[i] = (0..n).map(|j| ut[i * n + j] * self.generalised[j]).sum();
         }
         self.lyapunov = model.lyapunov(ws, &self.s);
-        &self.motor
     }
 }

@@ -26,6 +26,10 @@ pub enum Plant {
 pub struct GearedPlanarModel {
     n: usize,
     link_lengths: Vec<f64>,
+    masses: Vec<f64>,
+    com_distances: Vec<f64>,
+    inertias: Vec<f64>,
+    rotor_inertias: Vec<f64>,
     gear_ratios: Vec<f64>,
     mq: Vec<f64>,
     m0: Vec<f64>,
@@ -157,6 +161,10 @@ impl GearedPlanarModel {
         Ok(GearedPlanarModel {
             n,
             link_lengths: l.to_vec(),
+            masses: m.to_vec(),
+            com_distances: d.to_vec(),
+            inertias: inertias.to_vec(),
+            rotor_inertias: za.to_vec(),
             gear_ratios: g.to_vec(),
             mq,
             m0,
@@ -164,6 +172,51 @@ impl GearedPlanarModel {
             p0,
             ut,
         })
+    }
+
+    /// The same arm with its link masses and link inertias multiplied by
+    /// the given factors (model mismatch: a controller that believes this
+    /// model while the plant is the original).
+    ///
+    /// # Errors
+    /// Factors of the wrong length, or that make a mass or inertia ≤ 0.
+    pub fn with_parameter_errors(
+        &self,
+        mass_factors: &[f64],
+        inertia_factors: &[f64],
+    ) -> Result<GearedPlanarModel, DynamicsError> {
+        check("mass_factors", mass_factors, self.n)?;
+        check("inertia_factors", inertia_factors, self.n)?;
+        let masses: Vec<f64> = self
+            .masses
+            .iter()
+            .zip(mass_factors)
+            .map(|(m, f)| m * f)
+            .collect();
+        let inertias: Vec<f64> = self
+            .inertias
+            .iter()
+            .zip(inertia_factors)
+            .map(|(z, f)| z * f)
+            .collect();
+        GearedPlanarModel::new(
+            &self.link_lengths,
+            &masses,
+            &self.com_distances,
+            &inertias,
+            &self.rotor_inertias,
+            &self.gear_ratios,
+        )
+    }
+
+    /// Link masses (kg).
+    pub fn masses(&self) -> &[f64] {
+        &self.masses
+    }
+
+    /// Link inertias about their joints (kg·m²).
+    pub fn inertias(&self) -> &[f64] {
+        &self.inertias
     }
 
     /// Number of links.
