@@ -80,6 +80,7 @@ fn run_command(scenario: &str, out: &Path) -> Result<(), Failure> {
     let scenario = load_scenario(scenario)?;
     let run = manip_sim::run(&scenario)?;
     manip_sim::write_run(out, &run)?;
+    manip_sim::write_figures(out, &manip_sim::figures(&scenario, &run))?;
     let s = manip_sim::summary_json(&run);
     println!("{}", serde_json::to_string_pretty(&s).unwrap_or_default());
     Ok(())
@@ -94,10 +95,19 @@ fn demo(out: &Path) -> Result<(), Failure> {
         "{:<32} {:>6} {:>12} {:>12} {:>12} {:>8} {:>8}",
         "scenario", "steps", "final d_eg", "min d_co", "max |dq|", "reached", "time"
     );
+    let mut entries = Vec::new();
     for b in manip_sim::BUNDLED {
         let scenario = manip_sim::Scenario::from_toml(b.text, Path::new("."))?;
         let run = manip_sim::run(&scenario)?;
         manip_sim::write_run(&out.join(b.name), &run)?;
+        let figures = manip_sim::figures(&scenario, &run);
+        manip_sim::write_figures(&out.join(b.name), &figures)?;
+        entries.push(manip_sim::ReportEntry {
+            name: b.name.to_owned(),
+            description: scenario.description.clone(),
+            summary: manip_sim::summary_json(&run),
+            figures,
+        });
         if let Some(t) = &run.tracking {
             println!(
                 "{:<32} {:>6} tracking: max |q - q_d| {:.3e} rad, rms {:.3e} rad {:>14.1} ms",
@@ -122,7 +132,12 @@ fn demo(out: &Path) -> Result<(), Failure> {
             );
         }
     }
-    println!();
+    let index = out.join("index.html");
+    std::fs::write(&index, manip_sim::html_report(&entries)).map_err(|e| Failure {
+        code: 1,
+        message: format!("{}: {e}", index.display()),
+    })?;
+    println!("\nreport: {}\n", index.display());
     kinematics_tour().map_err(|message| Failure { code: 1, message })
 }
 

@@ -59,6 +59,7 @@ pub struct GearedPlanarWorkspace {
     pub acceleration: Vec<f64>,
     lu: Vec<f64>,
     rk: Vec<f64>,
+    trig: Vec<f64>,
 }
 
 impl GearedPlanarModel {
@@ -274,6 +275,7 @@ impl GearedPlanarModel {
             acceleration: vec![0.0; n],
             lu: vec![0.0; n * n],
             rk: vec![0.0; 10 * n],
+            trig: vec![0.0; 2 * n],
         }
     }
 
@@ -295,8 +297,15 @@ impl GearedPlanarModel {
 
     fn fill(&self, ws: &mut GearedPlanarWorkspace, q: &[f64], dq: &[f64]) {
         let n = self.n;
+        // sin/cos of each angle once; differences by the addition formulas.
+        for (i, &qi) in q.iter().enumerate() {
+            let (s, c) = qi.sin_cos();
+            ws.trig[2 * i] = s;
+            ws.trig[2 * i + 1] = c;
+        }
         for i in 0..n {
             ws.h[i] = 0.0;
+            let (si, ci) = (ws.trig[2 * i], ws.trig[2 * i + 1]);
             for j in 0..n {
                 let k = i * n + j;
                 if i == j {
@@ -305,7 +314,8 @@ impl GearedPlanarModel {
                     ws.dm[k] = 0.0;
                     continue;
                 }
-                let (s, c) = (q[i] - q[j]).sin_cos();
+                let (sj, cj) = (ws.trig[2 * j], ws.trig[2 * j + 1]);
+                let (s, c) = (si * cj - ci * sj, ci * cj + si * sj);
                 let p = self.p0[k];
                 ws.m[k] = p * c + self.m0[k];
                 ws.ch[k] = p * s * dq[j];

@@ -1,0 +1,387 @@
+//! Figures (SVG) of a run and the HTML report of `manip demo`.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use manip_kinematics::{ArmModel, Vec2};
+
+use crate::error::ScenarioError;
+use crate::scenario::{Scenario, ScenarioArm};
+use crate::svg_plot::{Chart, Series, line_chart};
+use crate::{RunOutput, Trajectory};
+
+/// One figure: a file name and its SVG text.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Figure {
+    /// File name (`*.svg`).
+    pub file: String,
+    /// What it shows.
+    pub caption: String,
+    /// The SVG document.
+    pub svg: String,
+}
+
+fn columns(trajectory: &Trajectory, prefix: &str, n: usize) -> Vec<Vec<f64>> {
+    (0..n)
+        .map(|i| {
+            trajectory
+                .column(&format!("{prefix}{i}"))
+                .unwrap_or_default()
+        })
+        .collect()
+}
+
+fn chart(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    log_y: bool,
+    x: &[f64],
+    ys: &[(String, Vec<f64>)],
+) -> String {
+    let series: Vec<Series<'_>> = ys.iter().map(|(name, y)| Series { name, x, y }).collect();
+    line_chart(
+        &Chart {
+            title,
+            x_label,
+            y_label,
+            log_y,
+        },
+        &series,
+    )
+}
+
+/// `x,y x,y …` of a polyline.
+fn polyline_points(points: impl Iterator<Item = (f64, f64)>) -> String {
+    let mut out = String::new();
+    for (x, y) in points {
+        let _ = write!(out, "{x:.1},{y:.1} ");
+    }
+    out
+}
+
+/// The arm drawn every `every` steps with the obstacles (at the end) and the
+/// end-effector path (Fig. 2.14/2.15).
+fn arm_snapshots(
+    arm: &manip_kinematics::PlanarChain,
+    trajectory: &Trajectory,
+    obstacles: &[Vec2],
+    goal: Vec2,
+) -> String {
+    let n = arm.dof();
+    let mut ws = arm.new_workspace();
+    let rows = trajectory.rows();
+    let mut frames: Vec<Vec<Vec2>> = Vec::new();
+    let mut tip = Vec::new();
+    for r in 0..rows {
+        let q = &trajectory.row(r)[1..=n];
+        if arm.update(&mut ws, q).is_err() {
+            continue;
+        }
+        tip.push(arm.tip_position(&ws));
+        if r % (rows / 8).max(1) == 0 || r + 1 == rows {
+            frames.push(ws.joint_positions().to_vec());
+        }
+    }
+    let all: Vec<Vec2> = frames
+        .iter()
+        .flatten()
+        .copied()
+        .chain(obstacles.iter().copied())
+        .chain([goal])
+        .collect();
+    let (mut lo, mut hi) = (Vec2::repeat(f64::INFINITY), Vec2::repeat(f64::NEG_INFINITY));
+    for p in &all {
+        lo = lo.inf(p);
+        hi = hi.sup(p);
+    }
+    let span = (hi - lo).max().max(1e-6) * 1.1;
+    let center = (lo + hi) / 2.0;
+    let size = 420.0;
+    let map = |p: &Vec2| {
+        (
+            (p.x - center.x) / span * size + size / 2.0 + 10.0,
+            size / 2.0 - (p.y - center.y) / span * size + 30.0,
+        )
+    };
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="440" height="470" viewBox="0 0 440 470" font-family="sans-serif" font-size="12">"#
+    );
+    let _ = writeln!(
+        out,
+        r##"<rect width="440" height="470" fill="#ffffff"/><text x="220" y="18" font-size="13" text-anchor="middle">The arm every {} steps; tip path (blue)</text><text x="220" y="34" font-size="11" text-anchor="middle">obstacles red, goal green</text>"##,
+        (rows / 8).max(1)
+    );
+    for (k, frame) in frames.iter().enumerate() {
+        let shade = 200 - 150 * k / frames.len().max(1);
+        let points = polyline_points(frame.iter().map(&map));
+        let _ = writeln!(
+            out,
+            r#"<polyline fill="none" stroke="rgb({shade},{shade},{shade})" stroke-width="2" points="{}"/>"#,
+            points.trim_end()
+        );
+    }
+    let path = polyline_points(tip.iter().map(&map));
+    let _ = writeln!(
+        out,
+        r##"<polyline fill="none" stroke="#1f77b4" stroke-width="1.5" points="{}"/>"##,
+        path.trim_end()
+    );
+    for o in obstacles {
+        let (x, y) = map(o);
+        let _ = writeln!(
+            out,
+            r##"<circle cx="{x:.1}" cy="{y:.1}" r="5" fill="#d62728"/>"##
+        );
+    }
+    let (gx, gy) = map(&goal);
+    let _ = writeln!(
+        out,
+        r##"<circle cx="{gx:.1}" cy="{gy:.1}" r="5" fill="#2ca02c"/>"##
+    );
+    let _ = writeln!(
+        out,
+        r#"<text x="220" y="462" text-anchor="middle">scale: the frame is {span:.2} m wide</text>"#
+    );
+    out.push_str("</svg>\n");
+    out
+}
+
+/// The figures of a run: joint angles and rates (Fig. 2.2/2.13), goal
+/// distance and clearance (Fig. 2.2), the task determinants on a log axis
+/// (Fig. 2.3/2.4), the arm at intervals (Fig. 2.14/2.15), and for tracking
+/// runs the error per joint and the motor torques (Fig. 3.2/3.3).
+pub fn figures(scenario: &Scenario, run: &RunOutput) -> Vec<Figure> {
+    let mut out = Vec::new();
+    for (a, (arm_run, setup)) in run.arms.iter().zip(&scenario.arms).enumerate() {
+        let tag = if run.arms.len() > 1 {
+            format!("-arm{a}")
+        } else {
+            String::new()
+        };
+        let t = &arm_run.trajectory;
+        let x = t.column("t").unwrap_or_default();
+        let n = t.dof;
+        let named = |prefix: &str, label: &str| -> Vec<(String, Vec<f64>)> {
+            columns(t, prefix, n)
+                .into_iter()
+                .enumerate()
+                .map(|(i, v)| (format!("{label}{i}"), v))
+                .collect()
+        };
+        out.push(Figure {
+            file: format!("angles{tag}.svg"),
+            caption: "Planned joint angles".into(),
+            svg: chart(
+                "Planned joint angles",
+                "t (s)",
+                "q (rad)",
+                false,
+                &x,
+                &named("q", "q"),
+            ),
+        });
+        out.push(Figure {
+            file: format!("rates{tag}.svg"),
+            caption: "Planned joint rates".into(),
+            svg: chart(
+                "Planned joint rates",
+                "t (s)",
+                "dq/dt (rad/s)",
+                false,
+                &x,
+                &named("dq", "dq"),
+            ),
+        });
+        let distances = vec![
+            (
+                "goal distance".to_owned(),
+                t.column("goal_distance").unwrap_or_default(),
+            ),
+            (
+                "link clearance".to_owned(),
+                t.column("clearance").unwrap_or_default(),
+            ),
+            (
+                "end-effector clearance".to_owned(),
+                t.column("ee_clearance").unwrap_or_default(),
+            ),
+        ];
+        out.push(Figure {
+            file: format!("distances{tag}.svg"),
+            caption: "Goal distance and clearances".into(),
+            svg: chart(
+                "Goal distance and clearances",
+                "t (s)",
+                "distance (m)",
+                false,
+                &x,
+                &distances,
+            ),
+        });
+        if t.column("det1").is_some() {
+            let dets: Vec<(String, Vec<f64>)> = (1..=3)
+                .map(|k| {
+                    (
+                        format!("task {k}"),
+                        t.column(&format!("det{k}")).unwrap_or_default(),
+                    )
+                })
+                .collect();
+            out.push(Figure {
+                file: format!("determinants{tag}.svg"),
+                caption: "det(C Cᵀ) per task (≤ 1e-9: the closed form drops the task)".into(),
+                svg: chart(
+                    "det(C_i C_iᵀ) per task",
+                    "t (s)",
+                    "determinant (m⁴)",
+                    true,
+                    &x,
+                    &dets,
+                ),
+            });
+        }
+        if let ScenarioArm::Planar(arm) = &setup.arm {
+            let end = setup.steps.saturating_sub(1) as f64 * setup.dt;
+            let obstacles: Vec<Vec2> = setup.obstacles.iter().map(|o| o.at::<2>(end)).collect();
+            out.push(Figure {
+                file: format!("arm{tag}.svg"),
+                caption: "The arm at intervals with the end-effector path".into(),
+                svg: arm_snapshots(arm, t, &obstacles, setup.goal.at::<2>(end)),
+            });
+        }
+    }
+    if let Some(tracking) = &run.tracking {
+        let r = &tracking.record;
+        let n = r.dof;
+        let pick =
+            |v: &[f64], i: usize| -> Vec<f64> { (0..r.t.len()).map(|k| v[k * n + i]).collect() };
+        let errors: Vec<(String, Vec<f64>)> = (0..n)
+            .map(|i| {
+                (
+                    format!("joint {i}"),
+                    (0..r.t.len())
+                        .map(|k| r.q[k * n + i] - r.q_des[k * n + i])
+                        .collect(),
+                )
+            })
+            .collect();
+        out.push(Figure {
+            file: "tracking-error.svg".into(),
+            caption: "Tracking error per joint (Fig. 3.2)".into(),
+            svg: chart(
+                "Tracking error q − q_d",
+                "t (s)",
+                "error (rad)",
+                false,
+                &r.t,
+                &errors,
+            ),
+        });
+        let torques: Vec<(String, Vec<f64>)> = (0..n)
+            .map(|i| (format!("u{i}"), pick(&r.u_applied, i)))
+            .collect();
+        out.push(Figure {
+            file: "torques.svg".into(),
+            caption: "Applied motor torques (Fig. 3.3)".into(),
+            svg: chart(
+                "Applied motor torques",
+                "t (s)",
+                "u (N·m)",
+                false,
+                &r.t,
+                &torques,
+            ),
+        });
+    }
+    out
+}
+
+/// Writes the figures of a run next to its data.
+///
+/// # Errors
+/// [`ScenarioError::Io`] naming the file.
+pub fn write_figures(dir: &Path, figures: &[Figure]) -> Result<(), ScenarioError> {
+    for f in figures {
+        let path = dir.join(&f.file);
+        std::fs::write(&path, &f.svg).map_err(|e| ScenarioError::Io {
+            path: path.display().to_string(),
+            message: e.to_string(),
+        })?;
+    }
+    Ok(())
+}
+
+/// One scenario's section of the report.
+#[derive(Debug, Clone)]
+pub struct ReportEntry {
+    /// Scenario name.
+    pub name: String,
+    /// What it shows.
+    pub description: String,
+    /// `summary.json` content.
+    pub summary: serde_json::Value,
+    /// Its figures.
+    pub figures: Vec<Figure>,
+}
+
+fn cell(v: &serde_json::Value) -> String {
+    match v {
+        serde_json::Value::Number(n) => n
+            .as_f64()
+            .map_or_else(|| n.to_string(), |x| format!("{x:.4e}")),
+        serde_json::Value::Null => "—".into(),
+        other => other.to_string(),
+    }
+}
+
+/// A self-contained HTML page (inline SVG, no network) with a summary table
+/// and every figure.
+pub fn html_report(entries: &[ReportEntry]) -> String {
+    let mut out = String::from(
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>manip demo</title>\n<style>body{font-family:sans-serif;max-width:1400px;margin:auto;padding:1em}table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:3px 8px;text-align:right}td:first-child{text-align:left}figure{display:inline-block;margin:4px}figcaption{font-size:12px;color:#444}</style></head><body>\n<h1>manip demo: the thesis scenarios</h1>\n",
+    );
+    let keys = [
+        "steps",
+        "final_goal_distance",
+        "min_clearance",
+        "max_joint_rate",
+        "max_limit_violation",
+        "reached",
+        "collided",
+        "max_tracking_error",
+        "rms_tracking_error",
+    ];
+    out.push_str("<table><tr><th>scenario</th>");
+    for k in keys {
+        let _ = write!(out, "<th>{k}</th>");
+    }
+    out.push_str("</tr>\n");
+    for e in entries {
+        let _ = write!(out, "<tr><td><a href=\"#{0}\">{0}</a></td>", e.name);
+        for k in keys {
+            let _ = write!(out, "<td>{}</td>", cell(&e.summary[k]));
+        }
+        out.push_str("</tr>\n");
+    }
+    out.push_str("</table>\n");
+    for e in entries {
+        let _ = writeln!(
+            out,
+            "<h2 id=\"{0}\">{0}</h2>\n<p>{1}</p>",
+            e.name,
+            e.description.replace('<', "&lt;")
+        );
+        for f in &e.figures {
+            let _ = writeln!(
+                out,
+                "<figure>{}<figcaption>{}</figcaption></figure>",
+                f.svg, f.caption
+            );
+        }
+    }
+    out.push_str("</body></html>\n");
+    out
+}

@@ -1,0 +1,195 @@
+//! Minimal SVG line charts (no dependencies): axes with ticks and units,
+//! one polyline per series, a legend. Self-contained, for reports and docs.
+
+use std::fmt::Write as _;
+
+/// One line of a chart.
+#[derive(Debug, Clone, Copy)]
+pub struct Series<'a> {
+    /// Legend text.
+    pub name: &'a str,
+    /// Abscissae.
+    pub x: &'a [f64],
+    /// Ordinates (same length as `x`; non-finite points are skipped).
+    pub y: &'a [f64],
+}
+
+/// A chart description.
+#[derive(Debug, Clone, Copy)]
+pub struct Chart<'a> {
+    /// Title.
+    pub title: &'a str,
+    /// x-axis label with unit.
+    pub x_label: &'a str,
+    /// y-axis label with unit.
+    pub y_label: &'a str,
+    /// Logarithmic y axis (non-positive values are skipped).
+    pub log_y: bool,
+}
+
+const COLORS: [&str; 8] = [
+    "#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf",
+];
+/// Canvas width and height, and the plot margins (px).
+const W: f64 = 640.0;
+const H: f64 = 360.0;
+const LEFT: f64 = 70.0;
+const RIGHT: f64 = 150.0;
+const TOP: f64 = 36.0;
+const BOTTOM: f64 = 48.0;
+
+fn nice_ticks(lo: f64, hi: f64) -> Vec<f64> {
+    let span = (hi - lo).max(1e-300);
+    let raw = span / 5.0;
+    let magnitude = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| m * magnitude)
+        .find(|s| span / s <= 6.0)
+        .unwrap_or(10.0 * magnitude);
+    let mut t = (lo / step).ceil() * step;
+    let mut ticks = Vec::new();
+    while t <= hi + 1e-9 * step && ticks.len() < 20 {
+        ticks.push(if t.abs() < 1e-12 * step { 0.0 } else { t });
+        t += step;
+    }
+    ticks
+}
+
+fn escape(text: &str) -> String {
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
+/// The chart as an SVG document.
+pub fn line_chart(chart: &Chart<'_>, series: &[Series<'_>]) -> String {
+    let transform = |v: f64| if chart.log_y { v.log10() } else { v };
+    let valid = |v: f64| v.is_finite() && (!chart.log_y || v > 0.0);
+    let mut xs = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut ys = (f64::INFINITY, f64::NEG_INFINITY);
+    for s in series {
+        for (&x, &y) in s.x.iter().zip(s.y) {
+            if x.is_finite() && valid(y) {
+                xs = (xs.0.min(x), xs.1.max(x));
+                let ty = transform(y);
+                ys = (ys.0.min(ty), ys.1.max(ty));
+            }
+        }
+    }
+    if !xs.0.is_finite() {
+        xs = (0.0, 1.0);
+        ys = (0.0, 1.0);
+    }
+    if ys.1 - ys.0 < 1e-12 * (1.0 + ys.1.abs()) {
+        ys = (ys.0 - 0.5, ys.1 + 0.5);
+    }
+    if xs.1 <= xs.0 {
+        xs.1 = xs.0 + 1.0;
+    }
+    let pad = 0.05 * (ys.1 - ys.0);
+    let ys = (ys.0 - pad, ys.1 + pad);
+    let (pw, ph) = (W - LEFT - RIGHT, H - TOP - BOTTOM);
+    let px = |x: f64| LEFT + (x - xs.0) / (xs.1 - xs.0) * pw;
+    let py = |y: f64| TOP + ph - (y - ys.0) / (ys.1 - ys.0) * ph;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" viewBox="0 0 {W} {H}" font-family="sans-serif" font-size="12">"#
+    );
+    let _ = writeln!(out, r##"<rect width="{W}" height="{H}" fill="#ffffff"/>"##);
+    let _ = writeln!(
+        out,
+        r#"<text x="{}" y="20" font-size="14" text-anchor="middle">{}</text>"#,
+        LEFT + pw / 2.0,
+        escape(chart.title)
+    );
+    let _ = writeln!(
+        out,
+        r##"<rect x="{LEFT}" y="{TOP}" width="{pw}" height="{ph}" fill="none" stroke="#444"/>"##
+    );
+    for t in nice_ticks(xs.0, xs.1) {
+        let x = px(t);
+        let _ = writeln!(
+            out,
+            r##"<line x1="{x:.1}" y1="{:.1}" x2="{x:.1}" y2="{:.1}" stroke="#ddd"/><text x="{x:.1}" y="{:.1}" text-anchor="middle">{}</text>"##,
+            TOP,
+            TOP + ph,
+            TOP + ph + 16.0,
+            format_tick(t)
+        );
+    }
+    let y_ticks: Vec<f64> = if chart.log_y {
+        let (lo, hi) = (ys.0.ceil() as i32, ys.1.floor() as i32);
+        let step = ((hi - lo) / 8 + 1).max(1) as usize;
+        (lo..=hi).step_by(step).map(f64::from).collect()
+    } else {
+        nice_ticks(ys.0, ys.1)
+    };
+    for t in y_ticks {
+        let y = py(t);
+        let label = if chart.log_y {
+            format!("1e{}", t as i32)
+        } else {
+            format_tick(t)
+        };
+        let _ = writeln!(
+            out,
+            r##"<line x1="{LEFT}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#ddd"/><text x="{:.1}" y="{:.1}" text-anchor="end">{label}</text>"##,
+            LEFT + pw,
+            LEFT - 6.0,
+            y + 4.0
+        );
+    }
+    let _ = writeln!(
+        out,
+        r#"<text x="{}" y="{}" text-anchor="middle">{}</text>"#,
+        LEFT + pw / 2.0,
+        H - 10.0,
+        escape(chart.x_label)
+    );
+    let _ = writeln!(
+        out,
+        r#"<text x="16" y="{}" text-anchor="middle" transform="rotate(-90 16 {})">{}</text>"#,
+        TOP + ph / 2.0,
+        TOP + ph / 2.0,
+        escape(chart.y_label)
+    );
+    for (i, s) in series.iter().enumerate() {
+        let color = COLORS[i % COLORS.len()];
+        let mut points = String::new();
+        for (&x, &y) in s.x.iter().zip(s.y) {
+            if x.is_finite() && valid(y) {
+                let _ = write!(points, "{:.2},{:.2} ", px(x), py(transform(y)));
+            }
+        }
+        let _ = writeln!(
+            out,
+            r#"<polyline fill="none" stroke="{color}" stroke-width="1.5" points="{}"/>"#,
+            points.trim_end()
+        );
+        let ly = TOP + 14.0 + 18.0 * i as f64;
+        let _ = writeln!(
+            out,
+            r#"<line x1="{:.1}" y1="{ly:.1}" x2="{:.1}" y2="{ly:.1}" stroke="{color}" stroke-width="2"/><text x="{:.1}" y="{:.1}">{}</text>"#,
+            W - RIGHT + 10.0,
+            W - RIGHT + 30.0,
+            W - RIGHT + 36.0,
+            ly + 4.0,
+            escape(s.name)
+        );
+    }
+    out.push_str("</svg>\n");
+    out
+}
+
+fn format_tick(t: f64) -> String {
+    if t == 0.0 {
+        "0".to_owned()
+    } else if t.abs() >= 1e4 || t.abs() < 1e-3 {
+        format!("{t:.1e}")
+    } else {
+        let s = format!("{t:.4}");
+        s.trim_end_matches('0').trim_end_matches('.').to_owned()
+    }
+}
