@@ -337,6 +337,39 @@ impl GearedPlanarModel {
         }
     }
 
+    /// What a plant evaluation needs, and nothing else: the plant's inertia
+    /// (`M` for `code`, `H_eff` for `exact`) into the elimination buffer and
+    /// `h` (the full set is [`GearedPlanarModel::update`]).
+    fn plant_matrices(&self, ws: &mut GearedPlanarWorkspace, plant: Plant, q: &[f64], dq: &[f64]) {
+        let n = self.n;
+        for (i, &qi) in q.iter().enumerate() {
+            let (s, c) = qi.sin_cos();
+            ws.trig[2 * i] = s;
+            ws.trig[2 * i + 1] = c;
+        }
+        for i in 0..n {
+            let (si, ci) = (ws.trig[2 * i], ws.trig[2 * i + 1]);
+            let mut h = 0.0;
+            for j in 0..n {
+                let k = i * n + j;
+                let mut inertia = self.m0[k];
+                if i != j {
+                    let (sj, cj) = (ws.trig[2 * j], ws.trig[2 * j + 1]);
+                    let p = self.p0[k];
+                    inertia += p * (ci * cj + si * sj);
+                    h += p * (si * cj - ci * sj) * dq[j] * dq[j];
+                }
+                if plant == Plant::Exact {
+                    let own = self.gear_ratios[i] * self.m1[k];
+                    let next = if i + 1 < n { self.gear_ratios[i + 1] * self.m1[(i + 1) * n + j] } else { 0.0 };
+                    inertia += own - next;
+                }
+                ws.lu[k] = inertia;
+            }
+            ws.h[i] = h;
+        }
+    }
+
     /// One plant evaluation: accelerations for motor torques `u` (N·m) at
     /// `(λ, λ̇)`; `ddq_m` is the acceleration the code plant uses for the
     /// rotor reaction (ignored by the exact plant). Results in `ws`.
@@ -369,20 +402,18 @@ impl GearedPlanarModel {
         ddq_m: &[f64],
     ) -> Result<(), DynamicsError> {
         let n = self.n;
-        self.fill(ws, q, dq);
+        self.plant_matrices(ws, plant, q, dq);
         match plant {
             Plant::Code => {
                 for i in 0..n {
                     let reaction: f64 = (0..n).map(|j| self.m1[i * n + j] * ddq_m[j]).sum();
                     ws.joint_torques[i] = self.gear_ratios[i] * (u[i] - reaction);
                 }
-                ws.lu.copy_from_slice(&ws.m);
             }
             Plant::Exact => {
                 for i in 0..n {
                     ws.joint_torques[i] = self.gear_ratios[i] * u[i];
                 }
-                ws.lu.copy_from_slice(&ws.h_eff);
             }
         }
         for i in 0..n {
