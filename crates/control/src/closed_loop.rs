@@ -3,7 +3,9 @@
 
 use manip_dynamics::{GearedPlanarModel, Integrator, Plant};
 
-use crate::{ActuatorUncertainty, ControlError, ControlLaw, Controller, Desired, Quintic};
+use crate::{
+    ActuatorUncertainty, ControlError, ControlLaw, Controller, Desired, Quintic, TrackingController,
+};
 
 /// A desired trajectory: `desired(t, q_d, q̇_d, q̈_d)` writes the reference at `t`.
 pub type DesiredFn<'a> = dyn Fn(f64, &mut [f64], &mut [f64], &mut [f64]) + 'a;
@@ -87,6 +89,19 @@ pub fn run_tracking(
             });
         }
     }
+    if let ControlLaw::Sliding {
+        lambda,
+        adaptive_phi: true,
+        ..
+    } = controller.law()
+        && lambda * settings.dt > 1.0
+    {
+        return Err(ControlError::InvalidSetting {
+            name: "lambda",
+            value: *lambda,
+            reason: "the adaptive boundary layer needs lambda·dt <= 1 to stay non-negative (Q-C1)",
+        });
+    }
     let sample =
         |t: f64, q: &mut [f64], dq: &mut [f64], ddq: &mut [f64]| trajectory.sample(t, q, dq, ddq);
     run_tracking_with(
@@ -106,9 +121,9 @@ pub fn run_tracking(
 ///
 /// # Errors
 /// As [`run_tracking`].
-pub fn run_tracking_with(
+pub fn run_tracking_with<C: TrackingController>(
     model: &GearedPlanarModel,
-    controller: &mut Controller,
+    controller: &mut C,
     uncertainty: &mut ActuatorUncertainty,
     desired: &DesiredFn<'_>,
     q0: Option<&[f64]>,
@@ -129,19 +144,6 @@ pub fn run_tracking_with(
             name: "steps",
             value: 0.0,
             reason: "must be at least 1",
-        });
-    }
-    if let ControlLaw::Sliding {
-        lambda,
-        adaptive_phi: true,
-        ..
-    } = controller.law()
-        && lambda * dt > 1.0
-    {
-        return Err(ControlError::InvalidSetting {
-            name: "lambda",
-            value: *lambda,
-            reason: "the adaptive boundary layer needs lambda·dt <= 1 to stay non-negative (Q-C1)",
         });
     }
     let (mut qd, mut dqd, mut ddqd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
@@ -201,11 +203,11 @@ pub fn run_tracking_with(
         record.q_des.extend_from_slice(&qd);
         record.q.extend_from_slice(&q);
         record.dq.extend_from_slice(&dq);
-        record.s.extend_from_slice(&controller.s);
-        record.u.extend_from_slice(&controller.motor);
+        record.s.extend_from_slice(controller.sliding_variable());
+        record.u.extend_from_slice(controller.motor_torques());
         record.u_applied.extend_from_slice(&applied);
-        record.phi.extend_from_slice(&controller.phi);
-        record.v.push(controller.lyapunov);
+        record.phi.extend_from_slice(controller.boundary_layer());
+        record.v.push(controller.lyapunov());
         for i in 0..n {
             let e = q[i] - qd[i];
             max_abs[i] = max_abs[i].max(e.abs());

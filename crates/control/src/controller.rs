@@ -71,6 +71,38 @@ pub struct Desired<'a> {
     pub ddq: &'a [f64],
 }
 
+/// Anything that turns a desired and a measured state into motor torques:
+/// the closed loop ([`crate::run_tracking_with`]) runs any implementation.
+/// Outputs are written into the implementor's own buffers (no allocation).
+pub trait TrackingController {
+    /// Computes the motor torques for the measured `(q, q̇)`; `ws` holds the
+    /// plant model at `(q, q̇)`. `dt` (s) advances internal states.
+    fn compute(
+        &mut self,
+        model: &GearedPlanarModel,
+        ws: &GearedPlanarWorkspace,
+        q: &[f64],
+        dq: &[f64],
+        desired: Desired<'_>,
+        dt: f64,
+    ) -> &[f64];
+
+    /// Generalised forces of the last call (N·m).
+    fn generalised_forces(&self) -> &[f64];
+
+    /// Motor torques of the last call (N·m).
+    fn motor_torques(&self) -> &[f64];
+
+    /// The sliding variable `s = ė + λ e` of the last call (rad/s), for the records.
+    fn sliding_variable(&self) -> &[f64];
+
+    /// The boundary layer of the last call (rad/s); zeros when not applicable.
+    fn boundary_layer(&self) -> &[f64];
+
+    /// `V = sᵀ M s` of the last call.
+    fn lyapunov(&self) -> f64;
+}
+
 /// A law with its state (boundary layer, integral) and its outputs.
 #[derive(Debug, Clone)]
 pub struct Controller {
@@ -287,5 +319,39 @@ impl Controller {
             self.motor[i] = (0..n).map(|j| ut[i * n + j] * self.generalised[j]).sum();
         }
         self.lyapunov = model.lyapunov(ws, &self.s);
+    }
+}
+
+impl TrackingController for Controller {
+    fn compute(
+        &mut self,
+        model: &GearedPlanarModel,
+        ws: &GearedPlanarWorkspace,
+        q: &[f64],
+        dq: &[f64],
+        desired: Desired<'_>,
+        dt: f64,
+    ) -> &[f64] {
+        Controller::compute(self, model, ws, q, dq, desired, dt)
+    }
+
+    fn generalised_forces(&self) -> &[f64] {
+        &self.generalised
+    }
+
+    fn motor_torques(&self) -> &[f64] {
+        &self.motor
+    }
+
+    fn sliding_variable(&self) -> &[f64] {
+        &self.s
+    }
+
+    fn boundary_layer(&self) -> &[f64] {
+        &self.phi
+    }
+
+    fn lyapunov(&self) -> f64 {
+        self.lyapunov
     }
 }

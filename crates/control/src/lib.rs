@@ -35,7 +35,9 @@ mod uncertainty;
 pub use closed_loop::{
     TrackingRecord, TrackingSettings, TrackingSummary, run_tracking, run_tracking_with,
 };
-pub use controller::{ControlLaw, Controller, ControllerModel, Desired, sat_over};
+pub use controller::{
+    ControlLaw, Controller, ControllerModel, Desired, TrackingController, sat_over,
+};
 pub use error::ControlError;
 pub use ms_rand::MsRand;
 pub use trajectory::Quintic;

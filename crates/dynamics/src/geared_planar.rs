@@ -361,7 +361,11 @@ impl GearedPlanarModel {
                 }
                 if plant == Plant::Exact {
                     let own = self.gear_ratios[i] * self.m1[k];
-                    let next = if i + 1 < n { self.gear_ratios[i + 1] * self.m1[(i + 1) * n + j] } else { 0.0 };
+                    let next = if i + 1 < n {
+                        self.gear_ratios[i + 1] * self.m1[(i + 1) * n + j]
+                    } else {
+                        0.0
+                    };
                     inertia += own - next;
                 }
                 ws.lu[k] = inertia;
