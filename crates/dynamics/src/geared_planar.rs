@@ -36,6 +36,11 @@ pub struct GearedPlanarModel {
     m1: Vec<f64>,
     p0: Vec<f64>,
     ut: Vec<f64>,
+    /// `D diag(n) M1`: what the rotors add to the listing's `M` (so that
+    /// `H_eff = M + rotor_coupling`).
+    rotor_coupling: Vec<f64>,
+    /// `M0 + rotor_coupling`: the constant part of `H_eff`.
+    h_eff_constant: Vec<f64>,
 }
 
 /// State-dependent matrices and scratch of a [`GearedPlanarModel`].
@@ -159,7 +164,21 @@ impl GearedPlanarModel {
                 ut[i * n + j] = 1.0 / g[i];
             }
         }
+        let mut rotor_coupling = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..n {
+                let next = if i + 1 < n {
+                    g[i + 1] * m1[(i + 1) * n + j]
+                } else {
+                    0.0
+                };
+                rotor_coupling[i * n + j] = g[i] * m1[i * n + j] - next;
+            }
+        }
+        let h_eff_constant = m0.iter().zip(&rotor_coupling).map(|(a, b)| a + b).collect();
         Ok(GearedPlanarModel {
+            rotor_coupling,
+            h_eff_constant,
             n,
             link_lengths: l.to_vec(),
             masses: m.to_vec(),
