@@ -34,3 +34,8 @@ pub use planar3_urdf::{PLANAR3_URDF, planar3_urdf};
 pub use thesis_4link::{GearedPlanarArmData, thesis_4link, thesis_4link_data};
 pub use thesis_8link::{THESIS_8LINK_LENGTHS, THESIS_8LINK_Q0, thesis_8link};
 pub use ur5::ur5;
+
+/// The repository README's examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+struct ReadmeDoctests;
