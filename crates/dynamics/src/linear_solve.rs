@@ -8,15 +8,19 @@ use crate::DynamicsError;
 /// # Errors
 /// [`DynamicsError::SingularInertia`] when a pivot vanishes.
 pub(crate) fn solve_in_place(a: &mut [f64], n: usize, b: &mut [f64]) -> Result<(), DynamicsError> {
+    let a = &mut a[..n * n];
+    let b = &mut b[..n];
     for col in 0..n {
         let mut pivot = col;
+        let mut best = a[col * n + col].abs();
         for r in col + 1..n {
-            if a[r * n + col].abs() > a[pivot * n + col].abs() {
+            let v = a[r * n + col].abs();
+            if v > best {
                 pivot = r;
+                best = v;
             }
         }
-        let p = a[pivot * n + col];
-        if p == 0.0 || !p.is_finite() {
+        if best == 0.0 || !best.is_finite() {
             return Err(DynamicsError::SingularInertia);
         }
         if pivot != col {
@@ -25,22 +29,28 @@ pub(crate) fn solve_in_place(a: &mut [f64], n: usize, b: &mut [f64]) -> Result<(
             }
             b.swap(pivot, col);
         }
-        for r in col + 1..n {
-            let f = a[r * n + col] / p;
+        let (upper, lower) = a.split_at_mut((col + 1) * n);
+        let pivot_row = &upper[col * n..];
+        let p = pivot_row[col];
+        let b_col = b[col];
+        for (r, row) in lower.chunks_exact_mut(n).enumerate() {
+            let f = row[col] / p;
             if f != 0.0 {
-                for j in col..n {
-                    a[r * n + j] -= f * a[col * n + j];
+                for (x, y) in row[col..].iter_mut().zip(&pivot_row[col..]) {
+                    *x -= f * y;
                 }
-                b[r] -= f * b[col];
+                b[col + 1 + r] -= f * b_col;
             }
         }
     }
     for col in (0..n).rev() {
-        let mut x = b[col];
-        for j in col + 1..n {
-            x -= a[col * n + j] * b[j];
-        }
-        b[col] = x / a[col * n + col];
+        let row = &a[col * n..(col + 1) * n];
+        let tail: f64 = row[col + 1..]
+            .iter()
+            .zip(&b[col + 1..])
+            .map(|(x, y)| x * y)
+            .sum();
+        b[col] = (b[col] - tail) / row[col];
     }
     Ok(())
 }
