@@ -343,16 +343,8 @@ impl GearedPlanarModel {
             }
         }
         // H_eff = M + D diag(n) M1, (D x)_i = x_i − x_{i+1}.
-        for i in 0..n {
-            for j in 0..n {
-                let own = self.gear_ratios[i] * self.m1[i * n + j];
-                let next = if i + 1 < n {
-                    self.gear_ratios[i + 1] * self.m1[(i + 1) * n + j]
-                } else {
-                    0.0
-                };
-                ws.h_eff[i * n + j] = ws.m[i * n + j] + own - next;
-            }
+        for ((h, m), r) in ws.h_eff.iter_mut().zip(&ws.m).zip(&self.rotor_coupling) {
+            *h = m + r;
         }
     }
 
@@ -361,35 +353,37 @@ impl GearedPlanarModel {
     /// `h` (the full set is [`GearedPlanarModel::update`]).
     fn plant_matrices(&self, ws: &mut GearedPlanarWorkspace, plant: Plant, q: &[f64], dq: &[f64]) {
         let n = self.n;
-        for (i, &qi) in q.iter().enumerate() {
+        for (sc, &qi) in ws.trig.chunks_exact_mut(2).zip(q) {
             let (s, c) = qi.sin_cos();
-            ws.trig[2 * i] = s;
-            ws.trig[2 * i + 1] = c;
+            sc[0] = s;
+            sc[1] = c;
         }
-        for i in 0..n {
-            let (si, ci) = (ws.trig[2 * i], ws.trig[2 * i + 1]);
-            let mut h = 0.0;
-            for j in 0..n {
-                let k = i * n + j;
-                let mut inertia = self.m0[k];
-                if i != j {
-                    let (sj, cj) = (ws.trig[2 * j], ws.trig[2 * j + 1]);
-                    let p = self.p0[k];
-                    inertia += p * (ci * cj + si * sj);
-                    h += p * (si * cj - ci * sj) * dq[j] * dq[j];
-                }
-                if plant == Plant::Exact {
-                    let own = self.gear_ratios[i] * self.m1[k];
-                    let next = if i + 1 < n {
-                        self.gear_ratios[i + 1] * self.m1[(i + 1) * n + j]
-                    } else {
-                        0.0
-                    };
-                    inertia += own - next;
-                }
-                ws.lu[k] = inertia;
+        let constant = match plant {
+            Plant::Code => &self.m0,
+            Plant::Exact => &self.h_eff_constant,
+        };
+        let (lu, h, trig) = (&mut ws.lu, &mut ws.h, &ws.trig);
+        let rows = lu
+            .chunks_exact_mut(n)
+            .zip(self.p0.chunks_exact(n))
+            .zip(constant.chunks_exact(n));
+        for (((lu_row, p_row), c_row), (h_i, sc_i)) in
+            rows.zip(h.iter_mut().zip(trig.chunks_exact(2)))
+        {
+            let (si, ci) = (sc_i[0], sc_i[1]);
+            let mut sum = 0.0;
+            // P0 has a zero diagonal: the j = i terms vanish on their own.
+            let columns = lu_row
+                .iter_mut()
+                .zip(p_row)
+                .zip(c_row)
+                .zip(trig.chunks_exact(2).zip(dq));
+            for (((x, p), c0), (sc_j, v)) in columns {
+                let (sj, cj) = (sc_j[0], sc_j[1]);
+                *x = c0 + p * (ci * cj + si * sj);
+                sum += p * (si * cj - ci * sj) * v * v;
             }
-            ws.h[i] = h;
+            *h_i = sum;
         }
     }
 
