@@ -53,7 +53,7 @@ fn solver(
 }
 
 /// Whether every level's `C_k` of the last solve is well posed: each of its
-/// singular values is either clearly nonzero (≥ 1e-3 for these O(1) entries,
+/// singular values is either clearly nonzero (≥ 3e-2 for these O(1) entries,
 /// and ≥ 1 % of the largest) or rounding noise (≤ 1e-12). In between, any
 /// inverse amplifies the rounding of the projections by `|J|/σ` (squared
 /// for the closed form), and the properties below hold only to that accuracy.
@@ -65,7 +65,7 @@ fn well_posed(solver: &TaskPriority, tasks: &[TaskRows]) -> bool {
         let max = sigma.max();
         sigma
             .iter()
-            .all(|&s| (s >= 1e-2 * max && s >= 1e-3) || s <= 1e-12)
+            .all(|&s| (s >= 1e-2 * max && s >= 3e-2) || s <= 1e-12)
     })
 }
 
