@@ -15,15 +15,7 @@ use manip_control::{
 use manip_dynamics::{GearedPlanarModel, Integrator, Plant};
 
 fn thesis() -> GearedPlanarModel {
-    GearedPlanarModel::new(
-        &[0.25, 0.25, 0.25, 0.15],
-        &[1.41, 1.41, 1.135, 0.756],
-        &[0.1135, 0.1135, 0.1255, 0.0762],
-        &[0.0297, 0.0297, 0.0297, 0.0067],
-        &[5.02e-6, 5.02e-6, 5.02e-6, 1.89e-6],
-        &[-146.0, -146.0, -98.5, -46.875],
-    )
-    .unwrap()
+    manip_models::thesis_4link_dynamics()
 }
 
 fn bench_law(c: &mut Criterion, id: &str, law: ControlLaw) {

@@ -8,15 +8,7 @@ use manip_testdata::{CountingAllocator, allocations};
 static GLOBAL: CountingAllocator = CountingAllocator;
 
 fn thesis() -> GearedPlanarModel {
-    GearedPlanarModel::new(
-        &[0.25, 0.25, 0.25, 0.15],
-        &[1.41, 1.41, 1.135, 0.756],
-        &[0.1135, 0.1135, 0.1255, 0.0762],
-        &[0.0297, 0.0297, 0.0297, 0.0067],
-        &[5.02e-6, 5.02e-6, 5.02e-6, 1.89e-6],
-        &[-146.0, -146.0, -98.5, -46.875],
-    )
-    .unwrap()
+    manip_models::thesis_4link_dynamics()
 }
 
 /// State after 0.2 s with constant torques, integrated with `steps` steps.

@@ -48,3 +48,20 @@ pub fn thesis_4link() -> PlanarChain {
     )
     .expect("bundled lengths are valid")
 }
+
+/// The dynamic model of the 4-link arm (the listing's GetParameter data).
+///
+/// # Panics
+/// Never: the bundled data are valid.
+pub fn thesis_4link_dynamics() -> manip_dynamics::GearedPlanarModel {
+    let d = thesis_4link_data();
+    manip_dynamics::GearedPlanarModel::new(
+        &d.link_lengths,
+        &d.masses,
+        &d.com_distances,
+        &d.inertias,
+        &d.rotor_inertias,
+        &d.gear_ratios,
+    )
+    .expect("bundled data are valid")
+}

@@ -89,18 +89,7 @@ pub(crate) fn build_tracking(
     planned: Option<&ArmSetup>,
 ) -> Result<TrackingSetup, ScenarioError> {
     let model = match &spec.model {
-        ModelSpec::Named(name) if name == "thesis-4link" => {
-            let d = manip_models::thesis_4link_data();
-            GearedPlanarModel::new(
-                &d.link_lengths,
-                &d.masses,
-                &d.com_distances,
-                &d.inertias,
-                &d.rotor_inertias,
-                &d.gear_ratios,
-            )
-            .map_err(|e| bad("model", e.to_string()))?
-        }
+        ModelSpec::Named(name) if name == "thesis-4link" => manip_models::thesis_4link_dynamics(),
         ModelSpec::Named(name) => {
             return Err(bad(
                 "model",
