@@ -389,7 +389,10 @@ impl GearedPlanarModel {
 
     /// One plant evaluation: accelerations for motor torques `u` (N·m) at
     /// `(λ, λ̇)`; `ddq_m` is the acceleration the code plant uses for the
-    /// rotor reaction (ignored by the exact plant). Results in `ws`.
+    /// rotor reaction (ignored by the exact plant). Results in `ws`:
+    /// `acceleration`, `joint_torques`, `generalised_forces` and `h` (the
+    /// other matrices are left as the last [`GearedPlanarModel::update`] set
+    /// them).
     ///
     /// # Errors
     /// Wrong lengths, non-finite values, a singular inertia matrix.
@@ -402,10 +405,7 @@ impl GearedPlanarModel {
         u: &[f64],
         ddq_m: &[f64],
     ) -> Result<(), DynamicsError> {
-        check("q", q, self.n)?;
-        check("dq", dq, self.n)?;
-        check("u", u, self.n)?;
-        check("ddq_m", ddq_m, self.n)?;
+        self.check_inputs(q, dq, u, ddq_m)?;
         self.evaluate(ws, plant, q, dq, u, ddq_m)
     }
 
@@ -443,6 +443,20 @@ impl GearedPlanarModel {
             ws.acceleration[i] = ws.generalised_forces[i] - ws.h[i];
         }
         solve_in_place(&mut ws.lu, n, &mut ws.acceleration)
+    }
+
+    /// Lengths and finiteness of a plant evaluation's inputs.
+    fn check_inputs(
+        &self,
+        q: &[f64],
+        dq: &[f64],
+        u: &[f64],
+        ddq_m: &[f64],
+    ) -> Result<(), DynamicsError> {
+        check("q", q, self.n)?;
+        check("dq", dq, self.n)?;
+        check("u", u, self.n)?;
+        check("ddq_m", ddq_m, self.n)
     }
 
     /// `V = sᵀ M s` with the listing's `M` at the last update (GetV, Q-Y5).
@@ -501,10 +515,7 @@ impl GearedPlanarModel {
         u: &[f64],
         ddq_m: &[f64],
     ) -> Result<(), DynamicsError> {
-        check("q", q, self.n)?;
-        check("dq", dq, self.n)?;
-        check("u", u, self.n)?;
-        check("ddq_m", ddq_m, self.n)?;
+        self.check_inputs(q, dq, u, ddq_m)?;
         let n = self.n;
         let mut rk = std::mem::take(&mut ws.rk);
         let result =

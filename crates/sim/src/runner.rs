@@ -228,6 +228,13 @@ pub fn run(scenario: &Scenario) -> Result<RunOutput, ScenarioError> {
     })
 }
 
+/// Planar positions of moving points at time `t`, into a preallocated buffer.
+fn positions_at(points: &[crate::MovingPoint], t: f64, out: &mut [Vec2]) {
+    for (o, m) in out.iter_mut().zip(points) {
+        *o = m.at::<2>(t);
+    }
+}
+
 fn run_single(name: &str, setup: &ArmSetup) -> Result<ArmRun, ScenarioError> {
     let start = Instant::now();
     let mut recorder = Recorder::new(setup);
@@ -240,9 +247,7 @@ fn run_single(name: &str, setup: &ArmSetup) -> Result<ArmRun, ScenarioError> {
             let mut obstacles = vec![Vec2::zeros(); setup.obstacles.len()];
             for n in 0..setup.steps {
                 let t = n as f64 * dt;
-                for (o, m) in obstacles.iter_mut().zip(&setup.obstacles) {
-                    *o = m.at::<2>(t);
-                }
+                positions_at(&setup.obstacles, t, &mut obstacles);
                 let r = *planner
                     .step(&mut state, &setup.goal.at::<2>(t), &obstacles)
                     .map_err(run_error(n))?;
@@ -264,9 +269,7 @@ fn run_single(name: &str, setup: &ArmSetup) -> Result<ArmRun, ScenarioError> {
             let mut obstacles = vec![Vec2::zeros(); setup.obstacles.len()];
             for n in 0..setup.steps {
                 let t = n as f64 * dt;
-                for (o, m) in obstacles.iter_mut().zip(&setup.obstacles) {
-                    *o = m.at::<2>(t);
-                }
+                positions_at(&setup.obstacles, t, &mut obstacles);
                 let r = *planner
                     .step(&mut state, &setup.goal.at::<2>(t), &obstacles)
                     .map_err(run_error(n))?;
@@ -375,9 +378,7 @@ fn run_dual(scenario: &Scenario) -> Result<Vec<ArmRun>, ScenarioError> {
     for n in 0..steps {
         let t = n as f64 * dt;
         for (k, setup) in scenario.arms.iter().enumerate() {
-            for (o, m) in extra[k].iter_mut().zip(&setup.obstacles) {
-                *o = m.at::<2>(t);
-            }
+            positions_at(&setup.obstacles, t, &mut extra[k]);
         }
         let goals = [
             scenario.arms[0].goal.at::<2>(t),
