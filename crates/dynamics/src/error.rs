@@ -31,6 +31,17 @@ pub enum DynamicsError {
     /// The inertia matrix could not be factored (singular at this state).
     #[error("the inertia matrix is singular at this state")]
     SingularInertia,
+    /// A body's inertial parameters are not physical.
+    #[error("inertia of {body}: {reason}")]
+    InvalidInertia {
+        /// The body, link or joint the parameters belong to.
+        body: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// The kinematic chain rejected its input.
+    #[error(transparent)]
+    Kinematics(#[from] manip_kinematics::KinematicsError),
 }
 
 pub(crate) fn check(

@@ -5,8 +5,12 @@
 //! ([`GearedPlanarModel`]: GetParameter, DynamicsParameter, the listing's
 //! asymmetric `M`, the true `H_eff`, the `code` and `exact` plants of Q-Y3,
 //! `V = sᵀ M s`, the skew-symmetry residual) and the three integrators of
-//! Q-R1 ([`Integrator`]). Spatial rigid-body algorithms (CRBA, RNEA, ABA,
-//! Coriolis matrix) are not in this version.
+//! Q-R1 ([`Integrator`]); and, for every spatial chain (from code, DH or
+//! URDF), the rigid-body algorithms of [`SpatialDynamics`]: the mass matrix
+//! (CRBA), inverse dynamics (RNEA), the Christoffel-symbol Coriolis matrix
+//! and `Ḣ` by recursions, gravity torques, nonlinear effects, forward
+//! dynamics (ABA, and a Cholesky solve to cross-check it), with armature and
+//! a configurable gravity vector. See `docs/dynamics.md`.
 //!
 //! ```
 //! use manip_dynamics::{GearedPlanarModel, Integrator, Plant};
@@ -27,11 +31,21 @@
 //! ```
 #![warn(missing_docs)]
 
+mod aba;
+mod body_inertia;
+mod coriolis;
+mod crba;
 mod error;
 mod geared_planar;
 mod integrators;
 mod linear_solve;
+mod rnea;
+mod spatial_algebra;
+mod spatial_dynamics;
 
+pub use body_inertia::BodyInertia;
+pub use coriolis::skew_symmetry_residual;
 pub use error::DynamicsError;
 pub use geared_planar::{GearedPlanarModel, GearedPlanarWorkspace, Plant};
 pub use integrators::Integrator;
+pub use spatial_dynamics::{STANDARD_GRAVITY, SpatialDynamics, SpatialDynamicsWorkspace};

@@ -54,3 +54,51 @@ pub(crate) fn solve_in_place(a: &mut [f64], n: usize, b: &mut [f64]) -> Result<(
     }
     Ok(())
 }
+
+/// Overwrites `b` with `A⁻¹ b` for a symmetric positive-definite `a`
+/// (`n × n`, either storage order, only its lower triangle read), by an
+/// in-place Cholesky factorisation `A = L Lᵀ`; `a` is destroyed.
+///
+/// # Errors
+/// [`DynamicsError::SingularInertia`] when `a` is not positive definite.
+pub(crate) fn cholesky_solve_in_place(
+    a: &mut [f64],
+    n: usize,
+    b: &mut [f64],
+) -> Result<(), DynamicsError> {
+    let a = &mut a[..n * n];
+    let b = &mut b[..n];
+    for j in 0..n {
+        let mut d = a[j * n + j];
+        for k in 0..j {
+            d -= a[j * n + k] * a[j * n + k];
+        }
+        if !(d > 0.0 && d.is_finite()) {
+            return Err(DynamicsError::SingularInertia);
+        }
+        let d = d.sqrt();
+        a[j * n + j] = d;
+        for i in j + 1..n {
+            let mut x = a[i * n + j];
+            for k in 0..j {
+                x -= a[i * n + k] * a[j * n + k];
+            }
+            a[i * n + j] = x / d;
+        }
+    }
+    for i in 0..n {
+        let mut x = b[i];
+        for k in 0..i {
+            x -= a[i * n + k] * b[k];
+        }
+        b[i] = x / a[i * n + i];
+    }
+    for i in (0..n).rev() {
+        let mut x = b[i];
+        for k in i + 1..n {
+            x -= a[k * n + i] * b[k];
+        }
+        b[i] = x / a[i * n + i];
+    }
+    Ok(())
+}
