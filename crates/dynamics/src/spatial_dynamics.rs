@@ -28,13 +28,13 @@ pub const STANDARD_GRAVITY: Vec3 = Vec3::new(0.0, 0.0, -9.81);
 /// ```
 /// use manip_dynamics::{BodyInertia, SpatialDynamics};
 /// use manip_kinematics::{Mat3, Pose3, SpatialChain, SpatialJoint, Vec3};
-/// use manip_kinematics::nalgebra::{Translation3, Unit, UnitQuaternion};
+/// use manip_kinematics::nalgebra::{Translation3, Unit};
 /// // A pendulum: 1 kg at 1 m from a horizontal axis.
 /// let axis = Unit::new_normalize(Vec3::y());
 /// let chain = SpatialChain::new(
 ///     vec![SpatialJoint::revolute("pivot", Pose3::identity(), axis)],
 ///     Pose3::identity(),
-///     Pose3::from_parts(Translation3::new(1.0, 0.0, 0.0), UnitQuaternion::identity()),
+///     Pose3::from_parts(Translation3::new(1.0, 0.0, 0.0), Default::default()),
 /// )?;
 /// let bob = BodyInertia::new("bob", 1.0, Vec3::new(1.0, 0.0, 0.0), Mat3::identity() * 1e-3)?;
 /// let model = SpatialDynamics::new(chain, vec![bob])?;
