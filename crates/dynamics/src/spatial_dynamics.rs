@@ -30,7 +30,7 @@ pub const STANDARD_GRAVITY: Vec3 = Vec3::new(0.0, 0.0, -9.81);
 /// use manip_kinematics::{Mat3, Pose3, SpatialChain, SpatialJoint, Vec3};
 /// use manip_kinematics::nalgebra::{Translation3, Unit};
 /// // A pendulum: 1 kg at 1 m from a horizontal axis.
-/// let axis = Unit::new_normalize(Vec3::y());
+/// let axis = Unit::new_normalize(-Vec3::y()); // positive q lifts the bob
 /// let chain = SpatialChain::new(
 ///     vec![SpatialJoint::revolute("pivot", Pose3::identity(), axis)],
 ///     Pose3::identity(),
