@@ -6,6 +6,8 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+
+mod eval;
 use manip_kinematics::{ArmModel, FrameReference};
 use manip_models::{BundledArm, MODELS, load};
 
@@ -50,6 +52,34 @@ enum Command {
     Show {
         /// The scenario's name (see `manip scenarios`).
         name: String,
+    },
+    /// Print the kinematics and dynamics of a URDF arm at one state as one
+    /// JSON object: joint and tip placements, the tip Jacobian (6 x n, linear
+    /// rows first, world-aligned axes at the tip origin), H, C, g, C dq + g,
+    /// the RNEA torque for (q, dq, ddq) and the forward dynamics of that
+    /// torque (which gives back ddq).
+    Eval {
+        /// The URDF file.
+        #[arg(long)]
+        urdf: PathBuf,
+        /// The chain's base link (default: the tree's root).
+        #[arg(long)]
+        base: Option<String>,
+        /// The chain's tip link (default: the only leaf below the base).
+        #[arg(long)]
+        tip: Option<String>,
+        /// Joint positions, comma-separated, base to tip (rad or m).
+        #[arg(long, allow_hyphen_values = true)]
+        q: String,
+        /// Joint velocities (default: zeros).
+        #[arg(long, allow_hyphen_values = true)]
+        dq: Option<String>,
+        /// Joint accelerations for the RNEA torque (default: zeros).
+        #[arg(long, allow_hyphen_values = true)]
+        ddq: Option<String>,
+        /// Gravity in world axes, gx,gy,gz (m/s², default 0,0,-9.81).
+        #[arg(long, allow_hyphen_values = true)]
+        gravity: Option<String>,
     },
 }
 
@@ -222,6 +252,29 @@ fn kinematics_tour() -> Result<(), String> {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Eval {
+            urdf,
+            base,
+            tip,
+            q,
+            dq,
+            ddq,
+            gravity,
+        } => eval::eval(&eval::EvalRequest {
+            urdf: &urdf,
+            base,
+            tip,
+            q: &q,
+            dq: dq.as_deref(),
+            ddq: ddq.as_deref(),
+            gravity: gravity.as_deref(),
+        })
+        .map(|value| {
+            println!(
+                "{}",
+                serde_json::to_string_pretty(&value).unwrap_or_default()
+            );
+        }),
         Command::Models => {
             models();
             Ok(())

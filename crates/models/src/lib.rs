@@ -29,7 +29,7 @@ mod ur5;
 
 pub use catalog::{BundledArm, MODELS, ModelError, ModelInfo, load};
 pub use iiwa14::iiwa14;
-pub use panda::{panda, panda_dynamics};
+pub use panda::{PANDA_URDF, panda, panda_dynamics};
 pub use planar3_urdf::{PLANAR3_URDF, planar3_urdf};
 pub use thesis_4link::{
     GearedPlanarArmData, thesis_4link, thesis_4link_data, thesis_4link_dynamics,

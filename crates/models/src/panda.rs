@@ -5,6 +5,11 @@ use std::f64::consts::FRAC_PI_2;
 use manip_kinematics::nalgebra::Translation3;
 use manip_kinematics::{DhConvention, DhRow, JointLimits, Pose3, SpatialChain};
 
+/// The Panda arm as URDF (Franka's joint frames and limits, the inertials
+/// of [`panda_dynamics`], tip link `panda_link8` at the flange): the same arm
+/// as [`panda`] through the URDF loader, and a test file for `manip eval`.
+pub const PANDA_URDF: &str = include_str!("../urdf/panda.urdf");
+
 /// The Panda from Franka's published modified-DH parameters, tip at the
 /// flange (0.107 m beyond joint 7), with Franka's joint position, velocity
 /// and torque limits.

@@ -1,0 +1,164 @@
+//! `manip eval`: kinematics and dynamics of a URDF arm at one state, as JSON.
+
+use std::path::Path;
+
+use manip_dynamics::{SpatialDynamics, skew_symmetry_residual};
+use manip_kinematics::nalgebra::DMatrix;
+use manip_kinematics::{FrameReference, Pose3, UrdfChain, UrdfOptions, Vec3};
+use serde_json::{Value, json};
+
+use crate::Failure;
+
+/// What `manip eval` was asked for.
+pub struct EvalRequest<'a> {
+    pub urdf: &'a Path,
+    pub base: Option<String>,
+    pub tip: Option<String>,
+    pub q: &'a str,
+    pub dq: Option<&'a str>,
+    pub ddq: Option<&'a str>,
+    pub gravity: Option<&'a str>,
+}
+
+fn bad_input(message: String) -> Failure {
+    Failure { code: 2, message }
+}
+
+/// Parses `a,b,c` into exactly `expected` finite numbers.
+fn parse_vector(
+    option: &str,
+    text: &str,
+    expected: usize,
+    names: &[String],
+) -> Result<Vec<f64>, Failure> {
+    let mut values = Vec::new();
+    for (k, part) in text.split(',').enumerate() {
+        let part = part.trim();
+        let value: f64 = part.parse().map_err(|_| {
+            bad_input(format!(
+                "--{option}: entry {} is `{part}`, not a number",
+                k + 1
+            ))
+        })?;
+        if !value.is_finite() {
+            return Err(bad_input(format!(
+                "--{option}: entry {} is not finite",
+                k + 1
+            )));
+        }
+        values.push(value);
+    }
+    if values.len() != expected {
+        let what = if names.is_empty() {
+            String::new()
+        } else {
+            format!(" (joints: {})", names.join(", "))
+        };
+        return Err(bad_input(format!(
+            "--{option}: expected {expected} values, got {}{what}",
+            values.len()
+        )));
+    }
+    Ok(values)
+}
+
+fn matrix_rows(m: &DMatrix<f64>) -> Value {
+    Value::Array(
+        (0..m.nrows())
+            .map(|i| Value::Array((0..m.ncols()).map(|j| json!(m[(i, j)])).collect()))
+            .collect(),
+    )
+}
+
+fn homogeneous(pose: &Pose3) -> Value {
+    matrix_rows(&DMatrix::from_fn(4, 4, |i, j| {
+        pose.to_homogeneous()[(i, j)]
+    }))
+}
+
+/// Evaluates everything and returns the JSON object.
+pub fn eval(request: &EvalRequest<'_>) -> Result<Value, Failure> {
+    let options = UrdfOptions {
+        base_link: request.base.clone(),
+        tip_link: request.tip.clone(),
+        locked_positions: Vec::new(),
+    };
+    let urdf =
+        UrdfChain::from_urdf_file(request.urdf, &options).map_err(|e| bad_input(e.to_string()))?;
+    let model = SpatialDynamics::from_urdf(&urdf).map_err(|e| bad_input(e.to_string()))?;
+    let names: Vec<String> = urdf.chain.joint_names().map(str::to_owned).collect();
+    let n = names.len();
+    let q = parse_vector("q", request.q, n, &names)?;
+    let zeros = vec![0.0; n];
+    let dq = match request.dq {
+        Some(text) => parse_vector("dq", text, n, &names)?,
+        None => zeros.clone(),
+    };
+    let ddq = match request.ddq {
+        Some(text) => parse_vector("ddq", text, n, &names)?,
+        None => zeros.clone(),
+    };
+    let gravity = match request.gravity {
+        Some(text) => Vec3::from_column_slice(&parse_vector("gravity", text, 3, &[])?),
+        None => manip_dynamics::STANDARD_GRAVITY,
+    };
+    let model = model
+        .with_gravity(gravity)
+        .map_err(|e| bad_input(e.to_string()))?;
+    let failed = |e: manip_dynamics::DynamicsError| Failure {
+        code: 1,
+        message: e.to_string(),
+    };
+    let mut ws = model.new_workspace();
+    model.crba(&mut ws, &q).map_err(failed)?;
+    let placements: Vec<Value> = ws
+        .kinematics
+        .world_from_body()
+        .iter()
+        .map(homogeneous)
+        .collect();
+    let tip = *ws.kinematics.world_from_tip();
+    let mut jacobian = DMatrix::zeros(6, n);
+    urdf.chain.tip_jacobian(
+        &ws.kinematics,
+        FrameReference::WorldAligned,
+        jacobian.as_view_mut(),
+    );
+    let mass_matrix = ws.mass_matrix.clone();
+    model.coriolis_matrix(&mut ws, &q, &dq).map_err(failed)?;
+    let coriolis = ws.coriolis.clone();
+    let skew = skew_symmetry_residual(&model, &mut ws, &q, &dq).map_err(failed)?;
+    model.gravity_torque(&mut ws, &q).map_err(failed)?;
+    let gravity_torque = ws.gravity.clone();
+    model.nonlinear_effects(&mut ws, &q, &dq).map_err(failed)?;
+    let nonlinear = ws.nonlinear.clone();
+    model.rnea(&mut ws, &q, &dq, &ddq).map_err(failed)?;
+    let tau = ws.tau.clone();
+    model.aba(&mut ws, &q, &dq, &tau).map_err(failed)?;
+    let forward = ws.ddq.clone();
+    let locked: Vec<Value> = urdf
+        .locked_joints
+        .iter()
+        .map(|l| json!({"name": l.name, "position": l.position}))
+        .collect();
+    Ok(json!({
+        "base_link": urdf.base_link,
+        "tip_link": urdf.tip_link,
+        "joint_names": names,
+        "locked_joints": locked,
+        "q": q,
+        "dq": dq,
+        "ddq": ddq,
+        "gravity": [gravity.x, gravity.y, gravity.z],
+        "joint_placements": placements,
+        "tip_placement": homogeneous(&tip),
+        "tip_jacobian": matrix_rows(&jacobian),
+        "mass_matrix": matrix_rows(&mass_matrix),
+        "coriolis_matrix": matrix_rows(&coriolis),
+        "gravity_torque": gravity_torque,
+        "nonlinear_effects": nonlinear,
+        "rnea_torque": tau,
+        "forward_dynamics": forward,
+        "skew_symmetry_residual": skew,
+    }))
+}

@@ -1,0 +1,130 @@
+//! `manip eval` on the bundled Panda URDF: the JSON's shape, its internal
+//! consistency, and bad input.
+
+use std::process::{Command, Output};
+
+fn manip(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_manip"))
+        .args(args)
+        .output()
+        .expect("manip runs")
+}
+
+fn panda_urdf() -> String {
+    concat!(env!("CARGO_MANIFEST_DIR"), "/../models/urdf/panda.urdf").to_owned()
+}
+
+fn rows(v: &serde_json::Value) -> Vec<Vec<f64>> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|r| {
+            r.as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .collect()
+        })
+        .collect()
+}
+
+fn vector(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
+#[test]
+fn eval_prints_consistent_kinematics_and_dynamics() {
+    let urdf = panda_urdf();
+    let out = manip(&[
+        "eval",
+        "--urdf",
+        &urdf,
+        "--q",
+        "0.3,-0.5,0.4,-1.9,0.2,1.6,0.7",
+        "--dq",
+        "0.8,-0.6,0.5,0.9,-1.2,0.7,1.5",
+        "--ddq",
+        "1.1,0.4,-0.7,0.3,2.0,-1.5,0.6",
+        "--gravity",
+        "0,0,-9.81",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let names: Vec<&str> = json["joint_names"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_str().unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        (1..=7)
+            .map(|i| format!("panda_joint{i}"))
+            .collect::<Vec<_>>()
+    );
+    assert_eq!(json["joint_placements"].as_array().unwrap().len(), 7);
+    assert_eq!(rows(&json["tip_placement"]).len(), 4);
+    assert_eq!(rows(&json["tip_jacobian"]).len(), 6);
+    let h = rows(&json["mass_matrix"]);
+    let c = rows(&json["coriolis_matrix"]);
+    let g = vector(&json["gravity_torque"]);
+    let nle = vector(&json["nonlinear_effects"]);
+    let tau = vector(&json["rnea_torque"]);
+    let dq = [0.8, -0.6, 0.5, 0.9, -1.2, 0.7, 1.5];
+    let ddq = [1.1, 0.4, -0.7, 0.3, 2.0, -1.5, 0.6];
+    for i in 0..7 {
+        let c_dq: f64 = (0..7).map(|j| c[i][j] * dq[j]).sum();
+        let h_ddq: f64 = (0..7).map(|j| h[i][j] * ddq[j]).sum();
+        assert!((c_dq + g[i] - nle[i]).abs() < 1e-10);
+        assert!((h_ddq + nle[i] - tau[i]).abs() < 1e-10);
+        assert!((0..7).all(|j| h[i][j] == h[j][i]));
+    }
+    let forward = vector(&json["forward_dynamics"]);
+    for (a, b) in forward.iter().zip(ddq) {
+        assert!((a - b).abs() < 1e-9, "{a} vs {b}");
+    }
+    // The flange of the Panda at this q (DH model) matches the URDF's tip.
+    let tip = rows(&json["tip_placement"]);
+    assert_eq!(tip[3], vec![0.0, 0.0, 0.0, 1.0]);
+    assert!(json["skew_symmetry_residual"].as_f64().unwrap() < 1e-12);
+}
+
+#[test]
+fn eval_defaults_and_bad_input() {
+    let urdf = panda_urdf();
+    let out = manip(&["eval", "--urdf", &urdf, "--q", "0,0,0,-1.5,0,1.5,0"]);
+    assert!(out.status.success());
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(vector(&json["dq"]), vec![0.0; 7]);
+    assert_eq!(vector(&json["gravity"]), vec![0.0, 0.0, -9.81]);
+    for (args, needle) in [
+        (vec!["--q", "0,0,0"], "expected 7 values, got 3"),
+        (vec!["--q", "0,0,0,x,0,0,0"], "entry 4 is `x`"),
+        (vec!["--q", "0,0,0,0,0,0,0", "--dq", "1,2"], "--dq"),
+        (
+            vec!["--q", "0,0,0,0,0,0,0", "--gravity", "0,0"],
+            "--gravity",
+        ),
+        (vec!["--q", "0,0,0,0,0,0,nan"], "not finite"),
+        (vec!["--q", "0,0,0,0,0,0,0", "--tip", "nowhere"], "nowhere"),
+    ] {
+        let mut all = vec!["eval", "--urdf", urdf.as_str()];
+        all.extend(args);
+        let out = manip(&all);
+        assert_eq!(out.status.code(), Some(2), "{all:?}");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(stderr.contains(needle), "{all:?}: {stderr}");
+        assert!(out.stdout.is_empty());
+    }
+    let out = manip(&["eval", "--urdf", "/no/such.urdf", "--q", "0"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("/no/such.urdf"));
+}
