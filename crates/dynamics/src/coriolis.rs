@@ -11,11 +11,7 @@
 //! `b ≥ max(i, j)` become composites, so both matrices cost `O(n)` 6 × 6
 //! products and `O(n²)` dot products.
 
-use nalgebra::Matrix6;
-
-use crate::spatial_algebra::{
-    SpatialInertia, cross_force_matrix, cross_motion_matrix, force_cross_matrix,
-};
+use crate::spatial_algebra::{InertiaRates, SpatialInertia};
 use crate::{DynamicsError, SpatialDynamics, SpatialDynamicsWorkspace};
 
 impl SpatialDynamics {
@@ -38,21 +34,16 @@ impl SpatialDynamics {
     pub(crate) fn coriolis_from_state(&self, ws: &mut SpatialDynamicsWorkspace) {
         let n = self.dof();
         let mut composite = SpatialInertia::ZERO;
-        let mut b_composite = Matrix6::zeros();
+        let mut b_composite = InertiaRates::ZERO;
         for j in (0..n).rev() {
             let body = ws.inertia[j];
             composite.add(&body);
-            let v = ws.v[j];
-            let matrix = body.matrix();
-            let momentum = body.apply(&v);
-            b_composite += 0.5
-                * (cross_force_matrix(&v) * matrix - matrix * cross_motion_matrix(&v)
-                    + force_cross_matrix(&momentum));
+            b_composite.add(&InertiaRates::new(&body, &ws.v[j]));
             let (s, sdot) = (ws.s[j], ws.sdot[j]);
             // F1 = Ic S, F2 = Bcᵀ S, F3 = Ic Ṡ + Bc S.
             let f1 = composite.apply(&s);
-            let f2 = b_composite.tr_mul(&s);
-            let f3 = composite.apply(&sdot) + b_composite * s;
+            let f2 = b_composite.coriolis_transpose_apply(&s);
+            let f3 = composite.apply(&sdot) + b_composite.coriolis_apply(&s);
             ws.vec6[3 * j] = f1;
             ws.vec6[3 * j + 1] = f2;
             ws.vec6[3 * j + 2] = f3;
@@ -81,15 +72,13 @@ impl SpatialDynamics {
         self.update_state(ws, q, dq)?;
         let n = self.dof();
         let mut composite = SpatialInertia::ZERO;
-        let mut rate = Matrix6::zeros();
+        let mut rate = InertiaRates::ZERO;
         for j in (0..n).rev() {
             let body = ws.inertia[j];
             composite.add(&body);
-            let v = ws.v[j];
-            let matrix = body.matrix();
-            rate += cross_force_matrix(&v) * matrix - matrix * cross_motion_matrix(&v);
+            rate.add(&InertiaRates::new(&body, &ws.v[j]));
             let g1 = composite.apply(&ws.s[j]);
-            let g2 = composite.apply(&ws.sdot[j]) + rate * ws.s[j];
+            let g2 = composite.apply(&ws.sdot[j]) + rate.rate_apply(&ws.s[j]);
             for i in 0..=j {
                 let value = ws.sdot[i].dot(&g1) + ws.s[i].dot(&g2);
                 ws.mass_matrix_rate[(i, j)] = value;

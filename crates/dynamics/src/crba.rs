@@ -19,17 +19,19 @@ impl SpatialDynamics {
     /// CRBA on the positions already in `ws`.
     pub(crate) fn mass_matrix_from_positions(&self, ws: &mut SpatialDynamicsWorkspace) {
         let n = self.dof();
+        let s = &ws.s[..n];
+        let h = ws.mass_matrix.as_mut_slice();
         let mut composite = crate::spatial_algebra::SpatialInertia::ZERO;
         for j in (0..n).rev() {
             composite.add(&ws.inertia[j]);
-            ws.composite[j] = composite;
-            let f = composite.apply(&ws.s[j]);
-            for i in 0..j {
-                let h = ws.s[i].dot(&f);
-                ws.mass_matrix[(i, j)] = h;
-                ws.mass_matrix[(j, i)] = h;
+            let f = composite.apply(&s[j]);
+            // Column j (column-major storage), rows 0..=j; mirrored into row j.
+            for (i, s_i) in s[..=j].iter().enumerate() {
+                let value = s_i.dot(&f);
+                h[i + j * n] = value;
+                h[j + i * n] = value;
             }
-            ws.mass_matrix[(j, j)] = ws.s[j].dot(&f) + self.armature()[j];
+            h[j + j * n] += self.armature()[j];
         }
     }
 }

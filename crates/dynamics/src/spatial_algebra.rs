@@ -46,6 +46,8 @@ pub(crate) fn skew(x: &Vec3) -> Matrix3<f64> {
 }
 
 /// The matrix of `m ↦ a × m` on motions.
+/// (The definitions the block forms are tested against.)
+#[cfg(test)]
 pub(crate) fn cross_motion_matrix(a: &Spatial) -> Matrix6<f64> {
     let (w, v) = (skew(&angular(a)), skew(&linear(a)));
     let mut out = Matrix6::zeros();
@@ -56,6 +58,8 @@ pub(crate) fn cross_motion_matrix(a: &Spatial) -> Matrix6<f64> {
 }
 
 /// The matrix of `f ↦ a ×* f` on forces (`−(a×)ᵀ`).
+/// (The definitions the block forms are tested against.)
+#[cfg(test)]
 pub(crate) fn cross_force_matrix(a: &Spatial) -> Matrix6<f64> {
     let (w, v) = (skew(&angular(a)), skew(&linear(a)));
     let mut out = Matrix6::zeros();
@@ -66,6 +70,8 @@ pub(crate) fn cross_force_matrix(a: &Spatial) -> Matrix6<f64> {
 }
 
 /// The matrix of `m ↦ m ×* f` on motions, for a fixed force `f`.
+/// (The definitions the block forms are tested against.)
+#[cfg(test)]
 pub(crate) fn force_cross_matrix(f: &Spatial) -> Matrix6<f64> {
     let (n, fl) = (skew(&angular(f)), skew(&linear(f)));
     let mut out = Matrix6::zeros();
@@ -164,5 +170,99 @@ mod tests {
         let lhs = cross_motion(&a, &b).dot(&f);
         let rhs = -b.dot(&cross_force(&a, &f));
         assert!((lhs - rhs).abs() < 1e-14);
+    }
+}
+
+/// The 6 × 6 matrices `B = ½ (v×* I − I v× + (I v)×̄)` (the Coriolis
+/// factor of one body) and `İ = v×* I − I v×`, in their block form. With
+/// `v = (ω, u)`, `I v = (n, f)`, `X = [ω]× I_o` and
+/// `Q = X + Xᵀ − (h uᵀ + u hᵀ) + 2 (u·h) 1`:
+/// `B = [[½ (Q − [n]×), 0], [−[f]×, 0]]`, `İ = [[Q, [f]×], [−[f]×, 0]]`.
+/// Sums of bodies add block by block.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct InertiaRates {
+    /// `Q` (symmetric).
+    pub q: Matrix3<f64>,
+    /// `[n]×`'s vector `n`, the angular momentum.
+    pub n: Vec3,
+    /// `f`, the linear momentum.
+    pub f: Vec3,
+}
+
+impl InertiaRates {
+    pub const ZERO: InertiaRates = InertiaRates {
+        q: Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+        n: Vec3::new(0.0, 0.0, 0.0),
+        f: Vec3::new(0.0, 0.0, 0.0),
+    };
+
+    /// The rates of `inertia` moving with velocity `v`.
+    pub fn new(inertia: &SpatialInertia, v: &Spatial) -> InertiaRates {
+        let (w, u) = (angular(v), linear(v));
+        let h = inertia.first_moment;
+        let x = skew(&w) * inertia.rotational;
+        let uh = u.dot(&h);
+        let q = x + x.transpose() - (h * u.transpose() + u * h.transpose())
+            + Matrix3::from_diagonal_element(2.0 * uh);
+        let momentum = inertia.apply(v);
+        InertiaRates {
+            q,
+            n: angular(&momentum),
+            f: linear(&momentum),
+        }
+    }
+
+    #[inline]
+    pub fn add(&mut self, other: &InertiaRates) {
+        self.q += other.q;
+        self.n += other.n;
+        self.f += other.f;
+    }
+
+    /// `B m`.
+    #[inline]
+    pub fn coriolis_apply(&self, m: &Spatial) -> Spatial {
+        let a = angular(m);
+        spatial(0.5 * (self.q * a - self.n.cross(&a)), -self.f.cross(&a))
+    }
+
+    /// `Bᵀ m` (no linear part).
+    #[inline]
+    pub fn coriolis_transpose_apply(&self, m: &Spatial) -> Spatial {
+        let (a, l) = (angular(m), linear(m));
+        spatial(
+            0.5 * (self.q * a + self.n.cross(&a)) + self.f.cross(&l),
+            Vec3::zeros(),
+        )
+    }
+
+    /// `İ m`.
+    #[inline]
+    pub fn rate_apply(&self, m: &Spatial) -> Spatial {
+        let (a, l) = (angular(m), linear(m));
+        spatial(self.q * a + self.f.cross(&l), -self.f.cross(&a))
+    }
+}
+
+#[cfg(test)]
+mod rate_tests {
+    use super::*;
+
+    #[test]
+    fn block_forms_equal_the_matrix_definitions() {
+        let inertia = SpatialInertia {
+            mass: 2.0,
+            first_moment: Vec3::new(0.2, -0.4, 0.6),
+            rotational: Matrix3::new(0.9, 0.1, -0.05, 0.1, 1.2, 0.02, -0.05, 0.02, 0.7),
+        };
+        let v = Spatial::from_column_slice(&[0.3, -1.2, 0.7, 2.0, 0.1, -0.4]);
+        let m = Spatial::from_column_slice(&[-0.5, 0.8, 1.1, -0.3, 0.9, 0.2]);
+        let matrix = inertia.matrix();
+        let rate = cross_force_matrix(&v) * matrix - matrix * cross_motion_matrix(&v);
+        let b = 0.5 * (rate + force_cross_matrix(&inertia.apply(&v)));
+        let blocks = InertiaRates::new(&inertia, &v);
+        assert!((blocks.coriolis_apply(&m) - b * m).norm() < 1e-14);
+        assert!((blocks.coriolis_transpose_apply(&m) - b.transpose() * m).norm() < 1e-14);
+        assert!((blocks.rate_apply(&m) - rate * m).norm() < 1e-14);
     }
 }
