@@ -42,7 +42,9 @@ pub use point_clearance::{PointClearance, distance_to_points, distance_to_polyli
 pub use segment_projection::{SegmentProjection, project_on_segment};
 pub use spatial_chain::{FrameReference, SpatialChain, SpatialWorkspace};
 pub use spatial_joint::{JointKind, SpatialJoint};
-pub use spatial_obstacle::{SpatialObstacle, SpatialShape, compute_spatial_link_clearances};
+pub use spatial_obstacle::{
+    SpatialObstacle, SpatialShape, compute_spatial_link_clearances, distance_to_solids,
+};
 #[cfg(feature = "urdf")]
 pub use urdf_chain::{AttachedLink, LockedJoint, UrdfChain, UrdfInertial, UrdfOptions};
 

@@ -2,28 +2,43 @@
 //! either isolated or joined into a polyline (THESIS-NOTES Q-D4).
 
 use crate::clearance::unit_or_zero;
-use crate::{Vec2, project_on_segment};
+use crate::{Vec2, VecD, project_on_segment};
 
-/// The nearest obstacle point to a query point.
+/// The nearest obstacle point to a query point (planar `D = 2`, or spatial
+/// `D = 3` against solid obstacles).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PointClearance {
-    /// Distance (m); `+∞` without obstacles.
+pub struct PointClearance<const D: usize = 2> {
+    /// Distance (m); `+∞` without obstacles, negative inside a solid.
     pub distance: f64,
     /// The nearest obstacle point (m); zero without obstacles.
-    pub obstacle_point: Vec2,
+    pub obstacle_point: VecD<D>,
     /// Vector from the query point to it (the thesis' `xde`); zero without
     /// obstacles.
-    pub to_obstacle: Vec2,
+    pub to_obstacle: VecD<D>,
     /// Unit vector of `to_obstacle` (zero when it is zero).
-    pub direction: Vec2,
-    /// Index of the nearest point (isolated points) or of the nearest
-    /// segment's first vertex (polyline); `None` without obstacles.
+    pub direction: VecD<D>,
+    /// Index of the nearest point (isolated points), of the nearest
+    /// segment's first vertex (polyline) or of the nearest solid; `None`
+    /// without obstacles.
     pub index: Option<usize>,
 }
 
-impl PointClearance {
+impl<const D: usize> PointClearance<D> {
     /// Nothing in sight.
-    pub const NONE: PointClearance = PointClearance {
+    pub fn none() -> PointClearance<D> {
+        PointClearance {
+            distance: f64::INFINITY,
+            obstacle_point: VecD::<D>::zeros(),
+            to_obstacle: VecD::<D>::zeros(),
+            direction: VecD::<D>::zeros(),
+            index: None,
+        }
+    }
+}
+
+impl PointClearance<2> {
+    /// Nothing in sight.
+    pub const NONE: PointClearance<2> = PointClearance {
         distance: f64::INFINITY,
         obstacle_point: Vec2::new(0.0, 0.0),
         to_obstacle: Vec2::new(0.0, 0.0),

@@ -6,7 +6,8 @@ use parry3d_f64::shape::{Ball, Capsule, ConvexPolyhedron, Cuboid, Shape};
 
 use crate::clearance::unit_or_zero;
 use crate::{
-    ArmModel, Clearance, KinematicsError, Pose3, ProximityWorkspace, Vec3, project_on_segment,
+    ArmModel, Clearance, KinematicsError, PointClearance, Pose3, ProximityWorkspace, Vec3,
+    project_on_segment,
 };
 
 /// The shape of a spatial obstacle, in its own frame.
@@ -195,6 +196,49 @@ impl SpatialObstacle {
             obstacle: None,
         }
     }
+}
+
+impl SpatialObstacle {
+    /// Distance from the point `p` to this solid (negative inside, as deep as
+    /// the nearest surface point), with that surface point.
+    pub fn clearance_to_point(&self, p: &Vec3) -> (f64, Vec3) {
+        let projection =
+            self.parry_shape()
+                .project_point(&self.world_from_shape, &Point3::from(*p), false);
+        let surface = projection.point.coords;
+        let gap = (surface - p).norm();
+        if projection.is_inside {
+            (-gap, surface)
+        } else {
+            (gap, surface)
+        }
+    }
+}
+
+/// The nearest of the solids to the point `p`; the first one wins ties.
+pub fn distance_to_solids(p: &Vec3, obstacles: &[SpatialObstacle]) -> PointClearance<3> {
+    let mut best = PointClearance::none();
+    for (i, o) in obstacles.iter().enumerate() {
+        let (distance, surface) = o.clearance_to_point(p);
+        if distance < best.distance {
+            // Inside, the nearest surface point lies outward: point the
+            // vector into the solid, as it points to the solid outside, so
+            // that moving against it always leads out.
+            let to_obstacle = if distance < 0.0 {
+                p - surface
+            } else {
+                surface - p
+            };
+            best = PointClearance {
+                distance,
+                obstacle_point: surface,
+                to_obstacle,
+                direction: unit_or_zero(to_obstacle),
+                index: Some(i),
+            };
+        }
+    }
+    best
 }
 
 /// Whether the points' scatter has three non-negligible principal extents.

@@ -1,5 +1,6 @@
 //! The thesis' pseudo-inverse planner (section 2.2 and its listing's
-//! DesiredTrajectory), for planar arms and obstacle points.
+//! DesiredTrajectory), for planar arms among obstacle points, and for
+//! spatial arms among solid obstacles.
 //!
 //! Each step (Q-P9): advance `q_d` with the previous rate and acceleration;
 //! evaluate the geometry at the advanced `q_d` (link clearances, goal
@@ -9,8 +10,9 @@
 //! into the new rate; difference it into the acceleration.
 
 use manip_kinematics::{
-    ArmModel, PlanarChain, PlanarWorkspace, PointClearance, ProximityWorkspace, Vec2,
-    compute_link_clearances_to_points, distance_to_points, distance_to_polyline,
+    ArmModel, PlanarChain, PointClearance, ProximityWorkspace, SpatialChain, SpatialObstacle, Vec2,
+    Vec3, VecD, compute_link_clearances_to_points, compute_spatial_link_clearances,
+    distance_to_points, distance_to_polyline, distance_to_solids,
 };
 
 use crate::error::{PlanningError, check_finite, check_non_negative, check_positive};
@@ -122,7 +124,7 @@ impl PseudoInverseGains {
 
 /// What a step found, at the advanced configuration.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PseudoInverseReport {
+pub struct PseudoInverseReport<const D: usize = 2> {
     /// Distance from the end effector to the goal `d_eg` (m).
     pub goal_distance: f64,
     /// Smallest link clearance `d_co` (m), `+∞` without obstacles.
@@ -138,7 +140,7 @@ pub struct PseudoInverseReport {
     /// How many tasks were resolved (1–3).
     pub task_count: usize,
     /// The end effector (m).
-    pub tip: Vec2,
+    pub tip: VecD<D>,
 }
 
 /// The thesis' three-task pseudo-inverse planner for a planar arm.
@@ -158,31 +160,34 @@ pub struct PseudoInverseReport {
 /// assert!(planner.report().goal_distance < 1e-4);
 /// # Ok::<(), manip_planning::PlanningError>(())
 /// ```
+///
+/// The same planner runs spatial arms ([`PseudoInversePlanner<SpatialChain, 3>`]):
+/// links are capsules, obstacles solids, every task has three position rows.
 #[derive(Debug, Clone)]
-pub struct PseudoInversePlanner {
-    arm: PlanarChain,
+pub struct PseudoInversePlanner<A: ArmModel<D> = PlanarChain, const D: usize = 2> {
+    arm: A,
     gains: PseudoInverseGains,
     options: PseudoInverseOptions,
     dt: f64,
-    ws: PlanarWorkspace,
-    proximity: ProximityWorkspace<2>,
+    ws: A::Workspace,
+    proximity: ProximityWorkspace<D>,
     solver: TaskPriority,
     tasks: [TaskRows; 3],
-    ee: PointClearance,
-    report: PseudoInverseReport,
+    ee: PointClearance<D>,
+    report: PseudoInverseReport<D>,
 }
 
-impl PseudoInversePlanner {
+impl<A: ArmModel<D>, const D: usize> PseudoInversePlanner<A, D> {
     /// A planner for `arm` with time step `dt` (s).
     ///
     /// # Errors
     /// Invalid gains, options or time step.
     pub fn new(
-        arm: PlanarChain,
+        arm: A,
         gains: PseudoInverseGains,
         options: PseudoInverseOptions,
         dt: f64,
-    ) -> Result<PseudoInversePlanner, PlanningError> {
+    ) -> Result<PseudoInversePlanner<A, D>, PlanningError> {
         gains.validate()?;
         check_positive("dt", dt)?;
         let n = arm.dof();
@@ -193,21 +198,21 @@ impl PseudoInversePlanner {
             singular_values: false,
             ..TaskPrioritySettings::default()
         };
-        let solver = TaskPriority::new(n, &[2, 2, 2], settings)?;
+        let solver = TaskPriority::new(n, &[D, D, D], settings)?;
         Ok(PseudoInversePlanner {
             ws: arm.new_workspace(),
-            proximity: ProximityWorkspace::new(n),
+            proximity: ProximityWorkspace::new(arm.link_count()),
             tasks: [
-                TaskRows::new(2, n),
-                TaskRows::new(2, n),
-                TaskRows::new(2, n),
+                TaskRows::new(D, n),
+                TaskRows::new(D, n),
+                TaskRows::new(D, n),
             ],
             arm,
             gains,
             options,
             dt,
             solver,
-            ee: PointClearance::NONE,
+            ee: PointClearance::none(),
             report: PseudoInverseReport {
                 goal_distance: f64::NAN,
                 clearance: f64::INFINITY,
@@ -216,13 +221,13 @@ impl PseudoInversePlanner {
                 dets: [0.0; 3],
                 active: [false; 3],
                 task_count: 0,
-                tip: Vec2::zeros(),
+                tip: VecD::<D>::zeros(),
             },
         })
     }
 
     /// The arm.
-    pub fn arm(&self) -> &PlanarChain {
+    pub fn arm(&self) -> &A {
         &self.arm
     }
 
@@ -241,32 +246,15 @@ impl PseudoInversePlanner {
         self.dt
     }
 
-    /// One planner step: advances `state` (Q-P9) towards `goal` among the
-    /// obstacle points (positions at this step's time, Q-E1).
-    ///
-    /// # Errors
-    /// A state of the wrong length or with non-finite entries, a non-finite
-    /// goal or obstacle, or a non-finite rate produced by the step.
-    pub fn step(
+    /// The half of a step after the geometry: the three tasks at the advanced
+    /// configuration, their resolution, the new rate and the report.
+    fn resolve(
         &mut self,
         state: &mut PlannerState,
-        goal: &Vec2,
-        obstacles: &[Vec2],
-    ) -> Result<&PseudoInverseReport, PlanningError> {
-        let n = self.arm.dof();
-        state.validate(n)?;
-        check_finite("goal", goal.as_slice())?;
-        for p in obstacles {
-            check_finite("obstacle", p.as_slice())?;
-        }
-        state.advance(self.dt);
-        self.arm.update(&mut self.ws, &state.q)?;
-        compute_link_clearances_to_points(&self.arm, &self.ws, obstacles, &mut self.proximity);
+        goal: &VecD<D>,
+        have_obstacles: bool,
+    ) -> Result<&PseudoInverseReport<D>, PlanningError> {
         let tip = self.arm.tip_position(&self.ws);
-        self.ee = match self.options.ee_obstacle_model {
-            EndEffectorObstacleModel::Points => distance_to_points(&tip, obstacles),
-            EndEffectorObstacleModel::Polyline => distance_to_polyline(&tip, obstacles),
-        };
         let g = self.gains;
         let end_effector = EndEffectorTask {
             goal: *goal,
@@ -284,9 +272,9 @@ impl PseudoInversePlanner {
         end_effector.write(&self.arm, &self.ws, &state.q, &mut self.tasks[0]);
         // Q-P10: no obstacles, no avoidance tasks; one link, no second one.
         let mut count = 1;
-        if !obstacles.is_empty() {
+        if have_obstacles {
             for (rank, vmax) in [(0, g.k3), (1, g.k4)] {
-                if rank < n {
+                if rank < self.arm.link_count() {
                     let task = AvoidanceTask {
                         clearance: *self.proximity.nearest(rank),
                         vmax,
@@ -311,10 +299,10 @@ impl PseudoInversePlanner {
             goal_distance: (goal - tip).norm(),
             clearance: self.proximity.min_distance(),
             ee_clearance: self.ee.distance,
-            nearest_link: if obstacles.is_empty() {
-                None
-            } else {
+            nearest_link: if have_obstacles {
                 Some(self.proximity.order()[0])
+            } else {
+                None
             },
             dets,
             active,
@@ -325,22 +313,22 @@ impl PseudoInversePlanner {
     }
 
     /// The report of the last step.
-    pub fn report(&self) -> &PseudoInverseReport {
+    pub fn report(&self) -> &PseudoInverseReport<D> {
         &self.report
     }
 
     /// The kinematics of the last step's advanced configuration.
-    pub fn workspace(&self) -> &PlanarWorkspace {
+    pub fn workspace(&self) -> &A::Workspace {
         &self.ws
     }
 
     /// The link clearances of the last step.
-    pub fn proximity(&self) -> &ProximityWorkspace<2> {
+    pub fn proximity(&self) -> &ProximityWorkspace<D> {
         &self.proximity
     }
 
     /// The end-effector clearance of the last step.
-    pub fn end_effector_clearance(&self) -> &PointClearance {
+    pub fn end_effector_clearance(&self) -> &PointClearance<D> {
         &self.ee
     }
 
@@ -353,5 +341,68 @@ impl PseudoInversePlanner {
     /// step.
     pub fn solver(&self) -> &TaskPriority {
         &self.solver
+    }
+}
+
+impl PseudoInversePlanner<PlanarChain, 2> {
+    /// One planner step: advances `state` (Q-P9) towards `goal` among the
+    /// obstacle points (positions at this step's time, Q-E1).
+    ///
+    /// # Errors
+    /// A state of the wrong length or with non-finite entries, a non-finite
+    /// goal or obstacle, or a non-finite rate produced by the step.
+    pub fn step(
+        &mut self,
+        state: &mut PlannerState,
+        goal: &Vec2,
+        obstacles: &[Vec2],
+    ) -> Result<&PseudoInverseReport, PlanningError> {
+        state.validate(self.arm.dof())?;
+        check_finite("goal", goal.as_slice())?;
+        for p in obstacles {
+            check_finite("obstacle", p.as_slice())?;
+        }
+        state.advance(self.dt);
+        self.arm.update(&mut self.ws, &state.q)?;
+        compute_link_clearances_to_points(&self.arm, &self.ws, obstacles, &mut self.proximity);
+        let tip = self.arm.tip_position(&self.ws);
+        self.ee = match self.options.ee_obstacle_model {
+            EndEffectorObstacleModel::Points => distance_to_points(&tip, obstacles),
+            EndEffectorObstacleModel::Polyline => distance_to_polyline(&tip, obstacles),
+        };
+        self.resolve(state, goal, !obstacles.is_empty())
+    }
+}
+
+impl PseudoInversePlanner<SpatialChain, 3> {
+    /// One step of a spatial arm towards `goal` among solid obstacles (poses
+    /// at this step's time), its links modelled as capsules of `link_radii`
+    /// (m). The end effector's clearance is its distance to the nearest solid
+    /// (`ee_obstacle_model` does not apply).
+    ///
+    /// # Errors
+    /// As the planar step; a radii list of the wrong length.
+    pub fn step(
+        &mut self,
+        state: &mut PlannerState,
+        goal: &Vec3,
+        obstacles: &[SpatialObstacle],
+        link_radii: &[f64],
+    ) -> Result<&PseudoInverseReport<3>, PlanningError> {
+        state.validate(self.arm.dof())?;
+        check_finite("goal", goal.as_slice())?;
+        crate::error::check_length("link_radii", link_radii, self.arm.link_count())?;
+        state.advance(self.dt);
+        self.arm.update(&mut self.ws, &state.q)?;
+        compute_spatial_link_clearances(
+            &self.arm,
+            &self.ws,
+            link_radii,
+            obstacles,
+            &mut self.proximity,
+        );
+        let tip = self.arm.tip_position(&self.ws);
+        self.ee = distance_to_solids(&tip, obstacles);
+        self.resolve(state, goal, !obstacles.is_empty())
     }
 }

@@ -201,3 +201,38 @@ fn steepest_descent_steps_do_not_allocate() {
     }
     assert_eq!(allocations() - before, 0, "spatial");
 }
+
+#[test]
+fn spatial_pseudo_inverse_steps_do_not_allocate() {
+    let options = PseudoInverseOptions {
+        inverse: InverseMethod::Adaptive {
+            max_damping: 0.05,
+            threshold: 0.05,
+        },
+        ..PseudoInverseOptions::preset(Preset::Corrected)
+    };
+    let gains = PseudoInverseGains {
+        dta: 0.05,
+        dug: 0.2,
+        ..GAINS
+    };
+    let mut planner =
+        PseudoInversePlanner::new(manip_models::panda(), gains, options, 0.01).unwrap();
+    let ball = SpatialObstacle::ball(Vec3::new(0.55, 0.0, 0.3), 0.08).unwrap();
+    let radii = [0.04; 7];
+    let goal = Vec3::new(0.45, -0.25, 0.35);
+    let mut state = PlannerState::at_rest(&[0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.8]);
+    planner
+        .step(&mut state, &goal, std::slice::from_ref(&ball), &radii)
+        .unwrap();
+    let before = allocations();
+    for _ in 0..200 {
+        planner
+            .step(&mut state, &goal, std::slice::from_ref(&ball), &radii)
+            .unwrap();
+    }
+    assert_eq!(allocations() - before, 0);
+    let report = planner.report();
+    assert_eq!(report.task_count, 3);
+    assert!(report.clearance > 0.0 && report.ee_clearance > 0.0);
+}

@@ -10,7 +10,7 @@ pub struct BundledScenario {
 }
 
 /// Every bundled scenario, in the order `manip demo` runs them.
-pub const BUNDLED: [BundledScenario; 16] = [
+pub const BUNDLED: [BundledScenario; 17] = [
     BundledScenario {
         name: "thesis-pi-corrected",
         text: include_str!("../scenarios/thesis-pi-corrected.toml"),
@@ -58,6 +58,10 @@ pub const BUNDLED: [BundledScenario; 16] = [
     BundledScenario {
         name: "panda-sphere-sd",
         text: include_str!("../scenarios/panda-sphere-sd.toml"),
+    },
+    BundledScenario {
+        name: "panda-sphere-pi",
+        text: include_str!("../scenarios/panda-sphere-pi.toml"),
     },
     BundledScenario {
         name: "thesis-track-sliding-0",

@@ -2,7 +2,9 @@
 
 use std::time::Instant;
 
-use manip_kinematics::{ArmModel, SpatialObstacle, Vec2, Vec3, distance_to_points};
+use manip_kinematics::{
+    ArmModel, SpatialObstacle, Vec2, Vec3, distance_to_points, distance_to_solids,
+};
 use manip_planning::{DualArmPlanner, PseudoInversePlanner, SteepestDescentPlanner};
 
 use crate::error::ScenarioError;
@@ -228,6 +230,36 @@ pub fn run(scenario: &Scenario) -> Result<RunOutput, ScenarioError> {
     })
 }
 
+/// The spatial obstacles of a scenario: balls of their radii at `t = 0`.
+fn balls(points: &[crate::MovingPoint]) -> Result<Vec<SpatialObstacle>, ScenarioError> {
+    points
+        .iter()
+        .map(|o| SpatialObstacle::ball(o.at::<3>(0.0), o.radius))
+        .collect::<Result<_, _>>()
+        .map_err(|e| ScenarioError::invalid("obstacles", e.to_string()))
+}
+
+/// Moves the balls to their centres at time `t` (step `step`).
+fn move_balls(
+    solids: &mut [SpatialObstacle],
+    points: &[crate::MovingPoint],
+    t: f64,
+    step: usize,
+) -> Result<(), ScenarioError> {
+    for (s, m) in solids.iter_mut().zip(points) {
+        let c: Vec3 = m.at::<3>(t);
+        s.set_pose(&manip_kinematics::Pose3::from_parts(
+            c.into(),
+            Default::default(),
+        ))
+        .map_err(|e| ScenarioError::Run {
+            step,
+            message: e.to_string(),
+        })?;
+    }
+    Ok(())
+}
+
 /// Planar positions of moving points at time `t`, into a preallocated buffer.
 fn positions_at(points: &[crate::MovingPoint], t: f64, out: &mut [Vec2]) {
     for (o, m) in out.iter_mut().zip(points) {
@@ -291,34 +323,15 @@ fn run_single(name: &str, setup: &ArmSetup) -> Result<ArmRun, ScenarioError> {
             let mut planner = SteepestDescentPlanner::new(arm.clone(), *gains, *options, dt)
                 .map_err(run_error(0))?;
             let radii = vec![*radius; arm.link_count()];
-            let mut solids: Vec<SpatialObstacle> = setup
-                .obstacles
-                .iter()
-                .map(|o| SpatialObstacle::ball(o.at::<3>(0.0), o.radius))
-                .collect::<Result<_, _>>()
-                .map_err(|e| ScenarioError::invalid("obstacles", e.to_string()))?;
+            let mut solids = balls(&setup.obstacles)?;
             for n in 0..setup.steps {
                 let t = n as f64 * dt;
-                for (s, m) in solids.iter_mut().zip(&setup.obstacles) {
-                    let c: Vec3 = m.at::<3>(t);
-                    s.set_pose(&manip_kinematics::Pose3::from_parts(
-                        c.into(),
-                        Default::default(),
-                    ))
-                    .map_err(|e| ScenarioError::Run {
-                        step: n,
-                        message: e.to_string(),
-                    })?;
-                }
+                move_balls(&mut solids, &setup.obstacles, t, n)?;
                 let r = *planner
                     .step(&mut state, &setup.goal.at::<3>(t), &solids, &radii)
                     .map_err(run_error(n))?;
                 let tip = arm.tip_position(planner.workspace());
-                let ee = setup
-                    .obstacles
-                    .iter()
-                    .map(|o| (tip - o.at::<3>(t)).norm() - o.radius)
-                    .fold(f64::INFINITY, f64::min);
+                let ee = distance_to_solids(&tip, &solids).distance;
                 recorder.record(
                     &setup.arm,
                     t,
@@ -331,11 +344,28 @@ fn run_single(name: &str, setup: &ArmSetup) -> Result<ArmRun, ScenarioError> {
                 );
             }
         }
-        (ScenarioArm::Spatial(..), PlannerChoice::PseudoInverse(..)) => {
-            return Err(ScenarioError::Unsupported {
-                key: "planner.method".into(),
-                message: "the pseudo-inverse planner runs planar arms".into(),
-            });
+        (ScenarioArm::Spatial(arm, radius), PlannerChoice::PseudoInverse(gains, options)) => {
+            let mut planner = PseudoInversePlanner::new(arm.clone(), *gains, *options, dt)
+                .map_err(run_error(0))?;
+            let radii = vec![*radius; arm.link_count()];
+            let mut solids = balls(&setup.obstacles)?;
+            for n in 0..setup.steps {
+                let t = n as f64 * dt;
+                move_balls(&mut solids, &setup.obstacles, t, n)?;
+                let r = *planner
+                    .step(&mut state, &setup.goal.at::<3>(t), &solids, &radii)
+                    .map_err(run_error(n))?;
+                recorder.record(
+                    &setup.arm,
+                    t,
+                    &state,
+                    r.goal_distance,
+                    r.clearance,
+                    r.ee_clearance,
+                    r.nearest_link,
+                    Some(r.dets),
+                );
+            }
         }
     }
     Ok(recorder.finish(name, setup.steps, start.elapsed().as_secs_f64()))

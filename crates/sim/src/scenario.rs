@@ -369,14 +369,6 @@ fn build_arm(
         ));
     }
     let choice = build_planner(&pk, planner)?;
-    if matches!(choice, PlannerChoice::PseudoInverse(..)) && dim != 2 {
-        return Err(ScenarioError::Unsupported {
-            key: format!("{pk}.method"),
-            message:
-                "the pseudo-inverse planner runs planar arms; use steepest-descent for spatial arms"
-                    .into(),
-        });
-    }
     Ok(ArmSetup {
         arm,
         initial: state,

@@ -60,4 +60,11 @@ fn planners_reach_or_are_held_off_as_the_notes_say() {
     }
     let s = summary("panda-sphere-sd");
     assert!(s.reached && s.min_clearance > 0.05, "{s:?}");
+    // The pseudo-inverse planner on the same 3D arm: at the goal to 1e-4 m,
+    // the avoidance tasks active (clearance below dug = 0.2 m) yet clear.
+    let s = summary("panda-sphere-pi");
+    assert!(
+        s.final_goal_distance < 1e-4 && s.min_clearance > 0.05 && s.min_clearance < 0.2,
+        "{s:?}"
+    );
 }
