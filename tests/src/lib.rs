@@ -1,0 +1,2 @@
+//! Cross-crate integration tests of the manip workspace live in `tests/`;
+//! this library is empty.
