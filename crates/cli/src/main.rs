@@ -106,9 +106,29 @@ fn load_scenario(scenario: &str) -> Result<manip_sim::Scenario, Failure> {
     Ok(manip_sim::Scenario::load(path)?)
 }
 
+/// Runs a scenario with a progress bar on stderr when it is a terminal and
+/// the run is long enough to watch; quiet otherwise.
+fn run_with_bar(scenario: &manip_sim::Scenario) -> Result<manip_sim::RunOutput, Failure> {
+    use std::io::IsTerminal;
+    let total = manip_sim::total_steps(scenario);
+    if !std::io::stderr().is_terminal() || total < 100_000 {
+        return Ok(manip_sim::run(scenario)?);
+    }
+    let bar = indicatif::ProgressBar::new(total);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} steps, {eta} left")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    bar.set_message(scenario.name.clone());
+    let result = manip_sim::run_with_progress(scenario, &|done, _| bar.set_position(done));
+    bar.finish_and_clear();
+    Ok(result?)
+}
+
 fn run_command(scenario: &str, out: &Path) -> Result<(), Failure> {
     let scenario = load_scenario(scenario)?;
-    let run = manip_sim::run(&scenario)?;
+    let run = run_with_bar(&scenario)?;
     manip_sim::write_run(out, &run)?;
     manip_sim::write_figures(out, &manip_sim::figures(&scenario, &run))?;
     let s = manip_sim::summary_json(&run);

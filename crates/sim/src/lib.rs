@@ -29,7 +29,9 @@ pub use bundled::{BUNDLED, BundledScenario, bundled};
 pub use error::ScenarioError;
 pub use output::{summary_json, tracking_csv, trajectory_csv, write_run};
 pub use report::{Figure, ReportEntry, figures, html_report, write_figures};
-pub use runner::{ArmRun, RunOutput, Summary, TrackingRun, Trajectory, run};
+pub use runner::{
+    ArmRun, RunOutput, Summary, TrackingRun, Trajectory, run, run_with_progress, total_steps,
+};
 pub use scenario::{ArmSetup, MovingPoint, PlannerChoice, Scenario, ScenarioArm};
 pub use scenario_file::ScenarioFile;
 pub use svg_plot::{Chart, Series, line_chart};

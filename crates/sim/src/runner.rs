@@ -118,7 +118,8 @@ pub struct RunOutput {
 }
 
 /// Accumulates the summary while recording.
-struct Recorder {
+struct Recorder<'a> {
+    progress: &'a Progress<'a>,
     trajectory: Trajectory,
     min_goal: f64,
     min_clearance: f64,
@@ -127,10 +128,11 @@ struct Recorder {
     last_goal: f64,
 }
 
-impl Recorder {
-    fn new(setup: &ArmSetup) -> Recorder {
+impl<'a> Recorder<'a> {
+    fn new(setup: &ArmSetup, progress: &'a Progress<'a>) -> Recorder<'a> {
         let dets = matches!(setup.planner, PlannerChoice::PseudoInverse(..));
         Recorder {
+            progress,
             trajectory: Trajectory::new(setup.arm.dof(), dets, setup.steps),
             min_goal: f64::INFINITY,
             min_clearance: f64::INFINITY,
@@ -152,6 +154,7 @@ impl Recorder {
         nearest: Option<usize>,
         dets: Option<[f64; 3]>,
     ) {
+        self.progress.advance(1);
         let v = &mut self.trajectory.values;
         v.push(t);
         v.extend_from_slice(&state.q);
@@ -199,15 +202,60 @@ fn run_error(step: usize) -> impl Fn(manip_planning::PlanningError) -> ScenarioE
     }
 }
 
+/// Counts the steps a run has done and reports them, now and then, to a
+/// callback (the CLI's progress bar).
+struct Progress<'a> {
+    done: std::cell::Cell<u64>,
+    report: &'a dyn Fn(u64, u64),
+    total: u64,
+}
+
+impl Progress<'_> {
+    fn advance(&self, steps: u64) {
+        let done = self.done.get() + steps;
+        self.done.set(done);
+        // Every 1024 steps and at the end: the callback costs nothing then.
+        if done % 1024 < steps || done == self.total {
+            (self.report)(done, self.total);
+        }
+    }
+}
+
+/// The number of steps [`run`] takes for `scenario` (planner steps of every
+/// arm, then control steps): the total a progress display counts to.
+pub fn total_steps(scenario: &Scenario) -> u64 {
+    let planning: usize = scenario.arms.iter().map(|a| a.steps).sum();
+    let tracking = scenario.tracking.as_ref().map_or(0, |t| t.settings.steps);
+    (planning + tracking) as u64
+}
+
 /// Runs a scenario.
 ///
 /// # Errors
 /// [`ScenarioError::Run`] if a planner step fails (non-finite rates).
 pub fn run(scenario: &Scenario) -> Result<RunOutput, ScenarioError> {
+    run_with_progress(scenario, &|_, _| {})
+}
+
+/// [`run`], calling `progress(done, total)` every 1024 steps and at the end
+/// (`total` is [`total_steps`]; control steps are counted when the tracking
+/// run ends).
+///
+/// # Errors
+/// As [`run`].
+pub fn run_with_progress(
+    scenario: &Scenario,
+    progress: &dyn Fn(u64, u64),
+) -> Result<RunOutput, ScenarioError> {
+    let counter = Progress {
+        done: std::cell::Cell::new(0),
+        report: progress,
+        total: total_steps(scenario),
+    };
     let arms = match scenario.arms.len() {
         0 => Vec::new(),
-        2 => run_dual(scenario)?,
-        _ => vec![run_single(&scenario.name, &scenario.arms[0])?],
+        2 => run_dual(scenario, &counter)?,
+        _ => vec![run_single(&scenario.name, &scenario.arms[0], &counter)?],
     };
     let tracking = match &scenario.tracking {
         None => None,
@@ -215,6 +263,7 @@ pub fn run(scenario: &Scenario) -> Result<RunOutput, ScenarioError> {
             let start = Instant::now();
             let plan = arms.first().map(|a| (&a.trajectory, scenario.arms[0].dt));
             let (record, summary) = crate::tracking::run_tracking(setup, plan)?;
+            counter.advance(setup.settings.steps as u64);
             Some(TrackingRun {
                 record,
                 summary,
@@ -267,9 +316,13 @@ fn positions_at(points: &[crate::MovingPoint], t: f64, out: &mut [Vec2]) {
     }
 }
 
-fn run_single(name: &str, setup: &ArmSetup) -> Result<ArmRun, ScenarioError> {
+fn run_single(
+    name: &str,
+    setup: &ArmSetup,
+    progress: &Progress<'_>,
+) -> Result<ArmRun, ScenarioError> {
     let start = Instant::now();
-    let mut recorder = Recorder::new(setup);
+    let mut recorder = Recorder::new(setup, progress);
     let mut state = setup.initial.clone();
     let dt = setup.dt;
     match (&setup.arm, &setup.planner) {
@@ -371,7 +424,7 @@ fn run_single(name: &str, setup: &ArmSetup) -> Result<ArmRun, ScenarioError> {
     Ok(recorder.finish(name, setup.steps, start.elapsed().as_secs_f64()))
 }
 
-fn run_dual(scenario: &Scenario) -> Result<Vec<ArmRun>, ScenarioError> {
+fn run_dual(scenario: &Scenario, progress: &Progress<'_>) -> Result<Vec<ArmRun>, ScenarioError> {
     let start = Instant::now();
     let mut planners = Vec::new();
     for setup in &scenario.arms {
@@ -397,8 +450,8 @@ fn run_dual(scenario: &Scenario) -> Result<Vec<ArmRun>, ScenarioError> {
         scenario.arms[1].initial.clone(),
     ];
     let mut recorders = [
-        Recorder::new(&scenario.arms[0]),
-        Recorder::new(&scenario.arms[1]),
+        Recorder::new(&scenario.arms[0], progress),
+        Recorder::new(&scenario.arms[1], progress),
     ];
     let mut extra = [
         vec![Vec2::zeros(); scenario.arms[0].obstacles.len()],

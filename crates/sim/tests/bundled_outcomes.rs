@@ -68,3 +68,21 @@ fn planners_reach_or_are_held_off_as_the_notes_say() {
         "{s:?}"
     );
 }
+
+#[test]
+fn progress_counts_every_step_once_and_ends_at_the_total() {
+    for name in ["thesis-pi-corrected", "dual-arm", "thesis-track-sliding-0"] {
+        let text = manip_sim::bundled(name).unwrap().text;
+        let scenario = manip_sim::Scenario::from_toml(text, Path::new(".")).unwrap();
+        let total = manip_sim::total_steps(&scenario);
+        let seen = std::cell::RefCell::new(Vec::new());
+        manip_sim::run_with_progress(&scenario, &|done, all| {
+            assert_eq!(all, total);
+            seen.borrow_mut().push(done);
+        })
+        .unwrap();
+        let seen = seen.into_inner();
+        assert!(seen.windows(2).all(|w| w[0] < w[1]), "{name}: {seen:?}");
+        assert_eq!(seen.last(), Some(&total), "{name}");
+    }
+}
