@@ -32,6 +32,10 @@ enum Command {
         /// Output folder.
         #[arg(long, default_value = "out")]
         out: PathBuf,
+        /// Also write every figure into this folder, flat, as
+        /// SCENARIO-FIGURE.svg (how docs/figures is regenerated).
+        #[arg(long)]
+        figures: Option<PathBuf>,
     },
     /// Run a scenario file and write trajectory.csv and summary.json.
     Run {
@@ -136,7 +140,13 @@ fn run_command(scenario: &str, out: &Path) -> Result<(), Failure> {
     Ok(())
 }
 
-fn demo(out: &Path) -> Result<(), Failure> {
+fn demo(out: &Path, flat_figures: Option<&Path>) -> Result<(), Failure> {
+    if let Some(dir) = flat_figures {
+        std::fs::create_dir_all(dir).map_err(|e| Failure {
+            code: 1,
+            message: format!("{}: {e}", dir.display()),
+        })?;
+    }
     println!(
         "manip demo: the bundled thesis scenarios (outputs under {})\n",
         out.display()
@@ -152,6 +162,16 @@ fn demo(out: &Path) -> Result<(), Failure> {
         manip_sim::write_run(&out.join(b.name), &run)?;
         let figures = manip_sim::figures(&scenario, &run);
         manip_sim::write_figures(&out.join(b.name), &figures)?;
+        if let Some(dir) = flat_figures {
+            let renamed: Vec<manip_sim::Figure> = figures
+                .iter()
+                .map(|f| manip_sim::Figure {
+                    file: format!("{}-{}", b.name, f.file),
+                    ..f.clone()
+                })
+                .collect();
+            manip_sim::write_figures(dir, &renamed)?;
+        }
         entries.push(manip_sim::ReportEntry {
             name: b.name.to_owned(),
             description: scenario.description.clone(),
@@ -299,7 +319,7 @@ fn main() -> ExitCode {
             models();
             Ok(())
         }
-        Command::Demo { out } => demo(&out),
+        Command::Demo { out, figures } => demo(&out, figures.as_deref()),
         Command::Run { scenario, out } => run_command(&scenario, &out),
         Command::Check { scenario } => manip_sim::Scenario::load(&scenario)
             .map(|s| {

@@ -195,6 +195,18 @@ pub fn figures(scenario: &Scenario, run: &RunOutput) -> Vec<Figure> {
                 &named("dq", "dq"),
             ),
         });
+        out.push(Figure {
+            file: format!("accelerations{tag}.svg"),
+            caption: "Planned joint accelerations".into(),
+            svg: chart(
+                "Planned joint accelerations",
+                "t (s)",
+                "d2q/dt2 (rad/s2)",
+                false,
+                &x,
+                &named("ddq", "ddq"),
+            ),
+        });
         let distances = vec![
             (
                 "goal distance".to_owned(),

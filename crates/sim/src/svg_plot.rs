@@ -157,11 +157,16 @@ pub fn line_chart(chart: &Chart<'_>, series: &[Series<'_>]) -> String {
     );
     for (i, s) in series.iter().enumerate() {
         let color = COLORS[i % COLORS.len()];
+        let pixels: Vec<(f64, f64)> = s
+            .x
+            .iter()
+            .zip(s.y)
+            .filter(|(x, y)| x.is_finite() && valid(**y))
+            .map(|(&x, &y)| (px(x), py(transform(y))))
+            .collect();
         let mut points = String::new();
-        for (&x, &y) in s.x.iter().zip(s.y) {
-            if x.is_finite() && valid(y) {
-                let _ = write!(points, "{:.2},{:.2} ", px(x), py(transform(y)));
-            }
+        for (x, y) in envelope(&pixels) {
+            let _ = write!(points, "{x:.1},{y:.1} ");
         }
         let _ = writeln!(
             out,
@@ -191,5 +196,58 @@ fn format_tick(t: f64) -> String {
     } else {
         let s = format!("{t:.4}");
         s.trim_end_matches('0').trim_end_matches('.').to_owned()
+    }
+}
+
+/// The points of a polyline that change what it looks like at one-pixel
+/// resolution: within each pixel column, the first, lowest, highest and last
+/// point, in their order (a chattering signal keeps its envelope; a long run
+/// shrinks to a few points per column).
+fn envelope(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    let mut start = 0;
+    while start < points.len() {
+        let column = points[start].0.round();
+        let mut end = start + 1;
+        while end < points.len() && points[end].0.round() == column {
+            end += 1;
+        }
+        let run = &points[start..end];
+        let (mut low, mut high) = (0, 0);
+        for (k, p) in run.iter().enumerate() {
+            if p.1 < run[low].1 {
+                low = k;
+            }
+            if p.1 > run[high].1 {
+                high = k;
+            }
+        }
+        let mut keep = [0, low, high, run.len() - 1];
+        keep.sort_unstable();
+        let mut last = usize::MAX;
+        for k in keep {
+            if k != last {
+                out.push(run[k]);
+                last = k;
+            }
+        }
+        start = end;
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::envelope;
+
+    #[test]
+    fn envelope_keeps_extremes_and_order_per_pixel_column() {
+        let points = [(0.1, 5.0), (0.2, 1.0), (0.3, 9.0), (0.4, 4.0), (1.2, 3.0)];
+        assert_eq!(
+            envelope(&points),
+            vec![(0.1, 5.0), (0.2, 1.0), (0.3, 9.0), (0.4, 4.0), (1.2, 3.0)]
+        );
+        let many: Vec<(f64, f64)> = (0..100).map(|k| (0.001 * f64::from(k), 1.0)).collect();
+        assert_eq!(envelope(&many), vec![(0.0, 1.0), (0.099, 1.0)]);
     }
 }
