@@ -157,13 +157,12 @@ pub fn line_chart(chart: &Chart<'_>, series: &[Series<'_>]) -> String {
     );
     for (i, s) in series.iter().enumerate() {
         let color = COLORS[i % COLORS.len()];
-        let pixels: Vec<(f64, f64)> = s
-            .x
-            .iter()
-            .zip(s.y)
-            .filter(|(x, y)| x.is_finite() && valid(**y))
-            .map(|(&x, &y)| (px(x), py(transform(y))))
-            .collect();
+        let pixels: Vec<(f64, f64)> =
+            s.x.iter()
+                .zip(s.y)
+                .filter(|(x, y)| x.is_finite() && valid(**y))
+                .map(|(&x, &y)| (px(x), py(transform(y))))
+                .collect();
         let mut points = String::new();
         for (x, y) in envelope(&pixels) {
             let _ = write!(points, "{x:.1},{y:.1} ");
