@@ -40,6 +40,14 @@ pub enum PlanningError {
     /// The kinematics rejected an input.
     #[error(transparent)]
     Kinematics(#[from] KinematicsError),
+    /// The QP solver failed on a level (not infeasibility, which is handled).
+    #[error("QP level {level}: {message}")]
+    Solver {
+        /// The priority level (0-based).
+        level: usize,
+        /// The solver's status.
+        message: String,
+    },
 }
 
 pub(crate) fn check_finite(what: &'static str, values: &[f64]) -> Result<(), PlanningError> {

@@ -9,11 +9,16 @@ mod environment;
 mod error;
 mod frame_task;
 mod joint_tasks;
+mod limits;
 mod planner_state;
 mod point_position_task;
 mod profiles;
 mod pseudo_inverse;
 mod pseudo_inverse_planner;
+#[cfg(feature = "qp")]
+mod qp;
+#[cfg(feature = "qp")]
+mod qp_planner;
 mod steepest_descent;
 mod steepest_descent_planner;
 mod task;
@@ -26,6 +31,7 @@ pub use environment::{Environment, LinearMotion};
 pub use error::PlanningError;
 pub use frame_task::FrameTask;
 pub use joint_tasks::{JointCenteringTask, PostureTask};
+pub use limits::{CollisionDampers, JointLimitRates, LimitKind, LimitRows, RateIntegration};
 pub use planner_state::PlannerState;
 pub use point_position_task::PointPositionTask;
 pub use profiles::{
@@ -39,6 +45,10 @@ pub use pseudo_inverse_planner::{
     EndEffectorObstacleModel, Preset, PseudoInverseGains, PseudoInverseOptions,
     PseudoInversePlanner, PseudoInverseReport,
 };
+#[cfg(feature = "qp")]
+pub use qp::{QpLevelReport, QpReport, QpResolver, QpSettings};
+#[cfg(feature = "qp")]
+pub use qp_planner::{QpLevel, QpOptions};
 pub use steepest_descent::{
     Fig213Variant, ObstaclePotential, ObstacleTerms, SteepestDescentGains, SteepestDescentOptions,
     schedule, steepest_descent_rate,

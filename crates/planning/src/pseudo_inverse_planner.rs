@@ -175,6 +175,8 @@ pub struct PseudoInversePlanner<A: ArmModel<D> = PlanarChain, const D: usize = 2
     tasks: [TaskRows; 3],
     ee: PointClearance<D>,
     report: PseudoInverseReport<D>,
+    #[cfg(feature = "qp")]
+    qp: Option<Box<crate::qp_planner::QpBackend>>,
 }
 
 impl<A: ArmModel<D>, const D: usize> PseudoInversePlanner<A, D> {
@@ -213,6 +215,8 @@ impl<A: ArmModel<D>, const D: usize> PseudoInversePlanner<A, D> {
             dt,
             solver,
             ee: PointClearance::none(),
+            #[cfg(feature = "qp")]
+            qp: None,
             report: PseudoInverseReport {
                 goal_distance: f64::NAN,
                 clearance: f64::INFINITY,
@@ -224,6 +228,53 @@ impl<A: ArmModel<D>, const D: usize> PseudoInversePlanner<A, D> {
                 tip: VecD::<D>::zeros(),
             },
         })
+    }
+
+    /// The same planner with its tasks resolved by the QP resolver (the
+    /// scenario method `qp`): the levels of `options` (end-effector task,
+    /// avoidance tasks) in priority order, under the arm's joint position
+    /// and velocity limits and velocity dampers at every link's closest
+    /// point. The determinants of the report are then 0.
+    ///
+    /// # Errors
+    /// Invalid options; clarabel refusing the problem structure.
+    #[cfg(feature = "qp")]
+    pub fn with_qp(
+        mut self,
+        options: crate::QpOptions,
+    ) -> Result<PseudoInversePlanner<A, D>, PlanningError> {
+        let backend =
+            crate::qp_planner::QpBackend::new(options, D, self.arm.dof(), self.arm.link_count())?;
+        self.qp = Some(Box::new(backend));
+        Ok(self)
+    }
+
+    /// The QP options, when the planner resolves by QP.
+    #[cfg(feature = "qp")]
+    pub fn qp_options(&self) -> Option<&crate::QpOptions> {
+        self.qp.as_ref().map(|b| b.options())
+    }
+
+    /// The QP resolver's report of the last step (which limit rows had to
+    /// be relaxed), when the planner resolves by QP.
+    #[cfg(feature = "qp")]
+    pub fn qp_report(&self) -> Option<&crate::QpReport> {
+        self.qp.as_ref().map(|b| b.report())
+    }
+
+    /// The limit rows of the last step, when the planner resolves by QP.
+    #[cfg(feature = "qp")]
+    pub fn qp_limits(&self) -> Option<&crate::LimitRows> {
+        self.qp.as_ref().map(|b| b.limits())
+    }
+
+    /// Obstacle velocities (m/s, `D` values per obstacle in order) for the
+    /// QP's velocity dampers; zero when never set. Only the QP uses them.
+    #[cfg(feature = "qp")]
+    pub fn set_obstacle_velocities(&mut self, velocities: &[f64]) {
+        if let Some(b) = self.qp.as_mut() {
+            b.set_obstacle_velocities(velocities);
+        }
     }
 
     /// The arm.
@@ -286,14 +337,37 @@ impl<A: ArmModel<D>, const D: usize> PseudoInversePlanner<A, D> {
                 }
             }
         }
-        let qdot = self.solver.solve(&self.tasks[..count]);
-        check_finite("dq", qdot)?;
-        state.set_rate(qdot, self.dt);
         let mut dets = [0.0; 3];
         let mut active = [false; 3];
-        for (i, r) in self.solver.reports().enumerate() {
-            dets[i] = r.inverse.det;
-            active[i] = r.inverse.active;
+        #[cfg(feature = "qp")]
+        let by_qp = self.qp.is_some();
+        #[cfg(not(feature = "qp"))]
+        let by_qp = false;
+        if by_qp {
+            #[cfg(feature = "qp")]
+            if let Some(backend) = self.qp.as_mut() {
+                let qdot = backend.solve(
+                    &self.arm,
+                    &self.ws,
+                    &state.q,
+                    &state.dq,
+                    self.dt,
+                    self.proximity.clearances(),
+                    have_obstacles,
+                    &self.tasks[..count],
+                )?;
+                check_finite("dq", qdot)?;
+                state.set_rate(qdot, self.dt);
+                active[..count].fill(true);
+            }
+        } else {
+            let qdot = self.solver.solve(&self.tasks[..count]);
+            check_finite("dq", qdot)?;
+            state.set_rate(qdot, self.dt);
+            for (i, r) in self.solver.reports().enumerate() {
+                dets[i] = r.inverse.det;
+                active[i] = r.inverse.active;
+            }
         }
         self.report = PseudoInverseReport {
             goal_distance: (goal - tip).norm(),

@@ -10,7 +10,7 @@ pub struct BundledScenario {
 }
 
 /// Every bundled scenario, in the order `manip demo` runs them.
-pub const BUNDLED: [BundledScenario; 17] = [
+pub const BUNDLED: [BundledScenario; 19] = [
     BundledScenario {
         name: "thesis-pi-corrected",
         text: include_str!("../scenarios/thesis-pi-corrected.toml"),
@@ -62,6 +62,14 @@ pub const BUNDLED: [BundledScenario; 17] = [
     BundledScenario {
         name: "panda-sphere-pi",
         text: include_str!("../scenarios/panda-sphere-pi.toml"),
+    },
+    BundledScenario {
+        name: "limits-pi",
+        text: include_str!("../scenarios/limits-pi.toml"),
+    },
+    BundledScenario {
+        name: "limits-qp",
+        text: include_str!("../scenarios/limits-qp.toml"),
     },
     BundledScenario {
         name: "thesis-track-sliding-0",

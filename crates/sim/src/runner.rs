@@ -120,6 +120,8 @@ pub struct RunOutput {
 /// Accumulates the summary while recording.
 struct Recorder<'a> {
     progress: &'a Progress<'a>,
+    /// Whether the trajectory has determinant columns.
+    dets: bool,
     trajectory: Trajectory,
     min_goal: f64,
     min_clearance: f64,
@@ -133,6 +135,7 @@ impl<'a> Recorder<'a> {
         let dets = matches!(setup.planner, PlannerChoice::PseudoInverse(..));
         Recorder {
             progress,
+            dets,
             trajectory: Trajectory::new(setup.arm.dof(), dets, setup.steps),
             min_goal: f64::INFINITY,
             min_clearance: f64::INFINITY,
@@ -166,7 +169,7 @@ impl<'a> Recorder<'a> {
             ee_clearance,
             nearest.map_or(-1.0, |l| l as f64),
         ]);
-        if let Some(d) = dets {
+        if let (true, Some(d)) = (self.dets, dets) {
             v.extend_from_slice(&d);
         }
         self.min_goal = self.min_goal.min(goal_distance);
@@ -316,6 +319,28 @@ fn positions_at(points: &[crate::MovingPoint], t: f64, out: &mut [Vec2]) {
     }
 }
 
+/// The task-priority planner of a set-up: resolved by pseudo-inverse, or by
+/// QP with the obstacles' velocities for its dampers.
+fn task_planner<A: ArmModel<D>, const D: usize>(
+    arm: A,
+    gains: manip_planning::PseudoInverseGains,
+    options: manip_planning::PseudoInverseOptions,
+    setup: &ArmSetup,
+) -> Result<PseudoInversePlanner<A, D>, ScenarioError> {
+    let planner = PseudoInversePlanner::new(arm, gains, options, setup.dt).map_err(run_error(0))?;
+    let PlannerChoice::Qp(_, _, qp) = &setup.planner else {
+        return Ok(planner);
+    };
+    let mut planner = planner.with_qp(qp.clone()).map_err(run_error(0))?;
+    let velocities: Vec<f64> = setup
+        .obstacles
+        .iter()
+        .flat_map(|o| (0..D).map(|c| o.velocity.get(c).copied().unwrap_or(0.0)))
+        .collect();
+    planner.set_obstacle_velocities(&velocities);
+    Ok(planner)
+}
+
 fn run_single(
     name: &str,
     setup: &ArmSetup,
@@ -326,9 +351,11 @@ fn run_single(
     let mut state = setup.initial.clone();
     let dt = setup.dt;
     match (&setup.arm, &setup.planner) {
-        (ScenarioArm::Planar(arm), PlannerChoice::PseudoInverse(gains, options)) => {
-            let mut planner = PseudoInversePlanner::new(arm.clone(), *gains, *options, dt)
-                .map_err(run_error(0))?;
+        (
+            ScenarioArm::Planar(arm),
+            PlannerChoice::PseudoInverse(gains, options) | PlannerChoice::Qp(gains, options, _),
+        ) => {
+            let mut planner = task_planner(arm.clone(), *gains, *options, setup)?;
             let mut obstacles = vec![Vec2::zeros(); setup.obstacles.len()];
             for n in 0..setup.steps {
                 let t = n as f64 * dt;
@@ -397,9 +424,11 @@ fn run_single(
                 );
             }
         }
-        (ScenarioArm::Spatial(arm, radius), PlannerChoice::PseudoInverse(gains, options)) => {
-            let mut planner = PseudoInversePlanner::new(arm.clone(), *gains, *options, dt)
-                .map_err(run_error(0))?;
+        (
+            ScenarioArm::Spatial(arm, radius),
+            PlannerChoice::PseudoInverse(gains, options) | PlannerChoice::Qp(gains, options, _),
+        ) => {
+            let mut planner = task_planner(arm.clone(), *gains, *options, setup)?;
             let radii = vec![*radius; arm.link_count()];
             let mut solids = balls(&setup.obstacles)?;
             for n in 0..setup.steps {

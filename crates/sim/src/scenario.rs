@@ -9,14 +9,15 @@ use manip_kinematics::{
 use manip_planning::{
     EndEffectorAvoidLaw, EndEffectorObstacleModel, Fig213Variant, GoalLaw, InverseMethod,
     LinearMotion, NullSpaceUpdate, ObstaclePotential, ObstacleTerms, PlannerState, Preset,
-    PseudoInverseGains, PseudoInverseOptions, SteepestDescentGains, SteepestDescentOptions,
+    PseudoInverseGains, PseudoInverseOptions, QpLevel, QpOptions, SteepestDescentGains,
+    SteepestDescentOptions,
 };
 
 use crate::error::{ScenarioError, parse_error};
 use crate::scenario_file::{
     AnglesSpec, ArmSpec, EeAvoidLawSpec, EeModelSpec, GoalLawSpec, InitialSpec, MethodSpec,
     NullUpdateSpec, ObstaclePotentialSpec, ObstacleSpec, ObstacleTermsSpec, PinvSpec, PlannerSpec,
-    PointMotionSpec, PresetSpec, ScenarioFile,
+    PointMotionSpec, PresetSpec, QpLevelSpec, ScenarioFile,
 };
 
 /// The arm of a scenario.
@@ -59,6 +60,8 @@ pub enum PlannerChoice {
     PseudoInverse(PseudoInverseGains, PseudoInverseOptions),
     /// The steepest-descent planner.
     SteepestDescent(SteepestDescentGains, SteepestDescentOptions),
+    /// The task-priority planner's tasks resolved by QP under limits.
+    Qp(PseudoInverseGains, PseudoInverseOptions, QpOptions),
 }
 
 /// A moving point in 2 or 3 dimensions, with an optional ball radius.
@@ -626,50 +629,28 @@ fn build_planner(pk: &str, spec: &PlannerSpec) -> Result<PlannerChoice, Scenario
         MethodSpec::PseudoInverse => {
             other_table("steepest_descent", spec.steepest_descent.is_some())?;
             other_table("qp", spec.qp.is_some())?;
-            let p = spec.pseudo_inverse.as_ref().ok_or_else(|| ScenarioError::invalid(format!("{pk}.pseudo_inverse"), "missing table: the gains k1..k4, dta, dug, dsoi are required"))?;
-            let gains = PseudoInverseGains { k1: p.k1, k2: p.k2, k3: p.k3, k4: p.k4, dta: p.dta, dug: p.dug, dsoi: p.dsoi };
-            gains.validate().map_err(|e| ScenarioError::invalid(format!("{pk}.pseudo_inverse"), e.to_string()))?;
-            let mut options = PseudoInverseOptions::preset(preset);
-            if let Some(v) = p.null_update {
-                options.null_update = match v {
-                    NullUpdateSpec::Eq => NullSpaceUpdate::Eq,
-                    NullUpdateSpec::Code => NullSpaceUpdate::Code,
-                };
-            }
-            if let Some(v) = p.ee_obstacle_model {
-                options.ee_obstacle_model = match v {
-                    EeModelSpec::Points => EndEffectorObstacleModel::Points,
-                    EeModelSpec::Polyline => EndEffectorObstacleModel::Polyline,
-                };
-            }
-            if let Some(v) = p.goal_law {
-                options.goal_law = match v {
-                    GoalLawSpec::Sqrt => GoalLaw::Sqrt,
-                    GoalLawSpec::Linear => GoalLaw::Linear,
-                };
-            }
-            if let Some(v) = p.ee_avoid_law {
-                options.ee_avoid_law = match v {
-                    EeAvoidLawSpec::Profile => EndEffectorAvoidLaw::Profile,
-                    EeAvoidLawSpec::InverseSquare => EndEffectorAvoidLaw::InverseSquare,
-                };
-            }
-            let damping = p.damping.unwrap_or(0.05);
-            options.inverse = match p.pinv.unwrap_or(PinvSpec::Closed) {
-                PinvSpec::Closed => InverseMethod::Closed { det_tol: p.det_tol.unwrap_or(1e-9) },
-                PinvSpec::Svd => InverseMethod::Svd { rtol: p.svd_rtol.unwrap_or(1e-12), atol: p.svd_atol.unwrap_or(1e-6) },
-                PinvSpec::Damped => InverseMethod::Damped { damping },
-                PinvSpec::Adaptive => InverseMethod::Adaptive { max_damping: damping, threshold: p.sigma_threshold.unwrap_or(0.05) },
-            };
-            options.inverse.validate().map_err(|e| ScenarioError::invalid(format!("{pk}.pseudo_inverse"), e.to_string()))?;
+            let (gains, options) = pseudo_inverse_settings(pk, spec, preset)?;
             Ok(PlannerChoice::PseudoInverse(gains, options))
         }
         MethodSpec::SteepestDescent => {
             other_table("pseudo_inverse", spec.pseudo_inverse.is_some())?;
             other_table("qp", spec.qp.is_some())?;
-            let s = spec.steepest_descent.as_ref().ok_or_else(|| ScenarioError::invalid(format!("{pk}.steepest_descent"), "missing table: the gains k1, k2, d1, d2, a are required"))?;
-            let gains = SteepestDescentGains { k1: s.k1, k2: s.k2, d1: s.d1, d2: s.d2, a: s.a };
-            gains.validate().map_err(|e| ScenarioError::invalid(format!("{pk}.steepest_descent"), e.to_string()))?;
+            let s = spec.steepest_descent.as_ref().ok_or_else(|| {
+                ScenarioError::invalid(
+                    format!("{pk}.steepest_descent"),
+                    "missing table: the gains k1, k2, d1, d2, a are required",
+                )
+            })?;
+            let gains = SteepestDescentGains {
+                k1: s.k1,
+                k2: s.k2,
+                d1: s.d1,
+                d2: s.d2,
+                a: s.a,
+            };
+            gains.validate().map_err(|e| {
+                ScenarioError::invalid(format!("{pk}.steepest_descent"), e.to_string())
+            })?;
             let mut options = match s.variant {
                 None => SteepestDescentOptions::default(),
                 Some(v) => SteepestDescentOptions::variant(match v {
@@ -679,7 +660,12 @@ fn build_planner(pk: &str, spec: &PlannerSpec) -> Result<PlannerChoice, Scenario
                     4 => Fig213Variant::V4,
                     5 => Fig213Variant::V5,
                     6 => Fig213Variant::V6,
-                    other => return Err(ScenarioError::invalid(format!("{pk}.steepest_descent.variant"), format!("{other}: the Fig. 2.13 variants are 1 to 6"))),
+                    other => {
+                        return Err(ScenarioError::invalid(
+                            format!("{pk}.steepest_descent.variant"),
+                            format!("{other}: the Fig. 2.13 variants are 1 to 6"),
+                        ));
+                    }
                 }),
             };
             if let Some(v) = s.obstacle_terms {
@@ -702,11 +688,110 @@ fn build_planner(pk: &str, spec: &PlannerSpec) -> Result<PlannerChoice, Scenario
             }
             Ok(PlannerChoice::SteepestDescent(gains, options))
         }
-        MethodSpec::Qp => Err(ScenarioError::Unsupported {
-            key: format!("{pk}.method"),
-            message: "the QP planner is not available in this version; use pseudo-inverse or steepest-descent".into(),
-        }),
+        MethodSpec::Qp => {
+            other_table("steepest_descent", spec.steepest_descent.is_some())?;
+            let (gains, options) = pseudo_inverse_settings(pk, spec, preset)?;
+            let q = spec.qp.as_ref().ok_or_else(|| {
+                ScenarioError::invalid(
+                    format!("{pk}.qp"),
+                    "missing table: method = \"qp\" needs [planner.qp] (its keys all have defaults; an empty table takes them)",
+                )
+            })?;
+            let defaults = QpOptions::default();
+            let qp = QpOptions {
+                levels: match &q.levels {
+                    None => defaults.levels.clone(),
+                    Some(levels) => levels
+                        .iter()
+                        .map(|l| match l {
+                            QpLevelSpec::Goal => QpLevel::Goal,
+                            QpLevelSpec::Avoidance => QpLevel::Avoidance,
+                        })
+                        .collect(),
+                },
+                damping: q.damping.unwrap_or(defaults.damping),
+                limit_gain: q.limit_gain.unwrap_or(defaults.limit_gain),
+                influence_distance: q.influence_distance.unwrap_or(defaults.influence_distance),
+                safety_distance: q.safety_distance.unwrap_or(defaults.safety_distance),
+                damper_gain: q.damper_gain.unwrap_or(defaults.damper_gain),
+            };
+            qp.validate()
+                .map_err(|e| ScenarioError::invalid(format!("{pk}.qp"), e.to_string()))?;
+            Ok(PlannerChoice::Qp(gains, options, qp))
+        }
     }
+}
+
+/// The task gains and options of `[planner.pseudo_inverse]` (the
+/// pseudo-inverse and QP methods share them).
+fn pseudo_inverse_settings(
+    pk: &str,
+    spec: &PlannerSpec,
+    preset: Preset,
+) -> Result<(PseudoInverseGains, PseudoInverseOptions), ScenarioError> {
+    let p = spec.pseudo_inverse.as_ref().ok_or_else(|| {
+        ScenarioError::invalid(
+            format!("{pk}.pseudo_inverse"),
+            "missing table: the gains k1..k4, dta, dug, dsoi are required",
+        )
+    })?;
+    let gains = PseudoInverseGains {
+        k1: p.k1,
+        k2: p.k2,
+        k3: p.k3,
+        k4: p.k4,
+        dta: p.dta,
+        dug: p.dug,
+        dsoi: p.dsoi,
+    };
+    gains
+        .validate()
+        .map_err(|e| ScenarioError::invalid(format!("{pk}.pseudo_inverse"), e.to_string()))?;
+    let mut options = PseudoInverseOptions::preset(preset);
+    if let Some(v) = p.null_update {
+        options.null_update = match v {
+            NullUpdateSpec::Eq => NullSpaceUpdate::Eq,
+            NullUpdateSpec::Code => NullSpaceUpdate::Code,
+        };
+    }
+    if let Some(v) = p.ee_obstacle_model {
+        options.ee_obstacle_model = match v {
+            EeModelSpec::Points => EndEffectorObstacleModel::Points,
+            EeModelSpec::Polyline => EndEffectorObstacleModel::Polyline,
+        };
+    }
+    if let Some(v) = p.goal_law {
+        options.goal_law = match v {
+            GoalLawSpec::Sqrt => GoalLaw::Sqrt,
+            GoalLawSpec::Linear => GoalLaw::Linear,
+        };
+    }
+    if let Some(v) = p.ee_avoid_law {
+        options.ee_avoid_law = match v {
+            EeAvoidLawSpec::Profile => EndEffectorAvoidLaw::Profile,
+            EeAvoidLawSpec::InverseSquare => EndEffectorAvoidLaw::InverseSquare,
+        };
+    }
+    let damping = p.damping.unwrap_or(0.05);
+    options.inverse = match p.pinv.unwrap_or(PinvSpec::Closed) {
+        PinvSpec::Closed => InverseMethod::Closed {
+            det_tol: p.det_tol.unwrap_or(1e-9),
+        },
+        PinvSpec::Svd => InverseMethod::Svd {
+            rtol: p.svd_rtol.unwrap_or(1e-12),
+            atol: p.svd_atol.unwrap_or(1e-6),
+        },
+        PinvSpec::Damped => InverseMethod::Damped { damping },
+        PinvSpec::Adaptive => InverseMethod::Adaptive {
+            max_damping: damping,
+            threshold: p.sigma_threshold.unwrap_or(0.05),
+        },
+    };
+    options
+        .inverse
+        .validate()
+        .map_err(|e| ScenarioError::invalid(format!("{pk}.pseudo_inverse"), e.to_string()))?;
+    Ok((gains, options))
 }
 
 pub(crate) fn limit_violation(arm: &ScenarioArm, q: &[f64]) -> f64 {

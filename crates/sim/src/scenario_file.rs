@@ -116,7 +116,8 @@ pub enum MethodSpec {
     PseudoInverse,
     /// The steepest-descent planner.
     SteepestDescent,
-    /// The QP planner (not available in this version).
+    /// The thesis' tasks resolved by QP under joint limits and collision
+    /// dampers (`[planner.pseudo_inverse]` gives the task gains).
     Qp,
 }
 
@@ -147,7 +148,35 @@ pub struct PlannerSpec {
     /// `[planner.steepest_descent]`.
     pub steepest_descent: Option<SteepestDescentSpec>,
     /// `[planner.qp]`.
-    pub qp: Option<toml::Value>,
+    pub qp: Option<QpSpec>,
+}
+
+/// `[planner.qp]`: levels, damping, limits and velocity dampers.
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct QpSpec {
+    /// Priority order of the task groups, default `["goal", "avoidance"]`.
+    pub levels: Option<Vec<QpLevelSpec>>,
+    /// Damping of every level, default 1e-6.
+    pub damping: Option<f64>,
+    /// Position limits → velocity bounds over one step, default 0.5.
+    pub limit_gain: Option<f64>,
+    /// `d_i` (m), default 0.25.
+    pub influence_distance: Option<f64>,
+    /// `d_s` (m), default 0.05.
+    pub safety_distance: Option<f64>,
+    /// `ξ` (m/s), default 1.0.
+    pub damper_gain: Option<f64>,
+}
+
+/// A level of `[planner.qp]`.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum QpLevelSpec {
+    /// The end-effector task.
+    Goal,
+    /// The avoidance tasks.
+    Avoidance,
 }
 
 /// `[planner.pseudo_inverse]` (THESIS-NOTES §4).

@@ -1,0 +1,458 @@
+//! Task priority with inequality constraints, solved level by level as
+//! quadratic programs by clarabel (feature `qp`).
+//!
+//! Level `k` minimises `½‖J_k q̇ − ṗ_k‖² + ½ λ‖q̇‖²` subject to every limit
+//! `G q̇ ≤ h` and to `J_j q̇ = J_j q̇*_{k−1}` for the levels `j < k` above it
+//! (what they achieved stays achieved; `q̇*_{k−1}` satisfies the limits, so
+//! the equalities never conflict with them). When the limits themselves
+//! cannot all hold, a least-squares relaxation `min ‖t‖²` over
+//! `G q̇ − t ≤ h, t ≥ 0` first finds the smallest violations; the rows it
+//! relaxes are reported and the hierarchy runs on `h + t`, so the resolver
+//! returns the least-violating rate instead of failing.
+//!
+//! Every problem keeps one dense sparsity pattern, built once; each solve
+//! overwrites its values in place (presolve, equilibration and zero-dropping
+//! off, as clarabel's data updates require).
+
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{
+    DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
+};
+
+use crate::error::PlanningError;
+use crate::{LimitRows, TaskRows};
+
+/// A limit row counts as relaxed when it needs more than this (rad/s or m/s).
+const RELAXED: f64 = 1e-7;
+
+/// Settings of the QP resolver.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct QpSettings {
+    /// `λ`, the damping of every level (> 0; it makes each QP strictly convex).
+    pub damping: f64,
+    /// Solver tolerance on the duality gap and feasibility.
+    pub tolerance: f64,
+    /// Interior-point iterations per QP.
+    pub max_iterations: u32,
+}
+
+impl Default for QpSettings {
+    fn default() -> QpSettings {
+        QpSettings {
+            damping: 1e-6,
+            tolerance: 1e-9,
+            max_iterations: 100,
+        }
+    }
+}
+
+/// How one level's QP ended.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct QpLevelReport {
+    /// clarabel's status (`Solved`, or `AlmostSolved` at reduced accuracy).
+    pub status: SolverStatus,
+    /// Interior-point iterations.
+    pub iterations: u32,
+    /// `‖J_k q̇ − ṗ_k‖` at the level's solution.
+    pub residual: f64,
+}
+
+/// What the last [`QpResolver::solve`] did.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct QpReport {
+    /// One entry per level solved.
+    pub levels: Vec<QpLevelReport>,
+    /// Limit rows that could not all hold and were relaxed (indices into
+    /// the [`LimitRows`]), empty when the limits were feasible.
+    pub relaxed_rows: Vec<usize>,
+    /// The largest relaxation `t` applied (0 when feasible).
+    pub max_relaxation: f64,
+}
+
+/// One QP with a fixed dense pattern: `n` variables, `eq` equality rows,
+/// `ineq` inequality rows.
+struct LevelProblem {
+    solver: DefaultSolver<f64>,
+    p: Vec<f64>,
+    q: Vec<f64>,
+    a: Vec<f64>,
+    b: Vec<f64>,
+}
+
+fn solver_settings(s: &QpSettings) -> DefaultSettings<f64> {
+    DefaultSettingsBuilder::default()
+        .verbose(false)
+        .presolve_enable(false)
+        .input_sparse_dropzeros(false)
+        .equilibrate_enable(false)
+        .max_iter(s.max_iterations)
+        .tol_gap_abs(s.tolerance)
+        .tol_gap_rel(s.tolerance)
+        .tol_feas(s.tolerance)
+        .tol_ktratio(s.tolerance.max(1e-10))
+        .build()
+        .expect("static settings are valid")
+}
+
+/// The upper triangle of a dense symmetric `n × n`, column by column.
+fn dense_upper(n: usize) -> CscMatrix<f64> {
+    let mut colptr = vec![0];
+    let mut rowval = Vec::new();
+    for j in 0..n {
+        rowval.extend(0..=j);
+        colptr.push(rowval.len());
+    }
+    let values = rowval.iter().map(|_| 1.0).collect();
+    CscMatrix::new(n, n, colptr, rowval, values)
+}
+
+/// A dense `m × n`, column by column.
+fn dense(m: usize, n: usize) -> CscMatrix<f64> {
+    let colptr = (0..=n).map(|j| j * m).collect();
+    let rowval = (0..n).flat_map(|_| 0..m).collect();
+    CscMatrix::new(m, n, colptr, rowval, vec![0.0; m * n])
+}
+
+fn cones(eq: usize, ineq: usize) -> Vec<SupportedConeT<f64>> {
+    let mut cones = Vec::new();
+    if eq > 0 {
+        cones.push(SupportedConeT::ZeroConeT(eq));
+    }
+    if ineq > 0 {
+        cones.push(SupportedConeT::NonnegativeConeT(ineq));
+    }
+    cones
+}
+
+impl LevelProblem {
+    fn new(
+        n: usize,
+        eq: usize,
+        ineq: usize,
+        s: &QpSettings,
+    ) -> Result<LevelProblem, PlanningError> {
+        let p = dense_upper(n);
+        let a = dense(eq + ineq, n);
+        let (q, b) = (vec![0.0; n], vec![1.0; eq + ineq]);
+        let solver = DefaultSolver::new(&p, &q, &a, &b, &cones(eq, ineq), solver_settings(s))
+            .map_err(|e| PlanningError::Solver {
+                level: 0,
+                message: e.to_string(),
+            })?;
+        Ok(LevelProblem {
+            solver,
+            p: p.nzval,
+            q,
+            a: a.nzval,
+            b,
+        })
+    }
+
+    fn solve(&mut self, level: usize) -> Result<(), PlanningError> {
+        let failed = |e: clarabel::solver::DataUpdateError| PlanningError::Solver {
+            level,
+            message: e.to_string(),
+        };
+        self.solver
+            .update_data(&self.p, &self.q, &self.a, &self.b)
+            .map_err(failed)?;
+        self.solver.solve();
+        Ok(())
+    }
+}
+
+/// Strict task priority with inequality constraints (see the module docs).
+pub struct QpResolver {
+    n: usize,
+    level_rows: Vec<usize>,
+    limit_rows: usize,
+    settings: QpSettings,
+    levels: Vec<LevelProblem>,
+    /// The least-violation problem over `[q̇, t]`.
+    relaxation: LevelProblem,
+    h: Vec<f64>,
+    x: Vec<f64>,
+    report: QpReport,
+}
+
+impl std::fmt::Debug for QpResolver {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("QpResolver")
+            .field("n", &self.n)
+            .field("level_rows", &self.level_rows)
+            .field("limit_rows", &self.limit_rows)
+            .field("settings", &self.settings)
+            .field("report", &self.report)
+            .finish_non_exhaustive()
+    }
+}
+
+impl QpResolver {
+    /// A resolver for `n` coordinates, levels of `level_rows` rows (highest
+    /// priority first) and `limit_rows` inequality rows.
+    ///
+    /// # Errors
+    /// No levels, a level without rows, a non-positive damping or
+    /// tolerance; clarabel refusing the problem structure.
+    pub fn new(
+        n: usize,
+        level_rows: &[usize],
+        limit_rows: usize,
+        settings: QpSettings,
+    ) -> Result<QpResolver, PlanningError> {
+        if level_rows.is_empty() || level_rows.contains(&0) || n == 0 {
+            return Err(PlanningError::InvalidSetting {
+                name: "levels",
+                value: level_rows.len() as f64,
+                reason: "need at least one level, each with rows, and at least one coordinate",
+            });
+        }
+        crate::error::check_positive("damping", settings.damping)?;
+        crate::error::check_positive("tolerance", settings.tolerance)?;
+        let mut levels = Vec::with_capacity(level_rows.len());
+        let mut eq = 0;
+        for &m in level_rows {
+            levels.push(LevelProblem::new(n, eq, limit_rows, &settings)?);
+            eq += m;
+        }
+        // Relaxation: variables [q̇ (n), t (m)], rows G q̇ − t ≤ h and −t ≤ 0.
+        let m = limit_rows;
+        let relaxation = if m == 0 {
+            LevelProblem::new(1, 0, 0, &settings)?
+        } else {
+            let vars = n + m;
+            let p = {
+                let colptr = (0..=vars).collect();
+                let rowval = (0..vars).collect();
+                CscMatrix::new(vars, vars, colptr, rowval, vec![1.0; vars])
+            };
+            // Columns 0..n: G (m dense rows) over rows 0..m; columns n..n+m:
+            // −1 at row i and −1 at row m + i.
+            let mut colptr = vec![0];
+            let mut rowval = Vec::new();
+            for _ in 0..n {
+                rowval.extend(0..m);
+                colptr.push(rowval.len());
+            }
+            for i in 0..m {
+                rowval.push(i);
+                rowval.push(m + i);
+                colptr.push(rowval.len());
+            }
+            let nz = rowval.len();
+            let a = CscMatrix::new(2 * m, vars, colptr, rowval, vec![-1.0; nz]);
+            let (q, b) = (vec![0.0; vars], vec![0.0; 2 * m]);
+            let solver =
+                DefaultSolver::new(&p, &q, &a, &b, &cones(0, 2 * m), solver_settings(&settings))
+                    .map_err(|e| PlanningError::Solver {
+                        level: 0,
+                        message: e.to_string(),
+                    })?;
+            LevelProblem {
+                solver,
+                p: p.nzval,
+                q,
+                a: a.nzval,
+                b,
+            }
+        };
+        Ok(QpResolver {
+            n,
+            level_rows: level_rows.to_vec(),
+            limit_rows,
+            settings,
+            levels,
+            relaxation,
+            h: vec![0.0; limit_rows],
+            x: vec![0.0; n],
+            report: QpReport {
+                levels: Vec::with_capacity(level_rows.len()),
+                relaxed_rows: Vec::with_capacity(limit_rows),
+                max_relaxation: 0.0,
+            },
+        })
+    }
+
+    /// The report of the last solve.
+    pub fn report(&self) -> &QpReport {
+        &self.report
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &QpSettings {
+        &self.settings
+    }
+
+    /// Resolves the levels under the limits; returns `q̇`.
+    ///
+    /// # Errors
+    /// Levels or limits of the wrong shape; a solver failure other than
+    /// infeasibility (numerical trouble, iteration limit), naming the level.
+    pub fn solve(
+        &mut self,
+        tasks: &[TaskRows],
+        limits: &LimitRows,
+    ) -> Result<&[f64], PlanningError> {
+        let n = self.n;
+        if tasks.len() != self.level_rows.len()
+            || tasks
+                .iter()
+                .zip(&self.level_rows)
+                .any(|(t, &m)| t.rows() != m || t.jacobian.ncols() != n)
+        {
+            return Err(PlanningError::WrongLength {
+                what: "QP levels (rows per level)",
+                expected: self.level_rows.iter().sum(),
+                got: tasks.iter().map(TaskRows::rows).sum(),
+            });
+        }
+        if limits.rows() != self.limit_rows || limits.g.ncols() != n {
+            return Err(PlanningError::WrongLength {
+                what: "QP limit rows",
+                expected: self.limit_rows,
+                got: limits.rows(),
+            });
+        }
+        self.report.levels.clear();
+        self.report.relaxed_rows.clear();
+        self.report.max_relaxation = 0.0;
+        self.h.copy_from_slice(&limits.h);
+        for level in 0..tasks.len() {
+            self.fill_level(level, tasks, limits);
+            self.levels[level].solve(level)?;
+            let mut status = self.levels[level].solver.solution.status;
+            if level == 0 && is_infeasible(status) && self.limit_rows > 0 {
+                self.relax(limits)?;
+                self.fill_level(level, tasks, limits);
+                self.levels[level].solve(level)?;
+                status = self.levels[level].solver.solution.status;
+            }
+            if !matches!(status, SolverStatus::Solved | SolverStatus::AlmostSolved) {
+                return Err(PlanningError::Solver {
+                    level,
+                    message: format!("{status:?}"),
+                });
+            }
+            let solution = &self.levels[level].solver.solution;
+            self.x.copy_from_slice(&solution.x);
+            let task = &tasks[level];
+            let residual = (0..task.rows())
+                .map(|r| {
+                    let v: f64 = (0..n).map(|j| task.jacobian[(r, j)] * self.x[j]).sum();
+                    (v - task.rate[r]).powi(2)
+                })
+                .sum::<f64>()
+                .sqrt();
+            self.report.levels.push(QpLevelReport {
+                status,
+                iterations: solution.iterations,
+                residual,
+            });
+        }
+        Ok(&self.x)
+    }
+
+    /// Writes level `level`'s P, q, A, b from the tasks, the limits (with
+    /// the current, possibly relaxed, `h`) and the previous level's rate.
+    fn fill_level(&mut self, level: usize, tasks: &[TaskRows], limits: &LimitRows) {
+        let n = self.n;
+        let damping = self.settings.damping;
+        let problem = &mut self.levels[level];
+        let task = &tasks[level];
+        let j = &task.jacobian;
+        // P = Jᵀ J + λ I, upper triangle by columns.
+        let mut k = 0;
+        for col in 0..n {
+            for row in 0..=col {
+                let mut v: f64 = (0..task.rows()).map(|r| j[(r, row)] * j[(r, col)]).sum();
+                if row == col {
+                    v += damping;
+                }
+                problem.p[k] = v;
+                k += 1;
+            }
+        }
+        for col in 0..n {
+            problem.q[col] = -(0..task.rows())
+                .map(|r| j[(r, col)] * task.rate[r])
+                .sum::<f64>();
+        }
+        // A = [J_0; …; J_{level−1}; G], dense by columns; b = [J_j q̇*; h].
+        let eq: usize = self.level_rows[..level].iter().sum();
+        let rows = eq + self.limit_rows;
+        let mut row = 0;
+        for above in &tasks[..level] {
+            for r in 0..above.rows() {
+                let mut achieved = 0.0;
+                for col in 0..n {
+                    let v = above.jacobian[(r, col)];
+                    problem.a[col * rows + row] = v;
+                    achieved += v * self.x[col];
+                }
+                problem.b[row] = achieved;
+                row += 1;
+            }
+        }
+        for r in 0..self.limit_rows {
+            for col in 0..n {
+                problem.a[col * rows + row] = limits.g[(r, col)];
+            }
+            problem.b[row] = self.h[r];
+            row += 1;
+        }
+    }
+
+    /// The least-squares relaxation of infeasible limits: sets `h ← h + t`
+    /// and reports the relaxed rows.
+    fn relax(&mut self, limits: &LimitRows) -> Result<(), PlanningError> {
+        let (n, m) = (self.n, self.limit_rows);
+        let problem = &mut self.relaxation;
+        // min ½ ε‖q̇‖² + ½‖t‖² + Σ t: the linear term pins the rows that need
+        // no relaxation at t = 0 (to the solver's tolerance).
+        for (i, p) in problem.p.iter_mut().enumerate() {
+            *p = if i < n { 1e-6 } else { 1.0 };
+        }
+        for (i, q) in problem.q.iter_mut().enumerate() {
+            *q = if i < n { 0.0 } else { 1.0 };
+        }
+        let mut k = 0;
+        for col in 0..n {
+            for r in 0..m {
+                problem.a[k] = limits.g[(r, col)];
+                k += 1;
+            }
+        }
+        for i in 0..m {
+            problem.a[k] = -1.0;
+            problem.a[k + 1] = -1.0;
+            k += 2;
+            problem.b[i] = limits.h[i];
+            problem.b[m + i] = 0.0;
+        }
+        problem.solve(0)?;
+        let status = problem.solver.solution.status;
+        if !matches!(status, SolverStatus::Solved | SolverStatus::AlmostSolved) {
+            return Err(PlanningError::Solver {
+                level: 0,
+                message: format!("relaxation of the limits: {status:?}"),
+            });
+        }
+        let t = &problem.solver.solution.x[n..];
+        let margin = 10.0 * self.settings.tolerance;
+        for i in 0..m {
+            if t[i] > RELAXED {
+                self.report.relaxed_rows.push(i);
+                self.report.max_relaxation = self.report.max_relaxation.max(t[i]);
+                self.h[i] = limits.h[i] + t[i] + margin;
+            }
+        }
+        Ok(())
+    }
+}
+
+fn is_infeasible(status: SolverStatus) -> bool {
+    matches!(
+        status,
+        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible
+    )
+}

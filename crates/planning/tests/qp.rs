@@ -1,0 +1,154 @@
+//! The QP resolver: equal to the task-priority resolver when no limit is
+//! active, limits never violated, the top task met when feasible, and
+//! infeasible limits relaxed and reported.
+#![cfg(feature = "qp")]
+
+use manip_planning::{
+    InverseMethod, LimitKind, LimitRows, NullSpaceUpdate, QpResolver, QpSettings, TaskPriority,
+    TaskPrioritySettings, TaskRows,
+};
+use nalgebra::{DMatrix, DVector};
+use proptest::prelude::*;
+
+fn tasks_strategy() -> impl Strategy<Value = (usize, Vec<TaskRows>)> {
+    (3usize..=7).prop_flat_map(|n| {
+        prop::collection::vec(1usize..=2, 1..=3)
+            .prop_filter("rows fit", move |rows| rows.iter().sum::<usize>() <= n)
+            .prop_flat_map(move |rows| {
+                let total: usize = rows.iter().sum();
+                (
+                    Just(rows),
+                    prop::collection::vec(-1.0..1.0f64, total * n),
+                    prop::collection::vec(-1.0..1.0f64, total),
+                )
+            })
+            .prop_map(move |(rows, j, v)| {
+                let mut tasks = Vec::new();
+                let mut at = 0;
+                for m in rows {
+                    let mut t = TaskRows::new(m, n);
+                    for r in 0..m {
+                        for c in 0..n {
+                            t.jacobian[(r, c)] = j[(at + r) * n + c];
+                        }
+                        t.rate[r] = v[at + r];
+                    }
+                    at += m;
+                    tasks.push(t);
+                }
+                (n, tasks)
+            })
+    })
+}
+
+fn settings() -> QpSettings {
+    QpSettings {
+        damping: 1e-12,
+        tolerance: 1e-11,
+        max_iterations: 200,
+    }
+}
+
+fn well_conditioned(tasks: &[TaskRows], n: usize) -> bool {
+    // Every level keeps a singular value ≥ 0.05 in the null space above
+    // (the lexicographic solution is then a continuous function of the data).
+    let mut projector = DMatrix::<f64>::identity(n, n);
+    for t in tasks {
+        let c = &t.jacobian * &projector;
+        let svd = c.clone().svd(true, true);
+        if svd.singular_values.iter().any(|s| *s < 0.05) {
+            return false;
+        }
+        let pinv = svd.pseudo_inverse(1e-12).unwrap();
+        projector -= &pinv * &c;
+    }
+    true
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    #[test]
+    fn without_active_limits_the_qp_equals_task_priority((n, tasks) in tasks_strategy()) {
+        prop_assume!(well_conditioned(&tasks, n));
+        let rows: Vec<usize> = tasks.iter().map(TaskRows::rows).collect();
+        let mut reference = TaskPriority::new(n, &rows, TaskPrioritySettings {
+            null_update: NullSpaceUpdate::Eq,
+            inverse: InverseMethod::Svd { rtol: 1e-12, atol: 1e-12 },
+            ..TaskPrioritySettings::default()
+        }).unwrap();
+        let expected = reference.solve(&tasks).to_vec();
+        let limits = LimitRows::new(n, 0);
+        let mut qp = QpResolver::new(n, &rows, limits.rows(), settings()).unwrap();
+        let got = qp.solve(&tasks, &limits).unwrap();
+        for (a, b) in got.iter().zip(&expected) {
+            prop_assert!((a - b).abs() <= 1e-6, "{got:?} vs {expected:?}");
+        }
+        prop_assert!(qp.report().relaxed_rows.is_empty());
+    }
+
+    #[test]
+    fn limits_hold_and_the_top_task_is_met_when_feasible(
+        (n, tasks) in tasks_strategy(),
+        bounds in prop::collection::vec(0.2..1.0f64, 7),
+        inside in prop::collection::vec(-0.5..0.5f64, 7),
+    ) {
+        let mut tasks = tasks;
+        // Make the top task feasible: its rate is reached by a point inside the box.
+        let x0 = DVector::from_fn(n, |i, _| inside[i] * bounds[i]);
+        tasks[0].rate = &tasks[0].jacobian * &x0;
+        let mut limits = LimitRows::new(n, 0);
+        for i in 0..n {
+            limits.g[(2 * n + i, i)] = 1.0;
+            limits.h[2 * n + i] = bounds[i];
+            limits.g[(3 * n + i, i)] = -1.0;
+            limits.h[3 * n + i] = bounds[i];
+        }
+        let rows: Vec<usize> = tasks.iter().map(TaskRows::rows).collect();
+        let tight = QpSettings { damping: 1e-10, ..QpSettings::default() };
+        let mut qp = QpResolver::new(n, &rows, limits.rows(), tight).unwrap();
+        let dq = qp.solve(&tasks, &limits).unwrap().to_vec();
+        prop_assert!(limits.violation(&dq) <= 1e-7, "violation {}", limits.violation(&dq));
+        prop_assert!(qp.report().levels[0].residual <= 1e-6, "{:?}", qp.report());
+    }
+}
+
+#[test]
+fn conflicting_limits_are_relaxed_and_reported() {
+    let n = 3;
+    let mut task = TaskRows::new(1, n);
+    task.jacobian[(0, 1)] = 1.0;
+    task.rate[0] = 0.5;
+    let mut limits = LimitRows::new(n, 0);
+    // q̇_0 ≤ −1 (an upper position row) and q̇_0 ≥ 1 (a lower one): no rate holds both.
+    limits.g[(0, 0)] = 1.0;
+    limits.h[0] = -1.0;
+    limits.g[(n, 0)] = -1.0;
+    limits.h[n] = -1.0;
+    let mut qp = QpResolver::new(n, &[1], limits.rows(), QpSettings::default()).unwrap();
+    let dq = qp
+        .solve(std::slice::from_ref(&task), &limits)
+        .unwrap()
+        .to_vec();
+    let report = qp.report();
+    assert_eq!(report.relaxed_rows, vec![0, n]);
+    assert!((report.max_relaxation - 1.0).abs() < 1e-6, "{report:?}");
+    assert!(dq[0].abs() < 1e-6 && (dq[1] - 0.5).abs() < 1e-6, "{dq:?}");
+    assert_eq!(
+        limits.kinds[n],
+        LimitKind::Position {
+            joint: 0,
+            upper: false
+        }
+    );
+}
+
+#[test]
+fn shapes_are_checked() {
+    let limits = LimitRows::new(2, 0);
+    assert!(QpResolver::new(2, &[], limits.rows(), QpSettings::default()).is_err());
+    assert!(QpResolver::new(2, &[0], limits.rows(), QpSettings::default()).is_err());
+    let mut qp = QpResolver::new(2, &[1], limits.rows(), QpSettings::default()).unwrap();
+    let wrong = TaskRows::new(2, 2);
+    assert!(qp.solve(std::slice::from_ref(&wrong), &limits).is_err());
+}
