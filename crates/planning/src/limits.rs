@@ -11,15 +11,9 @@ use nalgebra::DMatrix;
 /// What a row of [`LimitRows`] constrains, for reports.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LimitKind {
-    /// Joint `i`'s position at its upper (`true`) or lower bound.
-    Position {
-        /// The joint.
-        joint: usize,
-        /// Upper bound (else lower).
-        upper: bool,
-    },
-    /// Joint `i`'s velocity at its upper (`true`) or lower bound.
-    Velocity {
+    /// Joint `i`'s rate bound from above (`upper`) or below: the tighter of
+    /// its position limit (over the step) and its velocity limit.
+    Joint {
         /// The joint.
         joint: usize,
         /// Upper bound (else lower).
@@ -44,15 +38,12 @@ pub struct LimitRows {
 }
 
 impl LimitRows {
-    /// Rows for `n` joints with position and velocity limits (`2n` rows
-    /// each) and a damper per link (`links` rows, 0 for none).
+    /// Rows for `n` joints (an upper and a lower rate bound each, `2n`
+    /// rows) and a damper per link (`links` rows, 0 for none).
     pub fn new(n: usize, links: usize) -> LimitRows {
-        let mut kinds = Vec::with_capacity(4 * n + links);
+        let mut kinds = Vec::with_capacity(2 * n + links);
         for upper in [true, false] {
-            kinds.extend((0..n).map(|joint| LimitKind::Position { joint, upper }));
-        }
-        for upper in [true, false] {
-            kinds.extend((0..n).map(|joint| LimitKind::Velocity { joint, upper }));
+            kinds.extend((0..n).map(|joint| LimitKind::Joint { joint, upper }));
         }
         kinds.extend((0..links).map(|link| LimitKind::Collision { link }));
         let rows = kinds.len();
@@ -98,7 +89,8 @@ pub enum RateIntegration<'a> {
 /// (0, 1]` of the distance to each bound (as differential-IK libraries do):
 /// with Euler integration `gain (q_min − q)/dt ≤ q̇ ≤ gain (q_max − q)/dt`;
 /// with the thesis' advance the bounds account for its acceleration term.
-/// Velocity: `|q̇| ≤ v_max`. Infinite bounds give inactive rows.
+/// Velocity: `|q̇| ≤ v_max`. Each joint gets one upper and one lower row,
+/// the tighter of the two limits; infinite bounds give inactive rows.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct JointLimitRates<'a> {
     /// The position-limit gain, in (0, 1].
@@ -110,7 +102,7 @@ pub struct JointLimitRates<'a> {
 }
 
 impl JointLimitRates<'_> {
-    /// Writes the `4 n` joint rows of `out` for the configuration `q`.
+    /// Writes the `2 n` joint rows of `out` for the configuration `q`.
     pub fn write<const D: usize, A: ArmModel<D>>(&self, arm: &A, q: &[f64], out: &mut LimitRows) {
         let n = arm.dof();
         let limits = arm.joint_limits();
@@ -122,19 +114,11 @@ impl JointLimitRates<'_> {
         for i in 0..n {
             let l = &limits[i];
             let carried = previous.map_or(0.0, |p| 0.5 * p[i]);
+            let upper = (self.gain * (l.upper - q[i]) / self.dt + carried) / a;
+            let lower = (self.gain * (l.lower - q[i]) / self.dt + carried) / a;
             let rows = [
-                (
-                    i,
-                    1.0,
-                    (self.gain * (l.upper - q[i]) / self.dt + carried) / a,
-                ),
-                (
-                    n + i,
-                    -1.0,
-                    -(self.gain * (l.lower - q[i]) / self.dt + carried) / a,
-                ),
-                (2 * n + i, 1.0, l.velocity),
-                (3 * n + i, -1.0, l.velocity),
+                (i, 1.0, upper.min(l.velocity)),
+                (n + i, -1.0, (-lower).min(l.velocity)),
             ];
             for (row, sign, bound) in rows {
                 for j in 0..n {
@@ -182,7 +166,7 @@ impl CollisionDampers {
         out: &mut LimitRows,
     ) {
         let n = arm.dof();
-        let first = 4 * n;
+        let first = 2 * n;
         for row in first..out.rows() {
             for j in 0..n {
                 out.g[(row, j)] = 0.0;

@@ -20,7 +20,7 @@ use clarabel::solver::{
 };
 
 use crate::error::PlanningError;
-use crate::{LimitRows, TaskRows};
+use crate::{LimitKind, LimitRows, TaskRows};
 
 /// A limit row counts as relaxed when it needs more than this (rad/s or m/s).
 const RELAXED: f64 = 1e-7;
@@ -34,6 +34,11 @@ pub struct QpSettings {
     pub tolerance: f64,
     /// Interior-point iterations per QP.
     pub max_iterations: u32,
+    /// Resolve the freedom left after the last level exactly as the
+    /// pseudo-inverse resolution does, by one more QP for the minimum-norm
+    /// rate among those that keep every level (without it, the damping
+    /// chooses it, to its accuracy).
+    pub minimum_norm: bool,
 }
 
 impl Default for QpSettings {
@@ -42,6 +47,7 @@ impl Default for QpSettings {
             damping: 1e-6,
             tolerance: 1e-9,
             max_iterations: 100,
+            minimum_norm: false,
         }
     }
 }
@@ -90,6 +96,7 @@ fn solver_settings(s: &QpSettings) -> DefaultSettings<f64> {
         .tol_gap_rel(s.tolerance)
         .tol_feas(s.tolerance)
         .tol_ktratio(s.tolerance.max(1e-10))
+        .iterative_refinement_enable(false)
         .build()
         .expect("static settings are valid")
 }
@@ -106,11 +113,29 @@ fn dense_upper(n: usize) -> CscMatrix<f64> {
     CscMatrix::new(n, n, colptr, rowval, values)
 }
 
-/// A dense `m × n`, column by column.
-fn dense(m: usize, n: usize) -> CscMatrix<f64> {
-    let colptr = (0..=n).map(|j| j * m).collect();
-    let rowval = (0..n).flat_map(|_| 0..m).collect();
-    CscMatrix::new(m, n, colptr, rowval, vec![0.0; m * n])
+/// The rows of column `j` of a level's `A`: the `eq` equality rows (dense),
+/// then every limit row that may involve coordinate `j` (joint position
+/// and velocity rows involve only their own joint, `single[r] = Some(joint)`).
+fn column_rows(eq: usize, single: &[Option<usize>], j: usize) -> impl Iterator<Item = usize> + '_ {
+    (0..eq).chain(
+        single
+            .iter()
+            .enumerate()
+            .filter(move |(_, s)| s.is_none_or(|joint| joint == j))
+            .map(move |(r, _)| eq + r),
+    )
+}
+
+/// `A` with the pattern of [`column_rows`], for `n` coordinates.
+fn constraint_pattern(n: usize, eq: usize, single: &[Option<usize>]) -> CscMatrix<f64> {
+    let mut colptr = vec![0];
+    let mut rowval = Vec::new();
+    for j in 0..n {
+        rowval.extend(column_rows(eq, single, j));
+        colptr.push(rowval.len());
+    }
+    let nz = rowval.len();
+    CscMatrix::new(eq + single.len(), n, colptr, rowval, vec![0.0; nz])
 }
 
 fn cones(eq: usize, ineq: usize) -> Vec<SupportedConeT<f64>> {
@@ -128,11 +153,12 @@ impl LevelProblem {
     fn new(
         n: usize,
         eq: usize,
-        ineq: usize,
+        single: &[Option<usize>],
         s: &QpSettings,
     ) -> Result<LevelProblem, PlanningError> {
+        let ineq = single.len();
         let p = dense_upper(n);
-        let a = dense(eq + ineq, n);
+        let a = constraint_pattern(n, eq, single);
         let (q, b) = (vec![0.0; n], vec![1.0; eq + ineq]);
         let solver = DefaultSolver::new(&p, &q, &a, &b, &cones(eq, ineq), solver_settings(s))
             .map_err(|e| PlanningError::Solver {
@@ -166,8 +192,13 @@ pub struct QpResolver {
     n: usize,
     level_rows: Vec<usize>,
     limit_rows: usize,
+    /// Per limit row, the only joint it may involve (position and velocity
+    /// rows), or `None` (any).
+    single: Vec<Option<usize>>,
     settings: QpSettings,
     levels: Vec<LevelProblem>,
+    /// The minimum-norm problem under every level (when enabled).
+    minimum_norm: Option<LevelProblem>,
     /// The least-violation problem over `[q̇, t]`.
     relaxation: LevelProblem,
     h: Vec<f64>,
@@ -189,7 +220,9 @@ impl std::fmt::Debug for QpResolver {
 
 impl QpResolver {
     /// A resolver for `n` coordinates, levels of `level_rows` rows (highest
-    /// priority first) and `limit_rows` inequality rows.
+    /// priority first) and the limit rows described by `limit_kinds` (as in
+    /// [`LimitRows::kinds`]): joint rows may involve only
+    /// their own joint, which keeps the QPs sparse; collision rows any.
     ///
     /// # Errors
     /// No levels, a level without rows, a non-positive damping or
@@ -197,9 +230,24 @@ impl QpResolver {
     pub fn new(
         n: usize,
         level_rows: &[usize],
-        limit_rows: usize,
+        limit_kinds: &[LimitKind],
         settings: QpSettings,
     ) -> Result<QpResolver, PlanningError> {
+        let limit_rows = limit_kinds.len();
+        let single: Vec<Option<usize>> = limit_kinds
+            .iter()
+            .map(|k| match *k {
+                LimitKind::Joint { joint, .. } => Some(joint),
+                LimitKind::Collision { .. } => None,
+            })
+            .collect();
+        if let Some(joint) = single.iter().flatten().find(|j| **j >= n) {
+            return Err(PlanningError::InvalidSetting {
+                name: "limit_kinds",
+                value: *joint as f64,
+                reason: "a joint limit row names a joint beyond the coordinates",
+            });
+        }
         if level_rows.is_empty() || level_rows.contains(&0) || n == 0 {
             return Err(PlanningError::InvalidSetting {
                 name: "levels",
@@ -212,13 +260,18 @@ impl QpResolver {
         let mut levels = Vec::with_capacity(level_rows.len());
         let mut eq = 0;
         for &m in level_rows {
-            levels.push(LevelProblem::new(n, eq, limit_rows, &settings)?);
+            levels.push(LevelProblem::new(n, eq, &single, &settings)?);
             eq += m;
         }
+        let minimum_norm = if settings.minimum_norm {
+            Some(LevelProblem::new(n, eq, &single, &settings)?)
+        } else {
+            None
+        };
         // Relaxation: variables [q̇ (n), t (m)], rows G q̇ − t ≤ h and −t ≤ 0.
         let m = limit_rows;
         let relaxation = if m == 0 {
-            LevelProblem::new(1, 0, 0, &settings)?
+            LevelProblem::new(1, 0, &[], &settings)?
         } else {
             let vars = n + m;
             let p = {
@@ -230,8 +283,8 @@ impl QpResolver {
             // −1 at row i and −1 at row m + i.
             let mut colptr = vec![0];
             let mut rowval = Vec::new();
-            for _ in 0..n {
-                rowval.extend(0..m);
+            for j in 0..n {
+                rowval.extend(column_rows(0, &single, j));
                 colptr.push(rowval.len());
             }
             for i in 0..m {
@@ -260,8 +313,10 @@ impl QpResolver {
             n,
             level_rows: level_rows.to_vec(),
             limit_rows,
+            single,
             settings,
             levels,
+            minimum_norm,
             relaxation,
             h: vec![0.0; limit_rows],
             x: vec![0.0; n],
@@ -313,6 +368,17 @@ impl QpResolver {
                 got: limits.rows(),
             });
         }
+        for (r, joint) in self.single.iter().enumerate() {
+            if let Some(joint) = *joint
+                && (0..n).any(|c| c != joint && limits.g[(r, c)] != 0.0)
+            {
+                return Err(PlanningError::InvalidSetting {
+                    name: "limits",
+                    value: r as f64,
+                    reason: "a joint limit row involves another joint than its own",
+                });
+            }
+        }
         self.report.levels.clear();
         self.report.relaxed_rows.clear();
         self.report.max_relaxation = 0.0;
@@ -349,7 +415,52 @@ impl QpResolver {
                 residual,
             });
         }
+        if self.minimum_norm.is_some() {
+            self.solve_minimum_norm(tasks, limits)?;
+        }
         Ok(&self.x)
+    }
+
+    /// `min ½‖q̇‖²` keeping every level's achieved value, under the limits.
+    fn solve_minimum_norm(
+        &mut self,
+        tasks: &[TaskRows],
+        limits: &LimitRows,
+    ) -> Result<(), PlanningError> {
+        let n = self.n;
+        let level = tasks.len();
+        let eq: usize = self.level_rows.iter().sum();
+        let Some(problem) = self.minimum_norm.as_mut() else {
+            return Ok(());
+        };
+        let mut k = 0;
+        for col in 0..n {
+            for row in 0..=col {
+                problem.p[k] = if row == col { 1.0 } else { 0.0 };
+                k += 1;
+            }
+        }
+        problem.q.fill(0.0);
+        fill_constraints(
+            problem,
+            tasks,
+            limits,
+            &self.single,
+            &self.h,
+            &self.x,
+            n,
+            eq,
+        );
+        problem.solve(level)?;
+        let status = problem.solver.solution.status;
+        if !matches!(status, SolverStatus::Solved | SolverStatus::AlmostSolved) {
+            return Err(PlanningError::Solver {
+                level,
+                message: format!("minimum-norm level: {status:?}"),
+            });
+        }
+        self.x.copy_from_slice(&problem.solver.solution.x);
+        Ok(())
     }
 
     /// Writes level `level`'s P, q, A, b from the tasks, the limits (with
@@ -377,29 +488,17 @@ impl QpResolver {
                 .map(|r| j[(r, col)] * task.rate[r])
                 .sum::<f64>();
         }
-        // A = [J_0; …; J_{level−1}; G], dense by columns; b = [J_j q̇*; h].
         let eq: usize = self.level_rows[..level].iter().sum();
-        let rows = eq + self.limit_rows;
-        let mut row = 0;
-        for above in &tasks[..level] {
-            for r in 0..above.rows() {
-                let mut achieved = 0.0;
-                for col in 0..n {
-                    let v = above.jacobian[(r, col)];
-                    problem.a[col * rows + row] = v;
-                    achieved += v * self.x[col];
-                }
-                problem.b[row] = achieved;
-                row += 1;
-            }
-        }
-        for r in 0..self.limit_rows {
-            for col in 0..n {
-                problem.a[col * rows + row] = limits.g[(r, col)];
-            }
-            problem.b[row] = self.h[r];
-            row += 1;
-        }
+        fill_constraints(
+            problem,
+            &tasks[..level],
+            limits,
+            &self.single,
+            &self.h,
+            &self.x,
+            n,
+            eq,
+        );
     }
 
     /// The least-squares relaxation of infeasible limits: sets `h ← h + t`
@@ -417,7 +516,7 @@ impl QpResolver {
         }
         let mut k = 0;
         for col in 0..n {
-            for r in 0..m {
+            for r in column_rows(0, &self.single, col) {
                 problem.a[k] = limits.g[(r, col)];
                 k += 1;
             }
@@ -448,6 +547,51 @@ impl QpResolver {
         }
         Ok(())
     }
+}
+
+/// `A = [J_0; …; J_{k−1}; G]` by columns on its pattern and
+/// `b = [J_j q̇*; h]`, for the levels `above` (with `eq` rows in all).
+#[allow(clippy::too_many_arguments)]
+fn fill_constraints(
+    problem: &mut LevelProblem,
+    above: &[TaskRows],
+    limits: &LimitRows,
+    single: &[Option<usize>],
+    h: &[f64],
+    x: &[f64],
+    n: usize,
+    eq: usize,
+) {
+    let mut row = 0;
+    for task in above {
+        for r in 0..task.rows() {
+            problem.b[row] = (0..n).map(|c| task.jacobian[(r, c)] * x[c]).sum();
+            row += 1;
+        }
+    }
+    problem.b[eq..].copy_from_slice(h);
+    let mut k = 0;
+    for col in 0..n {
+        for r in column_rows(eq, single, col) {
+            problem.a[k] = if r < eq {
+                equality_entry(above, r, col)
+            } else {
+                limits.g[(r - eq, col)]
+            };
+            k += 1;
+        }
+    }
+}
+
+/// Entry `(row, col)` of the stacked Jacobians of `tasks`.
+fn equality_entry(tasks: &[TaskRows], mut row: usize, col: usize) -> f64 {
+    for t in tasks {
+        if row < t.rows() {
+            return t.jacobian[(row, col)];
+        }
+        row -= t.rows();
+    }
+    0.0
 }
 
 fn is_infeasible(status: SolverStatus) -> bool {

@@ -109,7 +109,7 @@ impl Clone for QpBackend {
             self.options.clone(),
             self.dim,
             self.limits.g.ncols(),
-            self.limits.rows() - 4 * self.limits.g.ncols(),
+            self.limits.rows() - 2 * self.limits.g.ncols(),
         )
         .expect("the options were validated and the structure accepted once");
         copy.obstacle_velocities
@@ -140,7 +140,7 @@ impl QpBackend {
             ..QpSettings::default()
         };
         Ok(QpBackend {
-            resolver: QpResolver::new(n, &rows, limits.rows(), settings)?,
+            resolver: QpResolver::new(n, &rows, &limits.kinds, settings)?,
             levels: rows.iter().map(|&m| TaskRows::new(m, n)).collect(),
             limits,
             jacobian: DMatrix::zeros(dim, n),

@@ -236,3 +236,34 @@ fn spatial_pseudo_inverse_steps_do_not_allocate() {
     assert_eq!(report.task_count, 3);
     assert!(report.clearance > 0.0 && report.ee_clearance > 0.0);
 }
+
+/// What a QP planner step allocates after warm-up: our side nothing;
+/// clarabel's `solve` allocates once per QP (measured: 2 per step of two
+/// levels, documented in docs/qp.md). A change in that count shows up here.
+#[cfg(feature = "qp")]
+#[test]
+fn qp_steps_allocate_a_bounded_amount() {
+    use manip_planning::QpOptions;
+    let mut planner = PseudoInversePlanner::new(
+        manip_models::thesis_8link(),
+        GAINS,
+        PseudoInverseOptions::default(),
+        0.01,
+    )
+    .unwrap()
+    .with_qp(QpOptions::default())
+    .unwrap();
+    let goal = Vec2::new(0.545, 0.94);
+    let obstacles = [Vec2::new(0.865, 0.692), Vec2::new(0.325, 0.797)];
+    let mut state = PlannerState::at_rest(&manip_models::THESIS_8LINK_Q0);
+    for _ in 0..10 {
+        planner.step(&mut state, &goal, &obstacles).unwrap();
+    }
+    let before = allocations();
+    for _ in 0..100 {
+        planner.step(&mut state, &goal, &obstacles).unwrap();
+    }
+    let per_step = (allocations() - before) as f64 / 100.0;
+    eprintln!("QP planner step: {per_step} allocations");
+    assert!(per_step <= 2.0, "{per_step} allocations per step");
+}

@@ -41,11 +41,15 @@ fn tasks_strategy() -> impl Strategy<Value = (usize, Vec<TaskRows>)> {
     })
 }
 
+/// Damping small enough that its bias on the tasks stays below 1e-6
+/// (σ ≥ 0.05 on every level); the freedom left is resolved as the
+/// pseudo-inverses resolve it, by the minimum-norm level.
 fn settings() -> QpSettings {
     QpSettings {
-        damping: 1e-12,
-        tolerance: 1e-11,
+        damping: 1e-11,
+        tolerance: 1e-10,
         max_iterations: 200,
+        minimum_norm: true,
     }
 }
 
@@ -79,10 +83,10 @@ proptest! {
         }).unwrap();
         let expected = reference.solve(&tasks).to_vec();
         let limits = LimitRows::new(n, 0);
-        let mut qp = QpResolver::new(n, &rows, limits.rows(), settings()).unwrap();
-        let got = qp.solve(&tasks, &limits).unwrap();
+        let mut qp = QpResolver::new(n, &rows, &limits.kinds, settings()).unwrap();
+        let got = qp.solve(&tasks, &limits).unwrap().to_vec();
         for (a, b) in got.iter().zip(&expected) {
-            prop_assert!((a - b).abs() <= 1e-6, "{got:?} vs {expected:?}");
+            prop_assert!((a - b).abs() <= 1e-6, "{got:?} vs {expected:?} {:?}", qp.report());
         }
         prop_assert!(qp.report().relaxed_rows.is_empty());
     }
@@ -99,14 +103,14 @@ proptest! {
         tasks[0].rate = &tasks[0].jacobian * &x0;
         let mut limits = LimitRows::new(n, 0);
         for i in 0..n {
-            limits.g[(2 * n + i, i)] = 1.0;
-            limits.h[2 * n + i] = bounds[i];
-            limits.g[(3 * n + i, i)] = -1.0;
-            limits.h[3 * n + i] = bounds[i];
+            limits.g[(i, i)] = 1.0;
+            limits.h[i] = bounds[i];
+            limits.g[(n + i, i)] = -1.0;
+            limits.h[n + i] = bounds[i];
         }
         let rows: Vec<usize> = tasks.iter().map(TaskRows::rows).collect();
         let tight = QpSettings { damping: 1e-10, ..QpSettings::default() };
-        let mut qp = QpResolver::new(n, &rows, limits.rows(), tight).unwrap();
+        let mut qp = QpResolver::new(n, &rows, &limits.kinds, tight).unwrap();
         let dq = qp.solve(&tasks, &limits).unwrap().to_vec();
         prop_assert!(limits.violation(&dq) <= 1e-7, "violation {}", limits.violation(&dq));
         prop_assert!(qp.report().levels[0].residual <= 1e-6, "{:?}", qp.report());
@@ -125,7 +129,7 @@ fn conflicting_limits_are_relaxed_and_reported() {
     limits.h[0] = -1.0;
     limits.g[(n, 0)] = -1.0;
     limits.h[n] = -1.0;
-    let mut qp = QpResolver::new(n, &[1], limits.rows(), QpSettings::default()).unwrap();
+    let mut qp = QpResolver::new(n, &[1], &limits.kinds, QpSettings::default()).unwrap();
     let dq = qp
         .solve(std::slice::from_ref(&task), &limits)
         .unwrap()
@@ -136,7 +140,7 @@ fn conflicting_limits_are_relaxed_and_reported() {
     assert!(dq[0].abs() < 1e-6 && (dq[1] - 0.5).abs() < 1e-6, "{dq:?}");
     assert_eq!(
         limits.kinds[n],
-        LimitKind::Position {
+        LimitKind::Joint {
             joint: 0,
             upper: false
         }
@@ -146,9 +150,54 @@ fn conflicting_limits_are_relaxed_and_reported() {
 #[test]
 fn shapes_are_checked() {
     let limits = LimitRows::new(2, 0);
-    assert!(QpResolver::new(2, &[], limits.rows(), QpSettings::default()).is_err());
-    assert!(QpResolver::new(2, &[0], limits.rows(), QpSettings::default()).is_err());
-    let mut qp = QpResolver::new(2, &[1], limits.rows(), QpSettings::default()).unwrap();
+    assert!(QpResolver::new(2, &[], &limits.kinds, QpSettings::default()).is_err());
+    assert!(QpResolver::new(2, &[0], &limits.kinds, QpSettings::default()).is_err());
+    let mut qp = QpResolver::new(2, &[1], &limits.kinds, QpSettings::default()).unwrap();
     let wrong = TaskRows::new(2, 2);
     assert!(qp.solve(std::slice::from_ref(&wrong), &limits).is_err());
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    /// Random planar arms with tight joint limits, a goal and an obstacle
+    /// point: over a run the QP planner never leaves the position limits or
+    /// exceeds the velocity limits (beyond the solver's tolerance).
+    #[test]
+    fn planner_runs_never_violate_the_limits(
+        lengths in prop::collection::vec(0.2..0.5f64, 3..=6),
+        start in prop::collection::vec(-0.8..0.8f64, 6),
+        width in 0.2..0.6f64,
+        goal in (-0.8..0.8f64, 0.3..1.2f64),
+        obstacle in (-0.6..0.6f64, 0.2..0.9f64),
+    ) {
+        use manip_kinematics::{AngleConvention, JointLimits, PlanarChain, Vec2};
+        use manip_planning::{PlannerState, PseudoInverseGains, PseudoInverseOptions, PseudoInversePlanner, QpOptions};
+        let n = lengths.len();
+        let q0: Vec<f64> = start[..n].to_vec();
+        let limits: Vec<JointLimits> = q0
+            .iter()
+            .map(|q| JointLimits { lower: q - width, upper: q + width, velocity: 0.8, effort: f64::INFINITY })
+            .collect();
+        let arm = PlanarChain::new(&lengths, Vec2::zeros(), AngleConvention::Relative)
+            .unwrap()
+            .with_limits(&limits)
+            .unwrap();
+        let gains = PseudoInverseGains { k1: 0.3, k2: 0.2, k3: 0.2, k4: 0.2, dta: 0.05, dug: 0.2, dsoi: 0.4 };
+        let qp = QpOptions { damping: 1e-4, ..QpOptions::default() };
+        let mut planner = PseudoInversePlanner::new(arm, gains, PseudoInverseOptions::default(), 0.01)
+            .unwrap()
+            .with_qp(qp)
+            .unwrap();
+        let mut state = PlannerState::at_rest(&q0);
+        let (goal, obstacles) = (Vec2::new(goal.0, goal.1), [Vec2::new(obstacle.0, obstacle.1)]);
+        for _ in 0..80 {
+            planner.step(&mut state, &goal, &obstacles).unwrap();
+            for i in 0..n {
+                prop_assert!(state.q[i] <= limits[i].upper + 1e-6 && state.q[i] >= limits[i].lower - 1e-6,
+                    "joint {i}: {} outside [{}, {}]", state.q[i], limits[i].lower, limits[i].upper);
+                prop_assert!(state.dq[i].abs() <= 0.8 + 1e-6, "rate {}", state.dq[i]);
+            }
+        }
+    }
 }

@@ -10,7 +10,7 @@ pub struct BundledScenario {
 }
 
 /// Every bundled scenario, in the order `manip demo` runs them.
-pub const BUNDLED: [BundledScenario; 19] = [
+pub const BUNDLED: [BundledScenario; 20] = [
     BundledScenario {
         name: "thesis-pi-corrected",
         text: include_str!("../scenarios/thesis-pi-corrected.toml"),
@@ -70,6 +70,10 @@ pub const BUNDLED: [BundledScenario; 19] = [
     BundledScenario {
         name: "limits-qp",
         text: include_str!("../scenarios/limits-qp.toml"),
+    },
+    BundledScenario {
+        name: "panda-sphere-qp",
+        text: include_str!("../scenarios/panda-sphere-qp.toml"),
     },
     BundledScenario {
         name: "thesis-track-sliding-0",

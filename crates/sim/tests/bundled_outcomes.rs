@@ -86,3 +86,25 @@ fn progress_counts_every_step_once_and_ends_at_the_total() {
         assert_eq!(seen.last(), Some(&total), "{name}");
     }
 }
+
+#[test]
+fn the_qp_planner_respects_the_limits_the_pseudo_inverse_planner_passes() {
+    let pi = summary("limits-pi");
+    let qp = summary("limits-qp");
+    assert!(pi.max_limit_violation > 0.3, "{pi:?}");
+    assert!(qp.max_limit_violation <= 1e-6, "{qp:?}");
+    assert!(
+        pi.final_goal_distance < 1e-4 && qp.final_goal_distance < 1e-4,
+        "{pi:?} {qp:?}"
+    );
+    assert!(!qp.collided && qp.max_joint_rate <= 1.0 + 1e-6, "{qp:?}");
+    // The Panda with Franka's limits: at the goal, every link farther than
+    // d_s = 2 cm from the ball, within its position and velocity limits.
+    let panda = summary("panda-sphere-qp");
+    assert!(panda.final_goal_distance < 1e-4, "{panda:?}");
+    assert!(panda.min_clearance >= 0.02, "{panda:?}");
+    assert!(
+        panda.max_limit_violation <= 1e-6 && panda.max_joint_rate <= 2.175 + 1e-6,
+        "{panda:?}"
+    );
+}
