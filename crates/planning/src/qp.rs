@@ -45,7 +45,7 @@ impl Default for QpSettings {
     fn default() -> QpSettings {
         QpSettings {
             damping: 1e-6,
-            tolerance: 1e-9,
+            tolerance: 1e-8,
             max_iterations: 100,
             minimum_norm: false,
         }
