@@ -97,7 +97,15 @@ fn listing_commands_work() {
             .unwrap()
             .contains("thesis-pi-corrected")
     );
-    for command in ["run", "check", "demo", "show", "models", "scenarios"] {
+    for command in [
+        "run",
+        "check",
+        "demo",
+        "show",
+        "models",
+        "scenarios",
+        "eval",
+    ] {
         assert!(
             manip(&[command, "--help"]).status.success(),
             "{command} --help"
@@ -221,9 +229,34 @@ fn corpus() -> Vec<(&'static str, Edit, &'static str)> {
             "tracking",
         ),
         (
-            "qp is not available",
-            Box::new(|t: &str| t.replace("method = \"pseudo-inverse\"", "method = \"qp\"")),
-            "planner.method",
+            "unknown QP level",
+            Box::new(|t: &str| {
+                format!(
+                    "{}\n[planner.qp]\nlevels = [\"goal\", \"obstacles\"]\n",
+                    t.replace("method = \"pseudo-inverse\"", "method = \"qp\"")
+                )
+            }),
+            "planner.qp.levels",
+        ),
+        (
+            "QP safety distance above the influence distance",
+            Box::new(|t: &str| {
+                format!(
+                    "{}\n[planner.qp]\ninfluence_distance = 0.1\nsafety_distance = 0.2\n",
+                    t.replace("method = \"pseudo-inverse\"", "method = \"qp\"")
+                )
+            }),
+            "safety_distance",
+        ),
+        (
+            "QP level given twice",
+            Box::new(|t: &str| {
+                format!(
+                    "{}\n[planner.qp]\nlevels = [\"goal\", \"goal\"]\n",
+                    t.replace("method = \"pseudo-inverse\"", "method = \"qp\"")
+                )
+            }),
+            "planner.qp",
         ),
         (
             "bad TOML syntax",

@@ -65,6 +65,8 @@ pub struct GearedPlanarWorkspace {
     lu: Vec<f64>,
     rk: Vec<f64>,
     trig: Vec<f64>,
+    /// The angles `trig` holds the sines and cosines of (NaN: none yet).
+    trig_q: Vec<f64>,
 }
 
 impl GearedPlanarModel {
@@ -295,6 +297,7 @@ impl GearedPlanarModel {
             lu: vec![0.0; n * n],
             rk: vec![0.0; 10 * n],
             trig: vec![0.0; 2 * n],
+            trig_q: vec![f64::NAN; n],
         }
     }
 
@@ -321,6 +324,7 @@ impl GearedPlanarModel {
             let (s, c) = qi.sin_cos();
             ws.trig[2 * i] = s;
             ws.trig[2 * i + 1] = c;
+            ws.trig_q[i] = qi;
         }
         for i in 0..n {
             ws.h[i] = 0.0;
@@ -353,6 +357,7 @@ impl GearedPlanarModel {
     /// `h` (the full set is [`GearedPlanarModel::update`]).
     fn plant_matrices(&self, ws: &mut GearedPlanarWorkspace, plant: Plant, q: &[f64], dq: &[f64]) {
         let n = self.n;
+        ws.trig_q.copy_from_slice(q);
         for (sc, &qi) in ws.trig.chunks_exact_mut(2).zip(q) {
             let (s, c) = qi.sin_cos();
             sc[0] = s;
@@ -418,6 +423,20 @@ impl GearedPlanarModel {
         u: &[f64],
         ddq_m: &[f64],
     ) -> Result<(), DynamicsError> {
+        if plant == Plant::Exact {
+            // The symmetric H_eff: an unrolled Cholesky solve for small arms.
+            match self.n {
+                1 => return self.exact_fixed::<1>(ws, q, dq, u),
+                2 => return self.exact_fixed::<2>(ws, q, dq, u),
+                3 => return self.exact_fixed::<3>(ws, q, dq, u),
+                4 => return self.exact_fixed::<4>(ws, q, dq, u),
+                5 => return self.exact_fixed::<5>(ws, q, dq, u),
+                6 => return self.exact_fixed::<6>(ws, q, dq, u),
+                7 => return self.exact_fixed::<7>(ws, q, dq, u),
+                8 => return self.exact_fixed::<8>(ws, q, dq, u),
+                _ => {}
+            }
+        }
         let n = self.n;
         self.plant_matrices(ws, plant, q, dq);
         match plant {
@@ -443,6 +462,92 @@ impl GearedPlanarModel {
             ws.acceleration[i] = ws.generalised_forces[i] - ws.h[i];
         }
         solve_in_place(&mut ws.lu, n, &mut ws.acceleration)
+    }
+
+    /// The exact plant for `N = n` links on stack arrays: `H_eff`, `h`, the
+    /// torques, and `q̈` by a Cholesky solve (`H_eff` is symmetric positive
+    /// definite), with the same results in `ws` as the general path.
+    fn exact_fixed<const N: usize>(
+        &self,
+        ws: &mut GearedPlanarWorkspace,
+        q: &[f64],
+        dq: &[f64],
+        u: &[f64],
+    ) -> Result<(), DynamicsError> {
+        // The first stage of a step evaluates at the angles the last update
+        // saw: reuse their sines and cosines.
+        let (mut sin, mut cos) = ([0.0; N], [0.0; N]);
+        let cached = ws.trig_q[..N] == q[..N];
+        for i in 0..N {
+            (sin[i], cos[i]) = if cached {
+                (ws.trig[2 * i], ws.trig[2 * i + 1])
+            } else {
+                q[i].sin_cos()
+            };
+        }
+        let mut h = [[0.0; N]; N];
+        let mut bias = [0.0; N];
+        for i in 0..N {
+            let mut sum = 0.0;
+            for j in 0..N {
+                let k = i * N + j;
+                let p = self.p0[k];
+                h[i][j] = self.h_eff_constant[k] + p * (cos[i] * cos[j] + sin[i] * sin[j]);
+                // P0 has a zero diagonal: the j = i term vanishes on its own.
+                sum += p * (sin[i] * cos[j] - cos[i] * sin[j]) * dq[j] * dq[j];
+            }
+            bias[i] = sum;
+        }
+        let mut x = [0.0; N];
+        for i in 0..N {
+            ws.joint_torques[i] = self.gear_ratios[i] * u[i];
+        }
+        for i in 0..N {
+            let next = if i + 1 < N {
+                self.gear_ratios[i + 1] * u[i + 1]
+            } else {
+                0.0
+            };
+            let force = ws.joint_torques[i] - next;
+            ws.generalised_forces[i] = force;
+            ws.h[i] = bias[i];
+            x[i] = force - bias[i];
+        }
+        // H = L Lᵀ in the lower triangle, then L y = x, Lᵀ q̈ = y.
+        for j in 0..N {
+            let mut d = h[j][j];
+            for k in 0..j {
+                d -= h[j][k] * h[j][k];
+            }
+            if !(d > 0.0 && d.is_finite()) {
+                return Err(DynamicsError::SingularInertia);
+            }
+            let d = d.sqrt();
+            h[j][j] = d;
+            for i in j + 1..N {
+                let mut v = h[i][j];
+                for k in 0..j {
+                    v -= h[i][k] * h[j][k];
+                }
+                h[i][j] = v / d;
+            }
+        }
+        for i in 0..N {
+            let mut v = x[i];
+            for k in 0..i {
+                v -= h[i][k] * x[k];
+            }
+            x[i] = v / h[i][i];
+        }
+        for i in (0..N).rev() {
+            let mut v = x[i];
+            for k in i + 1..N {
+                v -= h[k][i] * x[k];
+            }
+            x[i] = v / h[i][i];
+        }
+        ws.acceleration[..N].copy_from_slice(&x);
+        Ok(())
     }
 
     /// Lengths and finiteness of a plant evaluation's inputs.

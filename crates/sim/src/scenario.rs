@@ -691,12 +691,9 @@ fn build_planner(pk: &str, spec: &PlannerSpec) -> Result<PlannerChoice, Scenario
         MethodSpec::Qp => {
             other_table("steepest_descent", spec.steepest_descent.is_some())?;
             let (gains, options) = pseudo_inverse_settings(pk, spec, preset)?;
-            let q = spec.qp.as_ref().ok_or_else(|| {
-                ScenarioError::invalid(
-                    format!("{pk}.qp"),
-                    "missing table: method = \"qp\" needs [planner.qp] (its keys all have defaults; an empty table takes them)",
-                )
-            })?;
+            // Every key of [planner.qp] has a written default; no table takes them all.
+            let empty = crate::scenario_file::QpSpec::default();
+            let q = spec.qp.as_ref().unwrap_or(&empty);
             let defaults = QpOptions::default();
             let qp = QpOptions {
                 levels: match &q.levels {

@@ -152,7 +152,7 @@ pub struct PlannerSpec {
 }
 
 /// `[planner.qp]`: levels, damping, limits and velocity dampers.
-#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[derive(Debug, Clone, Deserialize, PartialEq, Default)]
 #[serde(deny_unknown_fields)]
 pub struct QpSpec {
     /// Priority order of the task groups, default `["goal", "avoidance"]`.
