@@ -321,7 +321,7 @@ impl GearedPlanarModel {
         let n = self.n;
         // sin/cos of each angle once; differences by the addition formulas.
         for (i, &qi) in q.iter().enumerate() {
-            let (s, c) = qi.sin_cos();
+            let (s, c) = manip_kinematics::sin_cos(qi);
             ws.trig[2 * i] = s;
             ws.trig[2 * i + 1] = c;
             ws.trig_q[i] = qi;
@@ -359,7 +359,7 @@ impl GearedPlanarModel {
         let n = self.n;
         ws.trig_q.copy_from_slice(q);
         for (sc, &qi) in ws.trig.chunks_exact_mut(2).zip(q) {
-            let (s, c) = qi.sin_cos();
+            let (s, c) = manip_kinematics::sin_cos(qi);
             sc[0] = s;
             sc[1] = c;
         }
@@ -482,7 +482,7 @@ impl GearedPlanarModel {
             (sin[i], cos[i]) = if cached {
                 (ws.trig[2 * i], ws.trig[2 * i + 1])
             } else {
-                q[i].sin_cos()
+                manip_kinematics::sin_cos(q[i])
             };
         }
         let mut h = [[0.0; N]; N];

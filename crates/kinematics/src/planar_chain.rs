@@ -227,7 +227,7 @@ impl ArmModel<2> for PlanarChain {
                 AngleConvention::Absolute => q[i],
                 AngleConvention::Relative => lambda + q[i],
             };
-            let (s, c) = lambda.sin_cos();
+            let (s, c) = crate::sin_cos(lambda);
             ws.absolute[i] = lambda;
             ws.cos[i] = c;
             ws.sin[i] = s;

@@ -219,7 +219,7 @@ impl SpatialChain {
 #[inline]
 fn rotate_about(r: &Rotation3<f64>, axis: &crate::UnitVec3, angle: f64) -> Rotation3<f64> {
     if axis.x == 0.0 && axis.y == 0.0 && axis.z == 1.0 {
-        let (s, c) = angle.sin_cos();
+        let (s, c) = crate::sin_cos(angle);
         let m = r.matrix();
         let (c0, c1) = (m.column(0).into_owned(), m.column(1).into_owned());
         let mut out = *m;
