@@ -4,8 +4,12 @@
 //! (Cody–Waite), then both kernels are the minimax polynomials on
 //! [−π/4, π/4] published with fdlibm (the coefficients are facts, the code
 //! is ours). Error below 1 ulp of the result for |x| ≤ 1608 rad (a test
-//! checks it against the standard library on a dense sample); beyond that (where the two-part constant would lose accuracy),
-//! and for non-finite input, the standard library's `sin_cos`.
+//! checks it against the standard library on a dense sample); beyond that,
+//! where the two-part constant would lose accuracy, and for non-finite
+//! input, the standard library's `sin_cos`.
+
+// The coefficients keep the digits they were published with.
+#![allow(clippy::excessive_precision)]
 
 /// π/2 in two parts: the first 33 bits (products with |k| < 2²⁰ are exact)
 /// and the rest.
@@ -32,7 +36,7 @@ const C6: f64 = -1.135_964_755_778_819_482_65e-11;
 /// `(sin x, cos x)`.
 #[inline]
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    if !(x.abs() <= LIMIT) {
+    if x.is_nan() || x.abs() > LIMIT {
         return x.sin_cos();
     }
     // Round to nearest by the 1.5·2⁵² shift (exact for |x·2/π| < 2⁵¹; no
