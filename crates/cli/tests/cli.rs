@@ -372,3 +372,61 @@ fn bad_tracking_values_exit_2() {
         assert!(stderr.contains(needle), "`{needle}` not in {stderr}");
     }
 }
+
+/// `manip demo` through the binary: every bundled scenario writes its
+/// summary.json with the outcome THESIS-NOTES §12 (and our docs) describe,
+/// and the report embeds every figure.
+#[test]
+fn demo_writes_every_scenario_with_its_expected_outcome() {
+    let dir = temp_dir("demo");
+    let out = manip(&["demo", "--out", dir.to_str().unwrap()]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    // Held off by design: the listing's polyline model near a drifting
+    // obstacle (Q-D4, Q-P5), and the dual arm's second arm blocked by the first.
+    let held_off = ["moving-obstacle-pi"];
+    let listing = String::from_utf8(manip(&["scenarios"]).stdout).unwrap();
+    let names: Vec<&str> = listing
+        .lines()
+        .filter_map(|l| l.split_whitespace().next())
+        .collect();
+    assert!(names.len() >= 20, "{names:?}");
+    for name in names {
+        let summary = dir.join(name).join("summary.json");
+        let text = std::fs::read_to_string(&summary).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let arms: Vec<&serde_json::Value> = match json.get("arms") {
+            Some(list) => list.as_array().unwrap().iter().collect(),
+            None => vec![&json],
+        };
+        for (k, arm) in arms.iter().enumerate() {
+            if arm["reached"].is_null() {
+                // A tracking-only summary: sliding control keeps 2 mrad, computed
+                // torque with the listing's model 0.2 rad (Q-Y4).
+                let error = arm["max_tracking_error"].as_f64().unwrap();
+                let bound = if name.contains("sliding") { 2e-3 } else { 0.2 };
+                assert!(error < bound, "{name}: {error}");
+                continue;
+            }
+            assert_eq!(arm["collided"], false, "{name} arm {k}");
+            let dual_blocked = name == "dual-arm" && k == 1;
+            if !held_off.contains(&name) && !dual_blocked {
+                assert_eq!(arm["reached"], true, "{name} arm {k}: {arm}");
+            }
+        }
+    }
+    let html = std::fs::read_to_string(dir.join("index.html")).unwrap();
+    assert!(
+        html.matches("<svg").count() >= 80,
+        "{}",
+        html.matches("<svg").count()
+    );
+    assert!(
+        !html.contains("http://")
+            || html.matches("http://www.w3.org/2000/svg").count()
+                == html.matches("http://").count()
+    );
+}
