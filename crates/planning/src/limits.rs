@@ -19,10 +19,10 @@ pub enum LimitKind {
         /// Upper bound (else lower).
         upper: bool,
     },
-    /// The velocity damper of link `i`.
+    /// The velocity damper of the `rank`-th nearest link (0: the nearest).
     Collision {
-        /// The link.
-        link: usize,
+        /// The rank of the link by clearance.
+        rank: usize,
     },
 }
 
@@ -39,13 +39,13 @@ pub struct LimitRows {
 
 impl LimitRows {
     /// Rows for `n` joints (an upper and a lower rate bound each, `2n`
-    /// rows) and a damper per link (`links` rows, 0 for none).
-    pub fn new(n: usize, links: usize) -> LimitRows {
-        let mut kinds = Vec::with_capacity(2 * n + links);
+    /// rows) and dampers for the `dampers` nearest links (0 for none).
+    pub fn new(n: usize, dampers: usize) -> LimitRows {
+        let mut kinds = Vec::with_capacity(2 * n + dampers);
         for upper in [true, false] {
             kinds.extend((0..n).map(|joint| LimitKind::Joint { joint, upper }));
         }
-        kinds.extend((0..links).map(|link| LimitKind::Collision { link }));
+        kinds.extend((0..dampers).map(|rank| LimitKind::Collision { rank }));
         let rows = kinds.len();
         LimitRows {
             g: DMatrix::zeros(rows, n),
@@ -152,15 +152,16 @@ pub struct CollisionDampers {
 }
 
 impl CollisionDampers {
-    /// Writes one row per link (the rows after the joint rows; rows without a
-    /// clearance become inactive) from the links' clearances and the velocities of their obstacles
+    /// Writes one row per clearance given, nearest first (the rows after
+    /// the joint rows; rows without a clearance become inactive), and the
+    /// velocities of their obstacles
     /// (`obstacle_velocity(k)` for the obstacle index `k`, zero for static
     /// ones). `jacobian` is scratch of `D × n`.
-    pub fn write<const D: usize, A: ArmModel<D>>(
+    pub fn write<'c, const D: usize, A: ArmModel<D>>(
         &self,
         arm: &A,
         ws: &A::Workspace,
-        clearances: &[Clearance<D>],
+        clearances: impl Iterator<Item = &'c Clearance<D>>,
         obstacle_velocity: &dyn Fn(usize) -> VecD<D>,
         jacobian: &mut DMatrix<f64>,
         out: &mut LimitRows,
@@ -173,8 +174,11 @@ impl CollisionDampers {
             }
             out.h[row] = 1.0;
         }
-        for (k, c) in clearances.iter().enumerate() {
+        for (k, c) in clearances.enumerate() {
             let row = first + k;
+            if row >= out.rows() {
+                break;
+            }
             if c.distance.is_nan() || c.distance >= self.influence || c.direction.norm() == 0.0 {
                 continue;
             }

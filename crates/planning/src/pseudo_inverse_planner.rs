@@ -352,7 +352,7 @@ impl<A: ArmModel<D>, const D: usize> PseudoInversePlanner<A, D> {
                     &state.q,
                     &state.dq,
                     self.dt,
-                    self.proximity.clearances(),
+                    &self.proximity,
                     have_obstacles,
                     &self.tasks[..count],
                 )?;

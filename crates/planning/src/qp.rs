@@ -95,7 +95,6 @@ fn solver_settings(s: &QpSettings) -> DefaultSettings<f64> {
         .tol_gap_abs(s.tolerance)
         .tol_gap_rel(s.tolerance)
         .tol_feas(s.tolerance)
-        .tol_ktratio(s.tolerance.max(1e-10))
         .iterative_refinement_enable(false)
         .build()
         .expect("static settings are valid")

@@ -37,6 +37,9 @@ pub struct QpOptions {
     pub safety_distance: f64,
     /// Velocity dampers: gain `ξ` (m/s).
     pub damper_gain: f64,
+    /// Velocity dampers on this many nearest links (each a dense QP row;
+    /// farther links are farther from every obstacle).
+    pub dampers: usize,
 }
 
 impl Default for QpOptions {
@@ -48,6 +51,7 @@ impl Default for QpOptions {
             influence_distance: 0.25,
             safety_distance: 0.05,
             damper_gain: 1.0,
+            dampers: 3,
         }
     }
 }
@@ -99,6 +103,7 @@ pub(crate) struct QpBackend {
     jacobian: DMatrix<f64>,
     obstacle_velocities: Vec<f64>,
     dim: usize,
+    links: usize,
 }
 
 impl Clone for QpBackend {
@@ -109,7 +114,7 @@ impl Clone for QpBackend {
             self.options.clone(),
             self.dim,
             self.limits.g.ncols(),
-            self.limits.rows() - 2 * self.limits.g.ncols(),
+            self.links,
         )
         .expect("the options were validated and the structure accepted once");
         copy.obstacle_velocities
@@ -134,7 +139,7 @@ impl QpBackend {
                 QpLevel::Avoidance => 2 * dim,
             })
             .collect();
-        let limits = LimitRows::new(n, links);
+        let limits = LimitRows::new(n, options.dampers.min(links));
         let settings = QpSettings {
             damping: options.damping,
             ..QpSettings::default()
@@ -147,6 +152,7 @@ impl QpBackend {
             obstacle_velocities: Vec::new(),
             options,
             dim,
+            links,
         })
     }
 
@@ -178,7 +184,7 @@ impl QpBackend {
         q: &[f64],
         dq: &[f64],
         dt: f64,
-        clearances: &[manip_kinematics::Clearance<D>],
+        proximity: &manip_kinematics::ProximityWorkspace<D>,
         have_obstacles: bool,
         tasks: &[TaskRows],
     ) -> Result<&[f64], PlanningError> {
@@ -214,11 +220,13 @@ impl QpBackend {
         let velocity = |k: usize| -> VecD<D> {
             VecD::<D>::from_fn(|r, _| velocities.get(k * D + r).copied().unwrap_or(0.0))
         };
-        let active = if have_obstacles { clearances } else { &[] };
+        // The dampers of the nearest links, as many rows as there are.
+        let count = if have_obstacles { self.links } else { 0 };
+        let nearest = (0..count).map(|rank| proximity.nearest(rank));
         dampers.write(
             arm,
             ws,
-            active,
+            nearest,
             &velocity,
             &mut self.jacobian,
             &mut self.limits,

@@ -711,6 +711,7 @@ fn build_planner(pk: &str, spec: &PlannerSpec) -> Result<PlannerChoice, Scenario
                 influence_distance: q.influence_distance.unwrap_or(defaults.influence_distance),
                 safety_distance: q.safety_distance.unwrap_or(defaults.safety_distance),
                 damper_gain: q.damper_gain.unwrap_or(defaults.damper_gain),
+                dampers: q.dampers.unwrap_or(defaults.dampers),
             };
             qp.validate()
                 .map_err(|e| ScenarioError::invalid(format!("{pk}.qp"), e.to_string()))?;

@@ -167,6 +167,8 @@ pub struct QpSpec {
     pub safety_distance: Option<f64>,
     /// `ξ` (m/s), default 1.0.
     pub damper_gain: Option<f64>,
+    /// Dampers on this many nearest links, default 3.
+    pub dampers: Option<usize>,
 }
 
 /// A level of `[planner.qp]`.
