@@ -2,7 +2,8 @@
 //!
 //! - `planar8/qp_two_levels`: the thesis 8-link arm mid-run (limits-qp
 //!   scenario), end-effector level + avoidance level, joint position and
-//!   velocity limits, a velocity damper per link; one whole planner step.
+//!   velocity limits, velocity dampers on the three nearest links; one whole
+//!   planner step.
 //! - `panda/qp_two_levels`: the Panda reaching beside a ball, the same
 //!   levels and limits; one whole planner step.
 #![allow(missing_docs)]
