@@ -196,6 +196,8 @@ pub struct QpResolver {
     single: Vec<Option<usize>>,
     settings: QpSettings,
     levels: Vec<LevelProblem>,
+    /// The single-level weighted form: one QP with these level weights.
+    weights: Option<Vec<f64>>,
     /// The minimum-norm problem under every level (when enabled).
     minimum_norm: Option<LevelProblem>,
     /// The least-violation problem over `[q̇, t]`.
@@ -315,6 +317,7 @@ impl QpResolver {
             single,
             settings,
             levels,
+            weights: None,
             minimum_norm,
             relaxation,
             h: vec![0.0; limit_rows],
@@ -325,6 +328,41 @@ impl QpResolver {
                 max_relaxation: 0.0,
             },
         })
+    }
+
+    /// The single-level weighted form: one QP minimising
+    /// `Σ_k w_k ‖J_k q̇ − ṗ_k‖² + λ‖q̇‖²` under the limits (no strict
+    /// priority: the levels trade off by their weights).
+    ///
+    /// # Errors
+    /// As [`QpResolver::new`]; a weight count other than the level count,
+    /// or a negative or non-finite weight.
+    pub fn weighted(
+        n: usize,
+        level_rows: &[usize],
+        weights: &[f64],
+        limit_kinds: &[LimitKind],
+        settings: QpSettings,
+    ) -> Result<QpResolver, PlanningError> {
+        if weights.len() != level_rows.len() {
+            return Err(PlanningError::WrongLength {
+                what: "QP weights",
+                expected: level_rows.len(),
+                got: weights.len(),
+            });
+        }
+        for &w in weights {
+            crate::error::check_non_negative("weight", w)?;
+        }
+        let single_level = QpSettings {
+            minimum_norm: false,
+            ..settings
+        };
+        let total: usize = level_rows.iter().sum();
+        let mut resolver = QpResolver::new(n, &[total.max(1)], limit_kinds, single_level)?;
+        resolver.level_rows = level_rows.to_vec();
+        resolver.weights = Some(weights.to_vec());
+        Ok(resolver)
     }
 
     /// The report of the last solve.
@@ -382,7 +420,12 @@ impl QpResolver {
         self.report.relaxed_rows.clear();
         self.report.max_relaxation = 0.0;
         self.h.copy_from_slice(&limits.h);
-        for level in 0..tasks.len() {
+        let passes = if self.weights.is_some() {
+            1
+        } else {
+            tasks.len()
+        };
+        for level in 0..passes {
             self.fill_level(level, tasks, limits);
             self.levels[level].solve(level)?;
             let mut status = self.levels[level].solver.solution.status;
@@ -400,14 +443,23 @@ impl QpResolver {
             }
             let solution = &self.levels[level].solver.solution;
             self.x.copy_from_slice(&solution.x);
-            let task = &tasks[level];
-            let residual = (0..task.rows())
-                .map(|r| {
-                    let v: f64 = (0..n).map(|j| task.jacobian[(r, j)] * self.x[j]).sum();
-                    (v - task.rate[r]).powi(2)
-                })
-                .sum::<f64>()
-                .sqrt();
+            let squared = |task: &TaskRows, x: &[f64]| -> f64 {
+                (0..task.rows())
+                    .map(|r| {
+                        let v: f64 = (0..n).map(|j| task.jacobian[(r, j)] * x[j]).sum();
+                        (v - task.rate[r]).powi(2)
+                    })
+                    .sum()
+            };
+            let residual = match &self.weights {
+                Some(w) => tasks
+                    .iter()
+                    .zip(w)
+                    .map(|(t, w)| w * squared(t, &self.x))
+                    .sum::<f64>()
+                    .sqrt(),
+                None => squared(&tasks[level], &self.x).sqrt(),
+            };
             self.report.levels.push(QpLevelReport {
                 status,
                 iterations: solution.iterations,
@@ -468,13 +520,25 @@ impl QpResolver {
         let n = self.n;
         let damping = self.settings.damping;
         let problem = &mut self.levels[level];
-        let task = &tasks[level];
-        let j = &task.jacobian;
-        // P = Jᵀ J + λ I, upper triangle by columns.
+        // The objective's tasks and weights: this level alone, or every
+        // level weighted (the single-level form).
+        let (objective, weights): (&[TaskRows], &[f64]) = match &self.weights {
+            Some(w) => (tasks, w),
+            None => (&tasks[level..=level], &[1.0]),
+        };
+        // P = Σ w Jᵀ J + λ I, upper triangle by columns; q = −Σ w Jᵀ ṗ.
         let mut k = 0;
         for col in 0..n {
             for row in 0..=col {
-                let mut v: f64 = (0..task.rows()).map(|r| j[(r, row)] * j[(r, col)]).sum();
+                let mut v: f64 = objective
+                    .iter()
+                    .zip(weights)
+                    .map(|(t, w)| {
+                        w * (0..t.rows())
+                            .map(|r| t.jacobian[(r, row)] * t.jacobian[(r, col)])
+                            .sum::<f64>()
+                    })
+                    .sum();
                 if row == col {
                     v += damping;
                 }
@@ -483,14 +547,25 @@ impl QpResolver {
             }
         }
         for col in 0..n {
-            problem.q[col] = -(0..task.rows())
-                .map(|r| j[(r, col)] * task.rate[r])
+            problem.q[col] = -objective
+                .iter()
+                .zip(weights)
+                .map(|(t, w)| {
+                    w * (0..t.rows())
+                        .map(|r| t.jacobian[(r, col)] * t.rate[r])
+                        .sum::<f64>()
+                })
                 .sum::<f64>();
         }
-        let eq: usize = self.level_rows[..level].iter().sum();
+        let above: &[TaskRows] = if self.weights.is_some() {
+            &[]
+        } else {
+            &tasks[..level]
+        };
+        let eq: usize = above.iter().map(TaskRows::rows).sum();
         fill_constraints(
             problem,
-            &tasks[..level],
+            above,
             limits,
             &self.single,
             &self.h,

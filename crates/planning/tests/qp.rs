@@ -201,3 +201,52 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn the_weighted_form_is_a_damped_least_squares_under_the_limits() {
+    let n = 4;
+    let mut a = TaskRows::new(2, n);
+    let mut b = TaskRows::new(2, n);
+    for r in 0..2 {
+        for c in 0..n {
+            a.jacobian[(r, c)] = ((r * 7 + c * 3) % 5) as f64 * 0.3 - 0.5;
+            b.jacobian[(r, c)] = ((r * 5 + c * 2) % 7) as f64 * 0.2 - 0.6;
+        }
+        a.rate[r] = 0.2 * r as f64 - 0.1;
+        b.rate[r] = 0.3 - 0.25 * r as f64;
+    }
+    let (wa, wb, damping) = (1.0, 0.25, 1e-3);
+    let limits = LimitRows::new(n, 0);
+    let settings = QpSettings {
+        damping,
+        ..QpSettings::default()
+    };
+    let mut qp = QpResolver::weighted(n, &[2, 2], &[wa, wb], &limits.kinds, settings).unwrap();
+    let got = qp.solve(&[a.clone(), b.clone()], &limits).unwrap().to_vec();
+    let normal = wa * a.jacobian.transpose() * &a.jacobian
+        + wb * b.jacobian.transpose() * &b.jacobian
+        + DMatrix::identity(n, n) * damping;
+    let rhs = wa * a.jacobian.transpose() * &a.rate + wb * b.jacobian.transpose() * &b.rate;
+    let expected = normal.lu().solve(&rhs).unwrap();
+    for i in 0..n {
+        assert!((got[i] - expected[i]).abs() < 1e-6, "{got:?} vs {expected}");
+    }
+    assert_eq!(qp.report().levels.len(), 1);
+    // A bound on the largest rate holds.
+    let big = (0..n)
+        .max_by(|&i, &j| expected[i].abs().total_cmp(&expected[j].abs()))
+        .unwrap();
+    let mut bounded = LimitRows::new(n, 0);
+    let bound = 0.5 * expected[big].abs();
+    bounded.g[(big, big)] = 1.0;
+    bounded.h[big] = bound;
+    bounded.g[(n + big, big)] = -1.0;
+    bounded.h[n + big] = bound;
+    let dq = qp.solve(&[a, b], &bounded).unwrap().to_vec();
+    assert!(
+        bounded.violation(&dq) <= 1e-8 && (dq[big].abs() - bound).abs() < 1e-6,
+        "{dq:?}"
+    );
+    assert!(QpResolver::weighted(n, &[2, 2], &[1.0], &limits.kinds, settings).is_err());
+    assert!(QpResolver::weighted(n, &[2, 2], &[1.0, -1.0], &limits.kinds, settings).is_err());
+}
