@@ -51,8 +51,16 @@ def main():
     model = pin.buildReducedModel(full, locked, pin.neutral(full))
     data = model.createData()
     rng = np.random.default_rng(int(os.environ.get("SEED", "3")))
-    n = model.nq
+    n = model.nv
     q, dq, ddq = (rng.uniform(-1.5, 1.5, n), rng.uniform(-2, 2, n), rng.uniform(-2, 2, n))
+    # Pinocchio's configuration of a continuous joint is (cos θ, sin θ).
+    q_pin = np.zeros(model.nq)
+    for joint in model.joints[1:]:
+        angle = q[joint.idx_v]
+        if joint.nq == 2:
+            q_pin[joint.idx_q : joint.idx_q + 2] = (np.cos(angle), np.sin(angle))
+        else:
+            q_pin[joint.idx_q] = angle
     text = lambda v: ",".join(repr(float(x)) for x in v)
     args = [MANIP, "eval", "--urdf", urdf, "--q", text(q), "--dq", text(dq), "--ddq", text(ddq), "--tip", tip]
     if base is not None:
@@ -62,6 +70,7 @@ def main():
         sys.exit(f"manip eval failed: {run.stderr}")
     out = json.loads(run.stdout)
     model.gravity.linear = np.array(out["gravity"])
+    q = q_pin
     pin.forwardKinematics(model, data, q, dq)
     pin.updateFramePlacements(model, data)
     pin.computeJointJacobians(model, data, q)
