@@ -92,8 +92,13 @@ fn eval_prints_consistent_kinematics_and_dynamics() {
         assert!((a - b).abs() < 1e-9, "{a} vs {b}");
     }
     // The flange of the Panda at this q (DH model) matches the URDF's tip.
+    // The tip placement is the last joint's placement times the bundled
+    // flange offset (0.107 m along joint 7's z axis).
     let tip = rows(&json["tip_placement"]);
-    assert_eq!(tip[3], vec![0.0, 0.0, 0.0, 1.0]);
+    let last = rows(&json["joint_placements"][6]);
+    for r in 0..3 {
+        assert!((tip[r][3] - (last[r][3] + 0.107 * last[r][2])).abs() < 1e-12);
+    }
     assert!(json["skew_symmetry_residual"].as_f64().unwrap() < 1e-12);
 }
 

@@ -185,7 +185,6 @@ proptest! {
 
     #[test]
     fn mass_matrix_rate_matches_finite_differences_and_is_skew_against_2c((model, q, dq, _ddq) in arm()) {
-        let n = model.dof();
         let step = 1e-6;
         let plus: Vec<f64> = q.iter().zip(&dq).map(|(a, b)| a + step * b).collect();
         let minus: Vec<f64> = q.iter().zip(&dq).map(|(a, b)| a - step * b).collect();
@@ -199,7 +198,6 @@ proptest! {
         model.coriolis_matrix(&mut ws, &q, &dq).unwrap();
         let n_fd = &fd - 2.0 * &ws.coriolis;
         prop_assert!(max_abs(&(&n_fd + n_fd.transpose())) <= 1e-7 * scale, "finite-difference residual");
-        prop_assert_eq!(n_fd.nrows(), n);
     }
 
     #[test]

@@ -297,6 +297,45 @@ impl<A: ArmModel<D>, const D: usize> PseudoInversePlanner<A, D> {
         self.dt
     }
 
+    /// With a QP backend: resolves the first `count` tasks under the limits,
+    /// sets the new rate and returns `true`; without one, `false`.
+    #[cfg(feature = "qp")]
+    fn resolve_by_qp(
+        &mut self,
+        state: &mut PlannerState,
+        have_obstacles: bool,
+        count: usize,
+    ) -> Result<bool, PlanningError> {
+        let Some(backend) = self.qp.as_mut() else {
+            return Ok(false);
+        };
+        let qdot = backend.solve(
+            &self.arm,
+            &self.ws,
+            &state.q,
+            &state.dq,
+            self.dt,
+            &self.proximity,
+            have_obstacles,
+            &self.tasks[..count],
+        )?;
+        check_finite("dq", qdot)?;
+        state.set_rate(qdot, self.dt);
+        Ok(true)
+    }
+
+    /// Without the `qp` feature there is no QP backend.
+    #[cfg(not(feature = "qp"))]
+    #[allow(clippy::unused_self, clippy::unnecessary_wraps)]
+    fn resolve_by_qp(
+        &mut self,
+        _state: &mut PlannerState,
+        _have_obstacles: bool,
+        _count: usize,
+    ) -> Result<bool, PlanningError> {
+        Ok(false)
+    }
+
     /// The half of a step after the geometry: the three tasks at the advanced
     /// configuration, their resolution, the new rate and the report.
     fn resolve(
@@ -339,27 +378,8 @@ impl<A: ArmModel<D>, const D: usize> PseudoInversePlanner<A, D> {
         }
         let mut dets = [0.0; 3];
         let mut active = [false; 3];
-        #[cfg(feature = "qp")]
-        let by_qp = self.qp.is_some();
-        #[cfg(not(feature = "qp"))]
-        let by_qp = false;
-        if by_qp {
-            #[cfg(feature = "qp")]
-            if let Some(backend) = self.qp.as_mut() {
-                let qdot = backend.solve(
-                    &self.arm,
-                    &self.ws,
-                    &state.q,
-                    &state.dq,
-                    self.dt,
-                    &self.proximity,
-                    have_obstacles,
-                    &self.tasks[..count],
-                )?;
-                check_finite("dq", qdot)?;
-                state.set_rate(qdot, self.dt);
-                active[..count].fill(true);
-            }
+        if self.resolve_by_qp(state, have_obstacles, count)? {
+            active[..count].fill(true);
         } else {
             let qdot = self.solver.solve(&self.tasks[..count]);
             check_finite("dq", qdot)?;

@@ -171,42 +171,22 @@ pub fn figures(scenario: &Scenario, run: &RunOutput) -> Vec<Figure> {
                 .map(|(i, v)| (format!("{label}{i}"), v))
                 .collect()
         };
-        out.push(Figure {
-            file: format!("angles{tag}.svg"),
-            caption: "Planned joint angles".into(),
-            svg: chart(
-                "Planned joint angles",
-                "t (s)",
-                "q (rad)",
-                false,
-                &x,
-                &named("q", "q"),
-            ),
-        });
-        out.push(Figure {
-            file: format!("rates{tag}.svg"),
-            caption: "Planned joint rates".into(),
-            svg: chart(
-                "Planned joint rates",
-                "t (s)",
-                "dq/dt (rad/s)",
-                false,
-                &x,
-                &named("dq", "dq"),
-            ),
-        });
-        out.push(Figure {
-            file: format!("accelerations{tag}.svg"),
-            caption: "Planned joint accelerations".into(),
-            svg: chart(
+        for (prefix, file, title, unit) in [
+            ("q", "angles", "Planned joint angles", "q (rad)"),
+            ("dq", "rates", "Planned joint rates", "dq/dt (rad/s)"),
+            (
+                "ddq",
+                "accelerations",
                 "Planned joint accelerations",
-                "t (s)",
                 "d2q/dt2 (rad/s2)",
-                false,
-                &x,
-                &named("ddq", "ddq"),
             ),
-        });
+        ] {
+            out.push(Figure {
+                file: format!("{file}{tag}.svg"),
+                caption: title.into(),
+                svg: chart(title, "t (s)", unit, false, &x, &named(prefix, prefix)),
+            });
+        }
         let distances = vec![
             (
                 "goal distance".to_owned(),

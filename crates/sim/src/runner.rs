@@ -179,6 +179,26 @@ impl<'a> Recorder<'a> {
         self.last_goal = goal_distance;
     }
 
+    /// One step of the task-priority planner (pseudo-inverse or QP).
+    fn record_task_priority<const D: usize>(
+        &mut self,
+        arm: &ScenarioArm,
+        t: f64,
+        state: &manip_planning::PlannerState,
+        r: &manip_planning::PseudoInverseReport<D>,
+    ) {
+        self.record(
+            arm,
+            t,
+            state,
+            r.goal_distance,
+            r.clearance,
+            r.ee_clearance,
+            r.nearest_link,
+            Some(r.dets),
+        );
+    }
+
     fn finish(self, name: &str, steps: usize, seconds: f64) -> ArmRun {
         ArmRun {
             summary: Summary {
@@ -363,16 +383,7 @@ fn run_single(
                 let r = *planner
                     .step(&mut state, &setup.goal.at::<2>(t), &obstacles)
                     .map_err(run_error(n))?;
-                recorder.record(
-                    &setup.arm,
-                    t,
-                    &state,
-                    r.goal_distance,
-                    r.clearance,
-                    r.ee_clearance,
-                    r.nearest_link,
-                    Some(r.dets),
-                );
+                recorder.record_task_priority(&setup.arm, t, &state, &r);
             }
         }
         (ScenarioArm::Planar(arm), PlannerChoice::SteepestDescent(gains, options)) => {
@@ -437,16 +448,7 @@ fn run_single(
                 let r = *planner
                     .step(&mut state, &setup.goal.at::<3>(t), &solids, &radii)
                     .map_err(run_error(n))?;
-                recorder.record(
-                    &setup.arm,
-                    t,
-                    &state,
-                    r.goal_distance,
-                    r.clearance,
-                    r.ee_clearance,
-                    r.nearest_link,
-                    Some(r.dets),
-                );
+                recorder.record_task_priority(&setup.arm, t, &state, &r);
             }
         }
     }
