@@ -41,7 +41,7 @@ pub use planar_chain::{PlanarChain, PlanarWorkspace};
 pub use planar_obstacle::PlanarObstacle;
 pub use point_clearance::{PointClearance, distance_to_points, distance_to_polyline};
 pub use segment_projection::{SegmentProjection, project_on_segment};
-pub use sin_cos::sin_cos;
+pub use sin_cos::{sin_cos, sin_cos_slice};
 pub use spatial_chain::{FrameReference, SpatialChain, SpatialWorkspace};
 pub use spatial_joint::{JointKind, SpatialJoint};
 pub use spatial_obstacle::{

@@ -9,6 +9,8 @@ use crate::{ArmModel, Clearance, PlanarObstacle, Vec2};
 pub struct ProximityWorkspace<const D: usize> {
     clearances: Vec<Clearance<D>>,
     order: Vec<usize>,
+    /// The distances in `order`'s order (sort keys next to each other).
+    keys: Vec<f64>,
 }
 
 impl<const D: usize> ProximityWorkspace<D> {
@@ -17,6 +19,7 @@ impl<const D: usize> ProximityWorkspace<D> {
         ProximityWorkspace {
             clearances: (0..link_count).map(Clearance::none).collect(),
             order: (0..link_count).collect(),
+            keys: vec![f64::INFINITY; link_count],
         }
     }
 
@@ -51,23 +54,25 @@ impl<const D: usize> ProximityWorkspace<D> {
         &mut self.clearances
     }
 
-    /// Sorts `order` by distance, stably, in place (insertion sort: no
-    /// allocation, and arms have few links).
+    /// Sorts `order` by distance, ties by link index, in place: the order a
+    /// stable sort of `0, 1, …` gives. Insertion sort from the previous
+    /// step's order, which is nearly right when the arm moves a little: no
+    /// allocation, and about one comparison per link.
     pub(crate) fn sort(&mut self) {
-        let clearances = &self.clearances;
-        let order = &mut self.order;
-        for (i, o) in order.iter_mut().enumerate() {
-            *o = i;
+        let (order, keys) = (&mut self.order, &mut self.keys);
+        for (key, &link) in keys.iter_mut().zip(order.iter()) {
+            *key = self.clearances[link].distance;
         }
         for i in 1..order.len() {
-            let current = order[i];
-            let key = clearances[current].distance;
+            let (link, key) = (order[i], keys[i]);
             let mut j = i;
-            while j > 0 && clearances[order[j - 1]].distance > key {
+            while j > 0 && (key < keys[j - 1] || (key == keys[j - 1] && link < order[j - 1])) {
                 order[j] = order[j - 1];
+                keys[j] = keys[j - 1];
                 j -= 1;
             }
-            order[j] = current;
+            order[j] = link;
+            keys[j] = key;
         }
     }
 }

@@ -9,9 +9,22 @@ pub(crate) struct LinkForces<'a, const D: usize> {
 }
 
 impl<'a, const D: usize> LinkForces<'a, D> {
-    pub(crate) fn new(forces: &'a [crate::PointForce<D>]) -> LinkForces<'a, D> {
+    pub(crate) fn new(forces: &'a [crate::PointForce<D>], links: usize) -> LinkForces<'a, D> {
+        // One pass: whether the links ascend, and the largest.
+        let mut sorted = true;
+        let mut largest = 0;
+        let mut previous = 0;
+        for f in forces {
+            sorted &= f.link >= previous;
+            largest = largest.max(f.link);
+            previous = f.link;
+        }
+        assert!(
+            forces.is_empty() || largest < links,
+            "a force's link is out of range"
+        );
         LinkForces {
-            sorted: forces.windows(2).all(|w| w[0].link <= w[1].link),
+            sorted,
             end: forces.len(),
             forces,
         }

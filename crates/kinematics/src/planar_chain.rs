@@ -219,21 +219,23 @@ impl ArmModel<2> for PlanarChain {
     fn update(&self, ws: &mut PlanarWorkspace, q: &[f64]) -> Result<(), KinematicsError> {
         let n = self.link_lengths.len();
         check_vector("q", q, n)?;
-        let mut lambda = 0.0;
+        match self.angles {
+            AngleConvention::Absolute => ws.absolute.copy_from_slice(q),
+            AngleConvention::Relative => {
+                let mut lambda = 0.0;
+                for (a, qi) in ws.absolute.iter_mut().zip(q) {
+                    lambda += qi;
+                    *a = lambda;
+                }
+            }
+        }
+        crate::sin_cos_slice(&ws.absolute, &mut ws.sin, &mut ws.cos);
         let mut x = self.base;
         ws.joints[0] = x;
-        for i in 0..n {
-            lambda = match self.angles {
-                AngleConvention::Absolute => q[i],
-                AngleConvention::Relative => lambda + q[i],
-            };
-            let (s, c) = crate::sin_cos(lambda);
-            ws.absolute[i] = lambda;
-            ws.cos[i] = c;
-            ws.sin[i] = s;
-            let l = self.link_lengths[i];
+        let links = self.link_lengths.iter().zip(&ws.sin).zip(&ws.cos);
+        for (joint, ((l, s), c)) in ws.joints[1..].iter_mut().zip(links) {
             x += Vec2::new(l * c, l * s);
-            ws.joints[i + 1] = x;
+            *joint = x;
         }
         Ok(())
     }
@@ -290,12 +292,8 @@ impl ArmModel<2> for PlanarChain {
     fn generalized_forces(&self, ws: &PlanarWorkspace, forces: &[PointForce<2>], out: &mut [f64]) {
         let n = self.dof();
         assert_eq!(out.len(), n, "output must have {n} entries");
-        assert!(
-            forces.iter().all(|f| f.link < n),
-            "a force's link is out of range"
-        );
         let cross = |a: Vec2, b: Vec2| a.x * b.y - a.y * b.x;
-        let mut on_link = crate::link_forces::LinkForces::new(forces);
+        let mut on_link = crate::link_forces::LinkForces::new(forces, n);
         // Sums over the links beyond j (absolute) or from j on (relative).
         let mut force_sum = Vec2::zeros();
         let mut moment_sum = 0.0;

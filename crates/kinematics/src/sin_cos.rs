@@ -39,6 +39,35 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     if x.is_nan() || x.abs() > LIMIT {
         return x.sin_cos();
     }
+    reduced(x)
+}
+
+/// `sin` and `cos` of every angle: `sin[i], cos[i] = sin_cos(angles[i])`,
+/// bit for bit, for the first `angles.len()` entries. Without an angle out
+/// of the fast range the loop has no branch and runs two angles at a time.
+///
+/// # Panics
+/// If `sin` or `cos` is shorter than `angles`.
+pub fn sin_cos_slice(angles: &[f64], sin: &mut [f64], cos: &mut [f64]) {
+    let n = angles.len();
+    let (sin, cos) = (&mut sin[..n], &mut cos[..n]);
+    // A NaN fails the comparison too.
+    if !angles.iter().all(|x| x.abs() <= LIMIT) {
+        for ((x, s), c) in angles.iter().zip(sin.iter_mut()).zip(cos.iter_mut()) {
+            (*s, *c) = sin_cos(*x);
+        }
+        return;
+    }
+    for ((x, s), c) in angles.iter().zip(sin.iter_mut()).zip(cos.iter_mut()) {
+        (*s, *c) = reduced(*x);
+    }
+}
+
+/// The fast path for `|x| ≤ LIMIT`, without branches: the quadrant picks and
+/// negates by selections.
+#[allow(clippy::inline_always)] // inlined into both callers' loops, or it does not vectorise
+#[inline(always)]
+fn reduced(x: f64) -> (f64, f64) {
     // Round to nearest by the 1.5·2⁵² shift (exact for |x·2/π| < 2⁵¹; no
     // call to `round`, which the baseline x86-64 target cannot inline).
     let k = (x * TWO_OVER_PI + ROUNDING_SHIFT) - ROUNDING_SHIFT;
@@ -49,17 +78,48 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     let half = 0.5 * z;
     let w = 1.0 - half;
     let c = w + (((1.0 - w) - half) + tail);
-    match (k as i64) & 3 {
-        0 => (s, c),
-        1 => (c, -s),
-        2 => (-s, -c),
-        _ => (-c, s),
-    }
+    // The quadrant k mod 4 as q ∈ {−2, −1, 0, 1, 2} (k − 4·round(k/4)):
+    // 0 → (s, c), 1 → (c, −s), ±2 → (−s, −c), −1 → (−c, s).
+    let q = k - 4.0 * ((k * 0.25 + ROUNDING_SHIFT) - ROUNDING_SHIFT);
+    let odd = q == 1.0 || q == -1.0;
+    let (a, b) = if odd { (c, s) } else { (s, c) };
+    let sin = if q < 0.0 || q == 2.0 { -a } else { a };
+    let cos = if (-1.5..=0.5).contains(&q) { b } else { -b };
+    (sin, cos)
 }
 
 #[cfg(test)]
 mod tests {
-    use super::sin_cos;
+    use super::{sin_cos, sin_cos_slice};
+
+    #[test]
+    fn the_slice_form_is_the_scalar_one_bit_for_bit() {
+        let mut angles: Vec<f64> = (0..4001).map(|i| -1600.0 + 0.8 * f64::from(i)).collect();
+        // Every quadrant boundary and its neighbours.
+        for k in -8..=8 {
+            let x = f64::from(k) * std::f64::consts::FRAC_PI_4;
+            angles.extend([x, x.next_up(), x.next_down()]);
+        }
+        let check = |angles: &[f64]| {
+            let (mut s, mut c) = (vec![0.0; angles.len()], vec![0.0; angles.len()]);
+            sin_cos_slice(angles, &mut s, &mut c);
+            for (i, x) in angles.iter().enumerate() {
+                let (s0, c0) = sin_cos(*x);
+                assert!(
+                    s[i].to_bits() == s0.to_bits() || (s[i].is_nan() && s0.is_nan()),
+                    "sin {x}"
+                );
+                assert!(
+                    c[i].to_bits() == c0.to_bits() || (c[i].is_nan() && c0.is_nan()),
+                    "cos {x}"
+                );
+            }
+        };
+        check(&angles);
+        // Out of the fast range: the whole slice takes the scalar path.
+        angles.extend([1e6, f64::NAN, f64::INFINITY]);
+        check(&angles);
+    }
 
     fn ulps(a: f64, b: f64) -> f64 {
         // Distance in units of the last place of the larger magnitude

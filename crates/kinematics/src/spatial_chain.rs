@@ -342,13 +342,9 @@ impl ArmModel<3> for SpatialChain {
     fn generalized_forces(&self, ws: &SpatialWorkspace, forces: &[PointForce<3>], out: &mut [f64]) {
         let n = self.joints.len();
         assert_eq!(out.len(), n, "output must have {n} entries");
-        assert!(
-            forces.iter().all(|f| f.link < n),
-            "a force's link is out of range"
-        );
         // Column j is b_j × (p − o_j) (revolute) or b_j (prismatic) for points on
         // bodies j and beyond: Σ (b_j × (p − o_j))·f = b_j · (Σ p × f − o_j × Σ f).
-        let mut on_link = crate::link_forces::LinkForces::new(forces);
+        let mut on_link = crate::link_forces::LinkForces::new(forces, n);
         let mut force_sum = Vec3::zeros();
         let mut moment_sum = Vec3::zeros();
         for j in (0..n).rev() {

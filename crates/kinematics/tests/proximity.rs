@@ -200,3 +200,37 @@ fn penetrating_ball_reports_negative_distance() {
     assert!((c.distance + 0.05).abs() < 1e-6, "{}", c.distance);
     assert!((c.fraction - 0.5).abs() < 1e-6);
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    /// The order is sorted again from the previous step's: whatever that
+    /// was, it must be the stable sort of the links by distance (ties by the
+    /// lower link, Q-D3).
+    #[test]
+    fn the_order_does_not_depend_on_the_previous_one(
+        (arm, q) in planar_chain_and_q(),
+        (other_arm, other_q) in planar_chain_and_q(),
+        p in point(),
+        o in point(),
+    ) {
+        let mut ws = arm.new_workspace();
+        arm.update(&mut ws, &q).unwrap();
+        let obstacles = [PlanarObstacle::Point(p), PlanarObstacle::Point(o)];
+        let mut fresh = ProximityWorkspace::new(arm.link_count());
+        compute_link_clearances(&arm, &ws, &obstacles, &mut fresh);
+        // The same buffers after another configuration, when the arms match.
+        let mut reused = ProximityWorkspace::new(arm.link_count());
+        if other_arm.link_count() == arm.link_count() {
+            let mut other_ws = other_arm.new_workspace();
+            other_arm.update(&mut other_ws, &other_q).unwrap();
+            compute_link_clearances(&other_arm, &other_ws, &obstacles[..1], &mut reused);
+        }
+        compute_link_clearances(&arm, &ws, &obstacles, &mut reused);
+        let mut expected: Vec<usize> = (0..arm.link_count()).collect();
+        let d = |l: usize| fresh.clearances()[l].distance;
+        expected.sort_by(|&a, &b| d(a).total_cmp(&d(b)));
+        prop_assert_eq!(fresh.order(), &expected[..]);
+        prop_assert_eq!(reused.order(), &expected[..]);
+    }
+}

@@ -245,6 +245,7 @@ pub fn pseudo_inverse(
 /// The listing's PseudoInv + Inv2 for a 2-row matrix, written out. Without
 /// rank tolerances the singular values are not computed (NaN, rank 0): three
 /// square roots on the critical path of the thesis planner's step.
+#[inline]
 pub(crate) fn closed_two_rows(
     c_t: &[f64],
     n: usize,

@@ -176,7 +176,9 @@ pub fn steepest_descent_rate<const D: usize, A: ArmModel<D>>(
                 ObstacleTerms::NearestLink => proximity.nearest(rank),
             };
             let d = c.distance;
-            if c.obstacle.is_none() || d.is_nan() || d <= 0.0 || d.is_infinite() {
+            // Contact, no obstacle (+∞) or NaN: no term.
+            let usable = d > 0.0 && d < f64::INFINITY;
+            if c.obstacle.is_none() || !usable {
                 continue;
             }
             let weight = obstacle_gain

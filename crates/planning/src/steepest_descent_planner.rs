@@ -160,12 +160,13 @@ impl<A: ArmModel<D>, const D: usize> SteepestDescentPlanner<A, D> {
         );
         check_finite("raw rate", &self.raw)?;
         let (a, dt) = (self.gains.a, self.dt);
-        for i in 0..self.raw.len() {
-            self.filtered[i] = if self.options.use_filter {
-                tustin_lowpass(state.dq[i], self.raw[i], state.raw_rate[i], a, dt)
-            } else {
-                self.raw[i]
-            };
+        if self.options.use_filter {
+            let inputs = self.raw.iter().zip(&state.raw_rate);
+            for ((out, y), (u, u_prev)) in self.filtered.iter_mut().zip(&state.dq).zip(inputs) {
+                *out = tustin_lowpass(*y, *u, *u_prev, a, dt);
+            }
+        } else {
+            self.filtered.copy_from_slice(&self.raw);
         }
         state.raw_rate.copy_from_slice(&self.raw);
         state.set_rate(&self.filtered, dt);

@@ -8,12 +8,14 @@
 //!
 //! `B` is never formed: `J_i B_{i−1}` is computed by applying the factors
 //! `(I − N_j⁺ N_j)` to the rows of `J_i` one after the other, which costs
-//! `O(m_i m_j n)` per pair of levels instead of `O(n³)`.
+//! `O(m_i m_j n)` per pair of levels instead of `O(n³)`. Every vector is
+//! stored zero-padded to a whole number of kernel blocks (8 values), so the
+//! loops have no remainder; the padding stays zero through every operation.
 
 use nalgebra::DMatrix;
 
 use crate::TaskRows;
-use crate::dense::{axpy, column, column_mut, dot};
+use crate::dense::{LANES, axpy, column, column_mut, dot, padded};
 use crate::error::PlanningError;
 use crate::pseudo_inverse::{
     DEFAULT_RANK_TOLERANCES, InverseMethod, InverseReport, InverseScratch, closed_two_rows,
@@ -89,6 +91,8 @@ struct Level {
     v: Vec<f64>,
     /// Scratch for the coefficients `X N_j⁺` of one row.
     coefficients: Vec<f64>,
+    /// `|row|²` of the rows of `C_i` while they are projected.
+    norms: Vec<f64>,
     report: LevelReport,
 }
 
@@ -114,6 +118,8 @@ struct Level {
 pub struct TaskPriority {
     settings: TaskPrioritySettings,
     n: usize,
+    /// `n` padded to the kernels' block length: the stride of every vector.
+    stride: usize,
     levels: Vec<Level>,
     solved: usize,
     qdot: Vec<f64>,
@@ -139,26 +145,29 @@ impl TaskPriority {
             });
         }
         let max_rows = rows.iter().copied().max().unwrap_or(0);
+        let stride = padded(n);
         let levels = rows
             .iter()
             .map(|&m| Level {
                 rows: m,
-                j_t: vec![0.0; n * m],
-                c_t: vec![0.0; n * m],
-                c_pinv: vec![0.0; n * m],
-                j_pinv: vec![0.0; n * m],
+                j_t: vec![0.0; stride * m],
+                c_t: vec![0.0; stride * m],
+                c_pinv: vec![0.0; stride * m],
+                j_pinv: vec![0.0; stride * m],
                 v: vec![0.0; m],
                 coefficients: vec![0.0; max_rows],
+                norms: vec![0.0; m],
                 report: LevelReport::default(),
             })
             .collect();
         Ok(TaskPriority {
             settings,
             n,
+            stride,
             levels,
             solved: 0,
-            qdot: vec![0.0; n],
-            scratch: InverseScratch::new(n, max_rows.max(1)),
+            qdot: vec![0.0; stride],
+            scratch: InverseScratch::new(stride, max_rows.max(1)),
         })
     }
 
@@ -180,9 +189,18 @@ impl TaskPriority {
             tasks.len(),
             self.levels.len()
         );
-        let n = self.n;
+        let (n, stride) = (self.n, self.stride);
         let settings = self.settings;
         self.qdot.fill(0.0);
+        if let InverseMethod::Closed { det_tol } = settings.inverse
+            && stride == LANES
+            && !settings.singular_values
+            && self.levels[..tasks.len()].iter().all(|l| l.rows == 2)
+        {
+            self.solve_two_row_levels(tasks, det_tol);
+            self.solved = tasks.len();
+            return &self.qdot[..n];
+        }
         for (i, task) in tasks.iter().enumerate() {
             let (done, rest) = self.levels.split_at_mut(i);
             let level = &mut rest[0];
@@ -194,14 +212,30 @@ impl TaskPriority {
             );
             // Jᵀ: row r of J (strided in the column-major J) becomes the
             // contiguous column r.
+            // Each block of a row is gathered in registers and stored whole:
+            // the kernels read it back in wide loads, which scalar stores
+            // could not forward to.
             let j = task.jacobian.as_slice();
-            for (c, chunk) in j.chunks_exact(m).enumerate() {
-                for (r, value) in chunk.iter().enumerate() {
-                    level.j_t[r * n + c] = *value;
+            for (r, row) in level.j_t.chunks_exact_mut(stride).enumerate() {
+                let (blocks, _) = row.as_chunks_mut::<LANES>();
+                for (b, block) in blocks.iter_mut().enumerate() {
+                    let mut gathered = [0.0; LANES];
+                    for (k, g) in gathered.iter_mut().enumerate() {
+                        if let Some(value) = j.get((b * LANES + k) * m + r) {
+                            *g = *value;
+                        }
+                    }
+                    *block = gathered;
                 }
             }
             // C_i = J_i Π_{j<i} (I − N_j⁺ N_j), row by row.
             level.c_t.copy_from_slice(&level.j_t);
+            if !done.is_empty() {
+                for r in 0..m {
+                    let row = column(&level.c_t, stride, r);
+                    level.norms[r] = dot(row, row);
+                }
+            }
             for previous in done.iter() {
                 let (basis, basis_pinv) = match settings.null_update {
                     NullSpaceUpdate::Eq => (&previous.c_t, &previous.c_pinv),
@@ -213,17 +247,18 @@ impl TaskPriority {
                     basis,
                     basis_pinv,
                     previous.rows,
-                    n,
+                    stride,
                     &mut level.coefficients,
+                    &mut level.norms,
                 );
             }
             // v_i = ṗ_i − J_i q̇_{i−1} (Q-P1: the accumulated rate).
             for r in 0..m {
-                level.v[r] = task.rate[r] - dot(column(&level.j_t, n, r), &self.qdot);
+                level.v[r] = task.rate[r] - dot(column(&level.j_t, stride, r), &self.qdot);
             }
             level.report.inverse = match (settings.inverse, m, settings.singular_values) {
                 (InverseMethod::Closed { det_tol }, 2, false) => {
-                    closed_two_rows(&level.c_t, n, det_tol, None, &mut level.c_pinv)
+                    closed_two_rows(&level.c_t, stride, det_tol, None, &mut level.c_pinv)
                 }
                 _ => pseudo_inverse(
                     settings.inverse,
@@ -235,7 +270,7 @@ impl TaskPriority {
                 ),
             };
             for r in 0..m {
-                axpy(level.v[r], column(&level.c_pinv, n, r), &mut self.qdot);
+                axpy(level.v[r], column(&level.c_pinv, stride, r), &mut self.qdot);
             }
             if settings.null_update == NullSpaceUpdate::Code && i + 1 < tasks.len() {
                 pseudo_inverse(
@@ -249,12 +284,73 @@ impl TaskPriority {
             }
         }
         self.solved = tasks.len();
-        &self.qdot
+        &self.qdot[..n]
+    }
+
+    /// [`TaskPriority::solve`] for the thesis' case, written for it: every
+    /// level two rows, at most [`LANES`] coordinates, the closed-form
+    /// inverse without singular values. The same operations in the same
+    /// order as the general loop (a test holds them equal bit for bit), on
+    /// fixed-size rows that the compiler keeps in registers.
+    fn solve_two_row_levels(&mut self, tasks: &[TaskRows], det_tol: f64) {
+        type Rows = [[f64; LANES]; 2];
+        let n = self.n;
+        let code = self.settings.null_update == NullSpaceUpdate::Code;
+        let mut qdot = [0.0; LANES];
+        for (i, task) in tasks.iter().enumerate() {
+            assert_eq!(
+                (task.rows(), task.dof()),
+                (2, n),
+                "task {i} must be 2 x {n}"
+            );
+            let (done, rest) = self.levels.split_at_mut(i);
+            let level = &mut rest[0];
+            let j = task.jacobian.as_slice();
+            let mut j_t: Rows = [[0.0; LANES]; 2];
+            for c in 0..n {
+                j_t[0][c] = j[2 * c];
+                j_t[1][c] = j[2 * c + 1];
+            }
+            let mut c_t = j_t;
+            if !done.is_empty() {
+                let mut norms = [dot(&c_t[0], &c_t[0]), dot(&c_t[1], &c_t[1])];
+                for previous in done.iter() {
+                    let (basis, pinv) = if code {
+                        (two_rows(&previous.j_t), two_rows(&previous.j_pinv))
+                    } else {
+                        (two_rows(&previous.c_t), two_rows(&previous.c_pinv))
+                    };
+                    for (x, norm) in c_t.iter_mut().zip(norms.iter_mut()) {
+                        let mut after = project_pair(x, basis, pinv);
+                        if after < 1e-4 * *norm {
+                            after = project_pair(x, basis, pinv);
+                        }
+                        *norm = after;
+                    }
+                }
+            }
+            let v = [
+                task.rate[0] - dot(&j_t[0], &qdot),
+                task.rate[1] - dot(&j_t[1], &qdot),
+            ];
+            let (report, c_pinv) = closed_pair(&c_t, det_tol);
+            axpy(v[0], &c_pinv[0], &mut qdot);
+            axpy(v[1], &c_pinv[1], &mut qdot);
+            level.report.inverse = report;
+            level.v.copy_from_slice(&v);
+            *two_rows_mut(&mut level.j_t) = j_t;
+            *two_rows_mut(&mut level.c_t) = c_t;
+            *two_rows_mut(&mut level.c_pinv) = c_pinv;
+            if code && i + 1 < tasks.len() {
+                *two_rows_mut(&mut level.j_pinv) = closed_pair(&j_t, det_tol).1;
+            }
+        }
+        self.qdot.copy_from_slice(&qdot);
     }
 
     /// The rate of the last solve.
     pub fn qdot(&self) -> &[f64] {
-        &self.qdot
+        &self.qdot[..self.n]
     }
 
     /// The reports of the levels of the last solve, in priority order.
@@ -280,7 +376,10 @@ impl TaskPriority {
         let level = &self.levels[i];
         assert_eq!(out.shape(), (level.rows, self.n), "output shape");
         for r in 0..level.rows {
-            for (c, value) in column(&level.c_t, self.n, r).iter().enumerate() {
+            for (c, value) in column(&level.c_t, self.stride, r)[..self.n]
+                .iter()
+                .enumerate()
+            {
                 out[(r, c)] = *value;
             }
         }
@@ -293,7 +392,7 @@ impl TaskPriority {
     /// # Panics
     /// If `out` is not n × n.
     pub fn null_space(&mut self, out: &mut DMatrix<f64>) {
-        let n = self.n;
+        let (n, stride) = (self.n, self.stride);
         assert_eq!(out.shape(), (n, n), "output must be {n} x {n}");
         let settings = self.settings;
         if settings.null_update == NullSpaceUpdate::Code && self.solved > 0 {
@@ -308,11 +407,12 @@ impl TaskPriority {
             );
         }
         // Rows of B: start from I, apply the factors to each row.
-        let mut b_t = vec![0.0; n * n];
+        let mut b_t = vec![0.0; stride * n];
         for k in 0..n {
-            b_t[k * n + k] = 1.0;
+            b_t[k * stride + k] = 1.0;
         }
         let mut coefficients = vec![0.0; self.levels.iter().map(|l| l.rows).max().unwrap_or(0)];
+        let mut norms = vec![1.0; n];
         for level in &self.levels[..self.solved] {
             let (basis, basis_pinv) = match settings.null_update {
                 NullSpaceUpdate::Eq => (&level.c_t, &level.c_pinv),
@@ -324,13 +424,14 @@ impl TaskPriority {
                 basis,
                 basis_pinv,
                 level.rows,
-                n,
+                stride,
                 &mut coefficients,
+                &mut norms,
             );
         }
         for r in 0..n {
             for c in 0..n {
-                out[(r, c)] = b_t[r * n + c];
+                out[(r, c)] = b_t[r * stride + c];
             }
         }
     }
@@ -338,7 +439,7 @@ impl TaskPriority {
 
 /// `X ← X (I − N⁺ N)` for the `rows` rows of `X` stored as columns of `x_t`
 /// (n each), with `N` (`basis_rows` × n) given as `Nᵀ` and `N⁺` (n ×
-/// `basis_rows`).
+/// `basis_rows`). `norms` holds `|x_r|²` of every row before, and after.
 ///
 /// A row that the projection shrinks by more than a factor 100 is projected
 /// once more ("twice is enough"): the rounding left in it is relative to the
@@ -352,19 +453,135 @@ fn project_rows(
     basis_rows: usize,
     n: usize,
     coefficients: &mut [f64],
+    norms: &mut [f64],
 ) {
     for r in 0..rows {
         let x = column_mut(x_t, n, r);
-        let before = dot(x, x);
-        for pass in 0..2 {
-            for k in 0..basis_rows {
-                coefficients[k] = dot(x, column(basis_pinv, n, k));
-            }
-            for k in 0..basis_rows {
-                axpy(-coefficients[k], column(basis_t, n, k), x);
-            }
-            if pass == 0 && dot(x, x) >= 1e-4 * before {
-                break;
+        let before = norms[r];
+        let mut after = project_once(x, basis_t, basis_pinv, basis_rows, n, coefficients);
+        if after < 1e-4 * before {
+            after = project_once(x, basis_t, basis_pinv, basis_rows, n, coefficients);
+        }
+        norms[r] = after;
+    }
+}
+
+/// The storage of a two-row level on one block, as rows.
+fn two_rows(v: &[f64]) -> &[[f64; LANES]; 2] {
+    <&[[f64; LANES]; 2]>::try_from(v.as_chunks::<LANES>().0).expect("two rows of one block")
+}
+
+/// [`two_rows`], mutable.
+fn two_rows_mut(v: &mut [f64]) -> &mut [[f64; LANES]; 2] {
+    <&mut [[f64; LANES]; 2]>::try_from(v.as_chunks_mut::<LANES>().0).expect("two rows of one block")
+}
+
+/// One pass of [`project_rows`] on a row of one block against a two-row
+/// basis; returns `|x|²` after it.
+#[allow(clippy::inline_always)] // fixed-size rows stay in registers only when inlined
+#[inline(always)]
+fn project_pair(x: &mut [f64; LANES], basis: &[[f64; LANES]; 2], pinv: &[[f64; LANES]; 2]) -> f64 {
+    let coefficients = [dot(x, &pinv[0]), dot(x, &pinv[1])];
+    axpy(-coefficients[0], &basis[0], x);
+    axpy(-coefficients[1], &basis[1], x);
+    dot(x, x)
+}
+
+/// [`closed_two_rows`] on two rows of one block: the report and `C⁺`.
+#[allow(clippy::inline_always)] // as `project_pair`
+#[inline(always)]
+fn closed_pair(c_t: &[[f64; LANES]; 2], det_tol: f64) -> (InverseReport, [[f64; LANES]; 2]) {
+    let mut out = [0.0; 2 * LANES];
+    let report = closed_two_rows(c_t.as_flattened(), LANES, det_tol, None, &mut out);
+    let (rows, _) = out.as_chunks::<LANES>();
+    (report, [rows[0], rows[1]])
+}
+
+/// One pass of [`project_rows`] on one row; returns `|x|²` after it.
+#[inline]
+fn project_once(
+    x: &mut [f64],
+    basis_t: &[f64],
+    basis_pinv: &[f64],
+    basis_rows: usize,
+    n: usize,
+    coefficients: &mut [f64],
+) -> f64 {
+    for k in 0..basis_rows {
+        coefficients[k] = dot(x, column(basis_pinv, n, k));
+    }
+    for k in 0..basis_rows {
+        axpy(-coefficients[k], column(basis_t, n, k), x);
+    }
+    dot(x, x)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{NullSpaceUpdate, TaskPriority, TaskPrioritySettings};
+    use crate::TaskRows;
+    use nalgebra::DMatrix;
+
+    /// A small linear congruential generator: reproducible inputs without a
+    /// dependency.
+    fn uniform(state: &mut u64) -> f64 {
+        *state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (*state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    }
+
+    #[test]
+    fn the_two_row_path_equals_the_general_loop_bit_for_bit() {
+        let mut seed = 20_261_213;
+        for null_update in [NullSpaceUpdate::Eq, NullSpaceUpdate::Code] {
+            for n in 1..=8 {
+                for trial in 0..40 {
+                    let levels = 1 + trial % 3;
+                    let tasks: Vec<TaskRows> = (0..levels)
+                        .map(|l| {
+                            let mut t = TaskRows::new(2, n);
+                            for v in t.jacobian.iter_mut() {
+                                *v = uniform(&mut seed);
+                            }
+                            // Some nearly dependent rows, so that tasks drop
+                            // and rows get projected twice.
+                            if trial % 5 == 0 && l > 0 {
+                                for c in 0..n {
+                                    t.jacobian[(1, c)] = t.jacobian[(0, c)] * 0.999_999_9
+                                        + 1e-6 * uniform(&mut seed);
+                                }
+                            }
+                            for v in t.rate.iter_mut() {
+                                *v = uniform(&mut seed);
+                            }
+                            t
+                        })
+                        .collect();
+                    let solve = |singular_values: bool| {
+                        let settings = TaskPrioritySettings {
+                            null_update,
+                            singular_values,
+                            ..TaskPrioritySettings::default()
+                        };
+                        let mut solver = TaskPriority::new(n, &[2; 3], settings).unwrap();
+                        let qdot = solver.solve(&tasks).to_vec();
+                        let mut matrices = Vec::new();
+                        let mut dets = Vec::new();
+                        for i in 0..levels {
+                            let mut c = DMatrix::zeros(2, n);
+                            solver.task_matrix(i, &mut c);
+                            matrices.push(c);
+                            dets.push(solver.report(i).inverse.det);
+                        }
+                        let mut b = DMatrix::zeros(n, n);
+                        solver.null_space(&mut b);
+                        (qdot, matrices, dets, b)
+                    };
+                    // Singular values on: the general loop; off: the two-row path.
+                    let (general, fast) = (solve(true), solve(false));
+                    assert_eq!(general, fast, "n = {n}, trial {trial}, {null_update:?}");
+                }
             }
         }
     }
