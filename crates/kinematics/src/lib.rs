@@ -47,8 +47,9 @@ pub use spatial_joint::{JointKind, SpatialJoint};
 pub use spatial_obstacle::{
     SpatialObstacle, SpatialShape, compute_spatial_link_clearances, distance_to_solids,
 };
-#[cfg(feature = "urdf")]
 pub use urdf_chain::{AttachedLink, LockedJoint, UrdfChain, UrdfInertial, UrdfOptions};
+#[cfg(feature = "urdf")]
+pub use validate::all_finite;
 
 /// Re-exported so users can name the matrix views of the Jacobian methods.
 pub use nalgebra;

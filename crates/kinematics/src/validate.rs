@@ -35,9 +35,16 @@ pub(crate) fn check_finite(what: &'static str, values: &[f64]) -> Result<(), Kin
 
 /// Whether every entry is finite, in one branch-free pass that vectorises:
 /// `v · 0` is 0 for a finite `v` and NaN for an infinite or NaN one, so the
-/// sum of them is 0 exactly when every entry is finite.
+/// sum of them is 0 exactly when every entry is finite. The input checks of
+/// the step functions use it before they search for the offending entry.
+///
+/// ```
+/// assert!(manip_kinematics::all_finite(&[1.0, -2.0, 0.0]));
+/// assert!(!manip_kinematics::all_finite(&[1.0, f64::INFINITY]));
+/// assert!(!manip_kinematics::all_finite(&[f64::NAN]));
+/// ```
 #[inline]
-pub(crate) fn all_finite(values: &[f64]) -> bool {
+pub fn all_finite(values: &[f64]) -> bool {
     let (blocks, rest) = values.as_chunks::<4>();
     let mut acc = [0.0f64; 4];
     for b in blocks {

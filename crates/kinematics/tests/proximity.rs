@@ -210,22 +210,21 @@ proptest! {
     #[test]
     fn the_order_does_not_depend_on_the_previous_one(
         (arm, q) in planar_chain_and_q(),
-        (other_arm, other_q) in planar_chain_and_q(),
         p in point(),
         o in point(),
+        shift in -3.0..3.0f64,
     ) {
         let mut ws = arm.new_workspace();
-        arm.update(&mut ws, &q).unwrap();
         let obstacles = [PlanarObstacle::Point(p), PlanarObstacle::Point(o)];
+        // The buffers first sorted at another configuration (every angle
+        // reflected about shift/2), then at q.
+        let other: Vec<f64> = q.iter().map(|x| shift - x).collect();
+        arm.update(&mut ws, &other).unwrap();
+        let mut reused = ProximityWorkspace::new(arm.link_count());
+        compute_link_clearances(&arm, &ws, &obstacles, &mut reused);
+        arm.update(&mut ws, &q).unwrap();
         let mut fresh = ProximityWorkspace::new(arm.link_count());
         compute_link_clearances(&arm, &ws, &obstacles, &mut fresh);
-        // The same buffers after another configuration, when the arms match.
-        let mut reused = ProximityWorkspace::new(arm.link_count());
-        if other_arm.link_count() == arm.link_count() {
-            let mut other_ws = other_arm.new_workspace();
-            other_arm.update(&mut other_ws, &other_q).unwrap();
-            compute_link_clearances(&other_arm, &other_ws, &obstacles[..1], &mut reused);
-        }
         compute_link_clearances(&arm, &ws, &obstacles, &mut reused);
         let mut expected: Vec<usize> = (0..arm.link_count()).collect();
         let d = |l: usize| fresh.clearances()[l].distance;

@@ -51,7 +51,7 @@ pub enum PlanningError {
 }
 
 pub(crate) fn check_finite(what: &'static str, values: &[f64]) -> Result<(), PlanningError> {
-    if all_finite(values) {
+    if manip_kinematics::all_finite(values) {
         return Ok(());
     }
     match values.iter().position(|v| !v.is_finite()) {
@@ -104,20 +104,4 @@ pub(crate) fn check_non_negative(name: &'static str, value: f64) -> Result<(), P
             reason: "must be finite and >= 0",
         })
     }
-}
-
-/// Whether every entry is finite, in one branch-free pass that vectorises:
-/// `v · 0` is 0 for a finite `v` and NaN for an infinite or NaN one, so the
-/// sum of them is 0 exactly when every entry is finite.
-#[inline]
-pub(crate) fn all_finite(values: &[f64]) -> bool {
-    let (blocks, rest) = values.as_chunks::<4>();
-    let mut acc = [0.0f64; 4];
-    for b in blocks {
-        for k in 0..4 {
-            acc[k] += b[k] * 0.0;
-        }
-    }
-    let tail: f64 = rest.iter().map(|v| v * 0.0).sum();
-    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail == 0.0
 }

@@ -211,21 +211,11 @@ impl TaskPriority {
                 "task {i} must be {m} x {n}"
             );
             // Jᵀ: row r of J (strided in the column-major J) becomes the
-            // contiguous column r.
-            // Each block of a row is gathered in registers and stored whole:
-            // the kernels read it back in wide loads, which scalar stores
-            // could not forward to.
+            // contiguous column r; the padding stays zero.
             let j = task.jacobian.as_slice();
             for (r, row) in level.j_t.chunks_exact_mut(stride).enumerate() {
-                let (blocks, _) = row.as_chunks_mut::<LANES>();
-                for (b, block) in blocks.iter_mut().enumerate() {
-                    let mut gathered = [0.0; LANES];
-                    for (k, g) in gathered.iter_mut().enumerate() {
-                        if let Some(value) = j.get((b * LANES + k) * m + r) {
-                            *g = *value;
-                        }
-                    }
-                    *block = gathered;
+                for (to, column) in row.iter_mut().zip(j.chunks_exact(m)) {
+                    *to = column[r];
                 }
             }
             // C_i = J_i Π_{j<i} (I − N_j⁺ N_j), row by row.
@@ -337,7 +327,6 @@ impl TaskPriority {
             axpy(v[0], &c_pinv[0], &mut qdot);
             axpy(v[1], &c_pinv[1], &mut qdot);
             level.report.inverse = report;
-            level.v.copy_from_slice(&v);
             *two_rows_mut(&mut level.j_t) = j_t;
             *two_rows_mut(&mut level.c_t) = c_t;
             *two_rows_mut(&mut level.c_pinv) = c_pinv;
