@@ -117,49 +117,12 @@ pub fn compute_link_clearances_to_points<A: ArmModel<2>>(
         arm.link_count(),
         "proximity workspace size"
     );
-    for (link, slot) in out.clearances_mut().iter_mut().enumerate() {
-        let (a0, a1) = arm.link_segment(ws, link);
-        let (ax, ay) = (a0.x, a0.y);
-        let (dx, dy) = (a1.x - ax, a1.y - ay);
-        let length_squared = dx * dx + dy * dy;
-        let inverse_length_squared = if length_squared == 0.0 {
-            0.0
-        } else {
-            1.0 / length_squared
-        };
-        // Compare squared distances; only the winner pays for the root.
-        let mut best_index = usize::MAX;
-        let mut best_fraction = 0.0;
-        let mut best_d2 = f64::INFINITY;
-        for (index, p) in points.iter().enumerate() {
-            let (px, py) = (p.x - ax, p.y - ay);
-            // NearPt, with k = 0 for a zero-length link (Q-D2).
-            let fraction = ((px * dx + py * dy) * inverse_length_squared).clamp(0.0, 1.0);
-            let (ex, ey) = (dx * fraction - px, dy * fraction - py);
-            let d2 = ex * ex + ey * ey;
-            if d2 < best_d2 {
-                best_index = index;
-                best_fraction = fraction;
-                best_d2 = d2;
-            }
-        }
-        *slot = if best_index == usize::MAX {
-            Clearance::none(link)
-        } else {
-            let arm_point = Vec2::new(ax + dx * best_fraction, ay + dy * best_fraction);
-            let obstacle_point = points[best_index];
-            let distance = best_d2.sqrt();
-            let inverse = if distance > 0.0 { 1.0 / distance } else { 0.0 };
-            Clearance {
-                distance,
-                link,
-                fraction: best_fraction,
-                arm_point,
-                obstacle_point,
-                direction: (obstacle_point - arm_point) * inverse,
-                obstacle: Some(best_index),
-            }
-        };
+    let links = out.clearances.len();
+    for first in (0..links).step_by(BLOCK) {
+        let block = LinkBlock::new(arm, ws, first, links);
+        block
+            .nearest(points)
+            .write(first, points, &mut out.clearances[first..]);
     }
     out.sort();
 }
@@ -196,4 +159,130 @@ fn fill_planar<A: ArmModel<2>>(
         *slot = best;
     }
     out.sort();
+}
+
+/// Links handled side by side by [`compute_link_clearances_to_points`]: one
+/// value per link in each array, so every step below is the same operation
+/// on [`BLOCK`] lanes (vector code without a branch per link).
+const BLOCK: usize = 4;
+
+/// The segments of up to [`BLOCK`] consecutive links; unused lanes are
+/// zero-length links at the origin, computed and thrown away.
+struct LinkBlock {
+    ax: [f64; BLOCK],
+    ay: [f64; BLOCK],
+    dx: [f64; BLOCK],
+    dy: [f64; BLOCK],
+    /// `1/|d|²`, 0 for a zero-length link (NearPt's `k = 0`, Q-D2).
+    inverse_length_squared: [f64; BLOCK],
+}
+
+/// The nearest obstacle point of each link of a [`LinkBlock`].
+struct BlockNearest {
+    block: LinkBlock,
+    /// Squared distance to the winner, `+∞` without one.
+    d2: [f64; BLOCK],
+    fraction: [f64; BLOCK],
+    /// Index of the winner, `usize::MAX` without one.
+    index: [usize; BLOCK],
+}
+
+// The block's arrays stay in registers only when its steps are inlined into
+// the caller's loop; as calls they are copied through memory (2x slower).
+#[allow(clippy::inline_always)]
+impl LinkBlock {
+    #[inline(always)]
+    fn new<A: ArmModel<2>>(arm: &A, ws: &A::Workspace, first: usize, links: usize) -> LinkBlock {
+        let mut b = LinkBlock {
+            ax: [0.0; BLOCK],
+            ay: [0.0; BLOCK],
+            dx: [0.0; BLOCK],
+            dy: [0.0; BLOCK],
+            inverse_length_squared: [0.0; BLOCK],
+        };
+        for k in 0..BLOCK.min(links - first) {
+            let (a0, a1) = arm.link_segment(ws, first + k);
+            (b.ax[k], b.ay[k]) = (a0.x, a0.y);
+            (b.dx[k], b.dy[k]) = (a1.x - a0.x, a1.y - a0.y);
+        }
+        for k in 0..BLOCK {
+            let length_squared = b.dx[k] * b.dx[k] + b.dy[k] * b.dy[k];
+            b.inverse_length_squared[k] = if length_squared == 0.0 {
+                0.0
+            } else {
+                1.0 / length_squared
+            };
+        }
+        b
+    }
+
+    /// Scans the points in order for every lane; the first strictly nearer
+    /// one wins (Q-D1). Squared distances are compared: only the winner
+    /// pays for a root, later.
+    #[inline(always)]
+    fn nearest(self, points: &[Vec2]) -> BlockNearest {
+        let mut d2 = [f64::INFINITY; BLOCK];
+        let mut fraction = [0.0; BLOCK];
+        let mut index = [usize::MAX; BLOCK];
+        for (i, p) in points.iter().enumerate() {
+            for k in 0..BLOCK {
+                let (px, py) = (p.x - self.ax[k], p.y - self.ay[k]);
+                // NearPt.
+                let f = ((px * self.dx[k] + py * self.dy[k]) * self.inverse_length_squared[k])
+                    .clamp(0.0, 1.0);
+                let (ex, ey) = (self.dx[k] * f - px, self.dy[k] * f - py);
+                let e2 = ex * ex + ey * ey;
+                let nearer = e2 < d2[k];
+                d2[k] = if nearer { e2 } else { d2[k] };
+                fraction[k] = if nearer { f } else { fraction[k] };
+                index[k] = if nearer { i } else { index[k] };
+            }
+        }
+        BlockNearest {
+            block: self,
+            d2,
+            fraction,
+            index,
+        }
+    }
+}
+
+#[allow(clippy::inline_always)] // see `impl LinkBlock`
+impl BlockNearest {
+    /// Writes the clearances of the block's links, from link `first` on.
+    #[inline(always)]
+    fn write(&self, first: usize, points: &[Vec2], out: &mut [Clearance<2>]) {
+        let b = &self.block;
+        let mut distance = [0.0; BLOCK];
+        let mut inverse = [0.0; BLOCK];
+        let (mut sx, mut sy) = ([0.0; BLOCK], [0.0; BLOCK]);
+        for k in 0..BLOCK {
+            distance[k] = self.d2[k].sqrt();
+            inverse[k] = if distance[k] > 0.0 {
+                1.0 / distance[k]
+            } else {
+                0.0
+            };
+            sx[k] = b.ax[k] + b.dx[k] * self.fraction[k];
+            sy[k] = b.ay[k] + b.dy[k] * self.fraction[k];
+        }
+        for (k, slot) in out.iter_mut().take(BLOCK).enumerate() {
+            let link = first + k;
+            *slot = match points.get(self.index[k]) {
+                None => Clearance::none(link),
+                Some(&obstacle_point) => {
+                    let arm_point = Vec2::new(sx[k], sy[k]);
+                    Clearance {
+                        distance: distance[k],
+                        link,
+                        fraction: self.fraction[k],
+                        arm_point,
+                        obstacle_point,
+                        direction: (obstacle_point - arm_point) * inverse[k],
+                        obstacle: Some(self.index[k]),
+                    }
+                }
+            };
+        }
+    }
 }

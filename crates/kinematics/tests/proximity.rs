@@ -233,3 +233,99 @@ proptest! {
         prop_assert_eq!(reused.order(), &expected[..]);
     }
 }
+
+/// The plain per-link scan that `compute_link_clearances_to_points` computes
+/// several links at a time: NearPt for every point, the first strictly
+/// nearer one wins, the root and the direction for the winner only.
+fn clearances_one_link_at_a_time(
+    arm: &manip_kinematics::PlanarChain,
+    ws: &<manip_kinematics::PlanarChain as ArmModel<2>>::Workspace,
+    points: &[Vec2],
+) -> Vec<manip_kinematics::Clearance<2>> {
+    (0..arm.link_count())
+        .map(|link| {
+            let (a0, a1) = arm.link_segment(ws, link);
+            let d = a1 - a0;
+            let length_squared = d.x * d.x + d.y * d.y;
+            let inverse = if length_squared == 0.0 {
+                0.0
+            } else {
+                1.0 / length_squared
+            };
+            let mut best: Option<(usize, f64, f64)> = None;
+            for (i, p) in points.iter().enumerate() {
+                let (px, py) = (p.x - a0.x, p.y - a0.y);
+                let f = ((px * d.x + py * d.y) * inverse).clamp(0.0, 1.0);
+                let (ex, ey) = (d.x * f - px, d.y * f - py);
+                let e2 = ex * ex + ey * ey;
+                if best.is_none_or(|(_, _, b)| e2 < b) {
+                    best = Some((i, f, e2));
+                }
+            }
+            match best {
+                None => manip_kinematics::Clearance::none(link),
+                Some((i, f, e2)) => {
+                    let arm_point = Vec2::new(a0.x + d.x * f, a0.y + d.y * f);
+                    let distance = e2.sqrt();
+                    let inverse = if distance > 0.0 { 1.0 / distance } else { 0.0 };
+                    manip_kinematics::Clearance {
+                        distance,
+                        link,
+                        fraction: f,
+                        arm_point,
+                        obstacle_point: points[i],
+                        direction: (points[i] - arm_point) * inverse,
+                        obstacle: Some(i),
+                    }
+                }
+            }
+        })
+        .collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(96))]
+
+    /// Links computed side by side give what one link at a time gives, value
+    /// for value, whatever the number of links (whole blocks or not) and
+    /// points (none, repeated, on a joint).
+    #[test]
+    fn point_clearances_side_by_side_equal_one_link_at_a_time(
+        (arm, q) in planar_chain_and_q(),
+        points in prop::collection::vec(point(), 0..5),
+        repeat in prop::bool::ANY,
+        on_joint in 0usize..10,
+    ) {
+        let mut ws = arm.new_workspace();
+        arm.update(&mut ws, &q).unwrap();
+        let mut points = points;
+        if repeat && !points.is_empty() {
+            points.push(points[0]);
+        }
+        let joints = ws.joint_positions();
+        points.push(joints[on_joint % joints.len()]);
+        let mut prox = ProximityWorkspace::new(arm.link_count());
+        manip_kinematics::compute_link_clearances_to_points(&arm, &ws, &points, &mut prox);
+        prop_assert_eq!(prox.clearances(), &clearances_one_link_at_a_time(&arm, &ws, &points)[..]);
+        prop_assert_eq!(prox.clearances().len(), arm.link_count());
+    }
+}
+
+#[test]
+fn point_clearances_without_points_see_nothing() {
+    let arm = manip_kinematics::PlanarChain::new(
+        &[0.3, 0.0, 0.2, 0.1, 0.4],
+        Vec2::zeros(),
+        manip_kinematics::AngleConvention::Absolute,
+    )
+    .unwrap();
+    let mut ws = arm.new_workspace();
+    arm.update(&mut ws, &[0.1, 0.2, 0.3, 0.4, 0.5]).unwrap();
+    let mut prox = ProximityWorkspace::new(5);
+    manip_kinematics::compute_link_clearances_to_points(&arm, &ws, &[], &mut prox);
+    for (link, c) in prox.clearances().iter().enumerate() {
+        assert_eq!(*c, manip_kinematics::Clearance::none(link));
+    }
+    assert_eq!(prox.min_distance(), f64::INFINITY);
+    assert_eq!(prox.order(), &[0, 1, 2, 3, 4]);
+}

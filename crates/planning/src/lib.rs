@@ -10,6 +10,7 @@ mod error;
 mod frame_task;
 mod joint_tasks;
 mod limits;
+mod planar_descent;
 mod planner_state;
 mod point_position_task;
 mod profiles;

@@ -15,6 +15,7 @@ use manip_kinematics::{
 };
 
 use crate::error::{PlanningError, check_finite, check_positive};
+use crate::planar_descent::planar_steepest_descent_rate;
 use crate::profiles::tustin_lowpass;
 use crate::{PlannerState, SteepestDescentGains, SteepestDescentOptions, steepest_descent_rate};
 
@@ -140,24 +141,15 @@ impl<A: ArmModel<D>, const D: usize> SteepestDescentPlanner<A, D> {
         Ok(())
     }
 
-    /// Rate, filter and report (second half of a step), once the clearances
-    /// are in `self.proximity`.
+    /// Filter and report (second half of a step), once the raw rate is in
+    /// `self.raw` and the clearances in `self.proximity`; `deg` is the goal
+    /// distance.
     fn finish(
         &mut self,
         state: &mut PlannerState,
-        goal: &manip_kinematics::VecD<D>,
+        deg: f64,
         has_obstacles: bool,
     ) -> Result<(), PlanningError> {
-        let deg = steepest_descent_rate(
-            &self.arm,
-            &self.ws,
-            goal,
-            &self.proximity,
-            &self.gains,
-            &self.options,
-            &mut self.raw,
-            &mut self.forces,
-        );
         check_finite("raw rate", &self.raw)?;
         let (a, dt) = (self.gains.a, self.dt);
         if self.options.use_filter {
@@ -206,7 +198,16 @@ impl SteepestDescentPlanner<PlanarChain, 2> {
         }
         self.begin(state)?;
         compute_link_clearances_to_points(&self.arm, &self.ws, obstacles, &mut self.proximity);
-        self.finish(state, goal, !obstacles.is_empty())?;
+        let deg = planar_steepest_descent_rate(
+            &self.arm,
+            &self.ws,
+            goal,
+            &self.proximity,
+            &self.gains,
+            self.options,
+            &mut self.raw,
+        );
+        self.finish(state, deg, !obstacles.is_empty())?;
         Ok(&self.report)
     }
 }
@@ -234,7 +235,17 @@ impl SteepestDescentPlanner<SpatialChain, 3> {
             obstacles,
             &mut self.proximity,
         );
-        self.finish(state, goal, !obstacles.is_empty())?;
+        let deg = steepest_descent_rate(
+            &self.arm,
+            &self.ws,
+            goal,
+            &self.proximity,
+            &self.gains,
+            &self.options,
+            &mut self.raw,
+            &mut self.forces,
+        );
+        self.finish(state, deg, !obstacles.is_empty())?;
         Ok(&self.report)
     }
 }

@@ -297,9 +297,17 @@ impl TaskPriority {
             let level = &mut rest[0];
             let j = task.jacobian.as_slice();
             let mut j_t: Rows = [[0.0; LANES]; 2];
-            for c in 0..n {
-                j_t[0][c] = j[2 * c];
-                j_t[1][c] = j[2 * c + 1];
+            // Column-major J: the pairs (J_0c, J_1c) one after the other.
+            if let Ok(pairs) = <&[f64; 2 * LANES]>::try_from(j) {
+                for (c, pair) in pairs.as_chunks::<2>().0.iter().enumerate() {
+                    j_t[0][c] = pair[0];
+                    j_t[1][c] = pair[1];
+                }
+            } else {
+                for (c, pair) in j.as_chunks::<2>().0.iter().enumerate() {
+                    j_t[0][c] = pair[0];
+                    j_t[1][c] = pair[1];
+                }
             }
             let mut c_t = j_t;
             if !done.is_empty() {
@@ -476,14 +484,32 @@ fn project_pair(x: &mut [f64; LANES], basis: &[[f64; LANES]; 2], pinv: &[[f64; L
     dot(x, x)
 }
 
-/// [`closed_two_rows`] on two rows of one block: the report and `C⁺`.
+/// [`closed_two_rows`] on two rows of one block: the report and `C⁺`, by
+/// the same operations on fixed-size rows.
 #[allow(clippy::inline_always)] // as `project_pair`
 #[inline(always)]
 fn closed_pair(c_t: &[[f64; LANES]; 2], det_tol: f64) -> (InverseReport, [[f64; LANES]; 2]) {
-    let mut out = [0.0; 2 * LANES];
-    let report = closed_two_rows(c_t.as_flattened(), LANES, det_tol, None, &mut out);
-    let (rows, _) = out.as_chunks::<LANES>();
-    (report, [rows[0], rows[1]])
+    let [c0, c1] = c_t;
+    let (g00, g01, g11) = (dot(c0, c0), dot(c0, c1), dot(c1, c1));
+    let det = g00 * g11 - g01 * g01;
+    let active = det.abs() > det_tol;
+    let mut out = [[0.0; LANES]; 2];
+    if active {
+        let (i00, i01, i11) = (g11 / det, -g01 / det, g00 / det);
+        for k in 0..LANES {
+            out[0][k] = c0[k] * i00 + c1[k] * i01;
+            out[1][k] = c0[k] * i01 + c1[k] * i11;
+        }
+    }
+    let report = InverseReport {
+        det: det.abs(),
+        sigma_min: f64::NAN,
+        sigma_max: f64::NAN,
+        rank: 0,
+        damping: 0.0,
+        active,
+    };
+    (report, out)
 }
 
 /// One pass of [`project_rows`] on one row; returns `|x|²` after it.

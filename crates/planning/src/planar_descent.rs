@@ -1,0 +1,198 @@
+//! The steepest-descent rate of a planar chain in one pass over its links.
+//!
+//! [`crate::steepest_descent_rate`] works for any [`manip_kinematics::ArmModel`]:
+//! it lists the point forces (one per usable clearance, one at the tip) and
+//! hands them to `generalized_forces`. For a [`PlanarChain`] both steps fold
+//! into one backward sweep: each link's force is made where it is summed, and
+//! nothing is stored in between. The operations are those of the general path,
+//! in the same order, so the rates are equal (a test holds them equal value for
+//! value on random arms, obstacles and options).
+
+use manip_kinematics::{AngleConvention, PlanarChain, PlanarWorkspace, ProximityWorkspace, Vec2};
+
+use crate::steepest_descent::{ObstaclePotential, ObstacleTerms, schedule};
+use crate::{SteepestDescentGains, SteepestDescentOptions};
+
+/// [`crate::steepest_descent_rate`] for a planar chain: writes the raw rate
+/// into `raw` and returns the goal distance `d_eg`.
+///
+/// # Panics
+/// If `raw` does not have `dof` entries or `proximity` was made for another
+/// number of links.
+pub(crate) fn planar_steepest_descent_rate(
+    arm: &PlanarChain,
+    ws: &PlanarWorkspace,
+    goal: &Vec2,
+    proximity: &ProximityWorkspace<2>,
+    gains: &SteepestDescentGains,
+    options: SteepestDescentOptions,
+    raw: &mut [f64],
+) -> f64 {
+    let lengths = arm.link_lengths();
+    let n = lengths.len();
+    assert_eq!(raw.len(), n, "output must have {n} entries");
+    let clearances = proximity.clearances();
+    assert_eq!(clearances.len(), n, "proximity workspace size");
+    let joints = ws.joint_positions();
+    let (sin, cos) = (&ws.sin()[..n], &ws.cos()[..n]);
+    let tip = joints[n];
+    let offset = tip - goal;
+    let deg = offset.norm();
+    let (goal_gain, obstacle_gain) = schedule(deg, gains, options.gain_schedule);
+    let obstacles_on = obstacle_gain != 0.0 && gains.k2 != 0.0;
+    let only = match options.obstacle_terms {
+        ObstacleTerms::AllLinks => None,
+        ObstacleTerms::NearestLink => Some(proximity.order()[0]),
+    };
+    // −sat·k1·∂d_eg/∂q at the tip (A.8, A.12), as the general path.
+    let tip_force = (deg > 0.0).then(|| offset * (-goal_gain * gains.k1 / deg));
+    let cross = |a: Vec2, b: Vec2| a.x * b.y - a.y * b.x;
+    let mut force_sum = Vec2::zeros();
+    let mut moment_sum = 0.0;
+    for j in (0..n).rev() {
+        let (mut force_on, mut moment_on) = (Vec2::zeros(), 0.0);
+        if j + 1 == n
+            && let Some(f) = tip_force
+        {
+            force_on += f;
+            moment_on += cross(tip, f);
+        }
+        let c = &clearances[j];
+        let d = c.distance;
+        // Contact, no obstacle (+∞) or NaN: no term (Q-S6).
+        let usable = d > 0.0 && d < f64::INFINITY && c.obstacle.is_some();
+        if obstacles_on && usable && only.is_none_or(|link| link == j) {
+            let weight = obstacle_gain
+                * gains.k2
+                * match options.obstacle_potential {
+                    ObstaclePotential::Code => 1.0 / d,
+                    ObstaclePotential::Inverse => 1.0 / (d * d),
+                };
+            // +w·∂d/∂q with ∂d/∂q = −J_pᵀ u.
+            let f = c.direction * (-weight);
+            force_on += f;
+            moment_on += cross(c.arm_point, f);
+        }
+        let x = joints[j];
+        raw[j] = match arm.angle_convention() {
+            // Column j of GetJ: l_j(−sin λ_j, cos λ_j) for points beyond
+            // link j, perp(p − x_j) for points on it; perp(a)·f = a × f.
+            AngleConvention::Absolute => {
+                let lever = Vec2::new(-lengths[j] * sin[j], lengths[j] * cos[j]);
+                let beyond = lever.dot(&force_sum);
+                force_sum += force_on;
+                moment_on - cross(x, force_on) + beyond
+            }
+            AngleConvention::Relative => {
+                force_sum += force_on;
+                moment_sum += moment_on;
+                moment_sum - cross(x, force_sum)
+            }
+        };
+    }
+    deg
+}
+
+#[cfg(test)]
+mod tests {
+    use super::planar_steepest_descent_rate;
+    use crate::steepest_descent::{ObstaclePotential, ObstacleTerms};
+    use crate::{SteepestDescentGains, SteepestDescentOptions, steepest_descent_rate};
+    use manip_kinematics::{
+        AngleConvention, ArmModel, PlanarChain, ProximityWorkspace, Vec2,
+        compute_link_clearances_to_points,
+    };
+
+    /// A small linear congruential generator in [−1, 1).
+    fn uniform(state: &mut u64) -> f64 {
+        *state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (*state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    }
+
+    #[test]
+    fn the_one_sweep_rate_equals_the_general_path() {
+        let mut seed = 20_261_213;
+        let mut compared = 0;
+        for trial in 0..400 {
+            let n = 1 + trial % 9;
+            let lengths: Vec<f64> = (0..n)
+                .map(|i| {
+                    // Now and then a zero-length link.
+                    if (trial + i) % 11 == 0 {
+                        0.0
+                    } else {
+                        0.2 + 0.3 * uniform(&mut seed).abs()
+                    }
+                })
+                .collect();
+            let convention = if trial % 2 == 0 {
+                AngleConvention::Absolute
+            } else {
+                AngleConvention::Relative
+            };
+            let base = Vec2::new(0.1 * uniform(&mut seed), 0.1 * uniform(&mut seed));
+            let arm = PlanarChain::new(&lengths, base, convention).unwrap();
+            let q: Vec<f64> = (0..n).map(|_| 3.0 * uniform(&mut seed)).collect();
+            let mut ws = arm.new_workspace();
+            arm.update(&mut ws, &q).unwrap();
+            let mut points: Vec<Vec2> = (0..trial % 4)
+                .map(|_| Vec2::new(uniform(&mut seed), uniform(&mut seed)))
+                .collect();
+            if trial % 7 == 3 {
+                // A point on a joint: a link in contact (d = 0).
+                points.push(ws.joint_positions()[n / 2]);
+            }
+            let mut proximity = ProximityWorkspace::new(n);
+            compute_link_clearances_to_points(&arm, &ws, &points, &mut proximity);
+            // Goals far (schedule 1), between d1 and d2, below d1, at the tip.
+            let tip = ws.joint_positions()[n];
+            let goal = match trial % 5 {
+                0 => tip,
+                1 => tip + Vec2::new(0.02, 0.01),
+                2 => tip + Vec2::new(0.1, -0.1),
+                _ => Vec2::new(uniform(&mut seed), uniform(&mut seed)),
+            };
+            let k2 = if trial % 13 == 0 { 0.0 } else { 0.02 };
+            let gains = SteepestDescentGains {
+                k1: 1.0,
+                k2,
+                d1: 0.05,
+                d2: 0.3,
+                a: 10.0,
+            };
+            for terms in [ObstacleTerms::AllLinks, ObstacleTerms::NearestLink] {
+                for potential in [ObstaclePotential::Code, ObstaclePotential::Inverse] {
+                    for gain_schedule in [false, true] {
+                        let options = SteepestDescentOptions {
+                            obstacle_terms: terms,
+                            obstacle_potential: potential,
+                            gain_schedule,
+                            use_filter: true,
+                        };
+                        let (mut general, mut swept) = (vec![0.0; n], vec![f64::NAN; n]);
+                        let mut forces = Vec::new();
+                        let deg = steepest_descent_rate(
+                            &arm,
+                            &ws,
+                            &goal,
+                            &proximity,
+                            &gains,
+                            &options,
+                            &mut general,
+                            &mut forces,
+                        );
+                        let deg_swept = planar_steepest_descent_rate(
+                            &arm, &ws, &goal, &proximity, &gains, options, &mut swept,
+                        );
+                        assert_eq!(deg, deg_swept, "trial {trial}");
+                        assert_eq!(general, swept, "trial {trial}, {options:?}");
+                        compared += 1;
+                    }
+                }
+            }
+        }
+        assert_eq!(compared, 3200);
+    }
+}
