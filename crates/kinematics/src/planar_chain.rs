@@ -258,14 +258,29 @@ impl ArmModel<2> for PlanarChain {
         let n = self.dof();
         assert!(link < n, "link {link} out of range (arm has {n} links)");
         assert_eq!(out.shape(), (2, n), "point Jacobian must be 2 x {n}");
-        for j in 0..n {
-            let column = if j <= link {
-                self.lever(ws, link, point, j)
-            } else {
-                Vec2::zeros()
-            };
+        // The columns of `lever` in three runs (links before `link`, `link`
+        // itself, the links beyond), so that no column pays for a branch.
+        let mut write = |j: usize, column: Vec2| {
             out[(0, j)] = column.x;
             out[(1, j)] = column.y;
+        };
+        match self.angles {
+            AngleConvention::Absolute => {
+                let (lengths, sin, cos) =
+                    (&self.link_lengths[..link], &ws.sin[..link], &ws.cos[..link]);
+                for (j, ((l, s), c)) in lengths.iter().zip(sin).zip(cos).enumerate() {
+                    write(j, Vec2::new(-l * s, l * c));
+                }
+                write(link, perp(point - ws.joints[link]));
+            }
+            AngleConvention::Relative => {
+                for (j, x) in ws.joints[..=link].iter().enumerate() {
+                    write(j, perp(point - x));
+                }
+            }
+        }
+        for j in link + 1..n {
+            write(j, Vec2::zeros());
         }
     }
 

@@ -51,8 +51,10 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 pub fn sin_cos_slice(angles: &[f64], sin: &mut [f64], cos: &mut [f64]) {
     let n = angles.len();
     let (sin, cos) = (&mut sin[..n], &mut cos[..n]);
-    // A NaN fails the comparison too.
-    if !angles.iter().all(|x| x.abs() <= LIMIT) {
+    // A NaN fails the comparison too. Counted rather than searched, so the
+    // check is one vector pass without a branch per angle.
+    let in_range: usize = angles.iter().map(|x| usize::from(x.abs() <= LIMIT)).sum();
+    if in_range != n {
         for ((x, s), c) in angles.iter().zip(sin.iter_mut()).zip(cos.iter_mut()) {
             (*s, *c) = sin_cos(*x);
         }

@@ -1,6 +1,6 @@
 //! The desired state a local planner carries from step to step.
 
-use crate::error::{PlanningError, check_length};
+use crate::error::{PlanningError, check_finite};
 
 /// The planned trajectory's state: desired angles, rates and accelerations
 /// (the listing's `qd, dqd, ddqd`), plus the steepest-descent filter's input
@@ -36,10 +36,36 @@ impl PlannerState {
     /// [`PlanningError::WrongLength`] or [`PlanningError::NotFinite`] naming
     /// the vector.
     pub fn validate(&self, dof: usize) -> Result<(), PlanningError> {
-        check_length("q", &self.q, dof)?;
-        check_length("dq", &self.dq, dof)?;
-        check_length("ddq", &self.ddq, dof)?;
-        check_length("raw_rate", &self.raw_rate, dof)
+        let vectors = [
+            ("q", &self.q),
+            ("dq", &self.dq),
+            ("ddq", &self.ddq),
+            ("raw_rate", &self.raw_rate),
+        ];
+        for (what, values) in vectors {
+            if values.len() != dof {
+                return Err(PlanningError::WrongLength {
+                    what,
+                    expected: dof,
+                    got: values.len(),
+                });
+            }
+        }
+        // One pass over the four vectors (`v · 0` is 0 exactly for a finite
+        // `v`, as in `all_finite`); the search that names the bad entry runs
+        // only when it fails.
+        let pairs = self.q.iter().zip(&self.dq);
+        let acc: f64 = pairs
+            .zip(self.ddq.iter().zip(&self.raw_rate))
+            .map(|((q, dq), (ddq, raw))| (q * 0.0 + dq * 0.0) + (ddq * 0.0 + raw * 0.0))
+            .sum();
+        if acc == 0.0 {
+            return Ok(());
+        }
+        for (what, values) in vectors {
+            check_finite(what, values)?;
+        }
+        Ok(())
     }
 
     /// The first half of a planner step (Q-P9): `q ← q + dq dt + ½ ddq dt²`
@@ -57,5 +83,73 @@ impl PlannerState {
             *ddq = (new - *dq) / dt;
             *dq = *new;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::PlannerState;
+    use crate::PlanningError;
+
+    #[test]
+    fn validate_names_the_vector_and_the_entry() {
+        let state = PlannerState::at_rest(&[0.1, 0.2, 0.3]);
+        assert_eq!(state.validate(3), Ok(()));
+        assert_eq!(
+            state.validate(4),
+            Err(PlanningError::WrongLength {
+                what: "q",
+                expected: 4,
+                got: 3
+            })
+        );
+        let mut short = state.clone();
+        short.ddq.pop();
+        assert_eq!(
+            short.validate(3),
+            Err(PlanningError::WrongLength {
+                what: "ddq",
+                expected: 3,
+                got: 2
+            })
+        );
+        let names = ["q", "dq", "ddq", "raw_rate"];
+        for (v, what) in names.iter().enumerate() {
+            for index in 0..3 {
+                for value in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                    let mut bad = state.clone();
+                    let vectors = [&mut bad.q, &mut bad.dq, &mut bad.ddq, &mut bad.raw_rate];
+                    vectors[v][index] = value;
+                    let err = bad.validate(3).unwrap_err();
+                    let PlanningError::NotFinite {
+                        what: got,
+                        index: at,
+                        value: seen,
+                    } = err
+                    else {
+                        panic!("{err:?}");
+                    };
+                    assert_eq!((got, at), (*what, index));
+                    assert!(seen.is_nan() == value.is_nan() && (value.is_nan() || seen == value));
+                }
+            }
+        }
+        // Two bad vectors: the first in the order q, dq, ddq, raw_rate is named.
+        let mut both = state.clone();
+        both.raw_rate[0] = f64::NAN;
+        both.dq[2] = f64::INFINITY;
+        assert!(matches!(
+            both.validate(3),
+            Err(PlanningError::NotFinite {
+                what: "dq",
+                index: 2,
+                ..
+            })
+        ));
+        // Large finite values are fine (v · 0 stays 0).
+        let mut large = state;
+        large.q[1] = f64::MAX;
+        large.ddq[0] = -f64::MAX;
+        assert_eq!(large.validate(3), Ok(()));
     }
 }
