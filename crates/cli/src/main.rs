@@ -2,6 +2,7 @@
 //!
 //! Exit codes: 0 success, 1 a run failed, 2 bad input.
 
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -87,7 +88,8 @@ enum Command {
     },
 }
 
-/// The exit code of a failure: 1 for a failed run, 2 for bad input.
+/// The exit code of a failure: 1 for a failed run, 2 for bad input; 0 for
+/// a closed stdout, which ends the command without a message.
 struct Failure {
     code: u8,
     message: String,
@@ -98,6 +100,23 @@ impl From<manip_sim::ScenarioError> for Failure {
         Failure {
             code: e.exit_code(),
             message: e.to_string(),
+        }
+    }
+}
+
+/// A failure to write to stdout. A closed pipe (`manip demo | head`) is not
+/// an error: the reader has what it wanted, and the command stops quietly.
+#[allow(clippy::needless_pass_by_value)] // the shape `map_err` takes
+fn stdout_failure(e: std::io::Error) -> Failure {
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        Failure {
+            code: 0,
+            message: String::new(),
+        }
+    } else {
+        Failure {
+            code: 1,
+            message: format!("writing to stdout: {e}"),
         }
     }
 }
@@ -131,30 +150,41 @@ fn run_with_bar(scenario: &manip_sim::Scenario) -> Result<manip_sim::RunOutput, 
 }
 
 fn run_command(scenario: &str, out: &Path) -> Result<(), Failure> {
+    let mut stdout = std::io::stdout().lock();
     let scenario = load_scenario(scenario)?;
     let run = run_with_bar(&scenario)?;
     manip_sim::write_run(out, &run)?;
     manip_sim::write_figures(out, &manip_sim::figures(&scenario, &run))?;
     let s = manip_sim::summary_json(&run);
-    println!("{}", serde_json::to_string_pretty(&s).unwrap_or_default());
+    writeln!(
+        stdout,
+        "{}",
+        serde_json::to_string_pretty(&s).unwrap_or_default()
+    )
+    .map_err(stdout_failure)?;
     Ok(())
 }
 
 fn demo(out: &Path, flat_figures: Option<&Path>) -> Result<(), Failure> {
+    let mut stdout = std::io::stdout().lock();
     if let Some(dir) = flat_figures {
         std::fs::create_dir_all(dir).map_err(|e| Failure {
             code: 1,
             message: format!("{}: {e}", dir.display()),
         })?;
     }
-    println!(
+    writeln!(
+        stdout,
         "manip demo: the bundled thesis scenarios (outputs under {})\n",
         out.display()
-    );
-    println!(
+    )
+    .map_err(stdout_failure)?;
+    writeln!(
+        stdout,
         "{:<32} {:>6} {:>12} {:>12} {:>12} {:>8} {:>8}",
         "scenario", "steps", "final d_eg", "min d_co", "max |dq|", "reached", "time"
-    );
+    )
+    .map_err(stdout_failure)?;
     let mut entries = Vec::new();
     for b in manip_sim::BUNDLED {
         let scenario = manip_sim::Scenario::from_toml(b.text, Path::new("."))?;
@@ -179,18 +209,21 @@ fn demo(out: &Path, flat_figures: Option<&Path>) -> Result<(), Failure> {
             figures,
         });
         if let Some(t) = &run.tracking {
-            println!(
+            writeln!(
+                stdout,
                 "{:<32} {:>6} tracking: max |q - q_d| {:.3e} rad, rms {:.3e} rad {:>14.1} ms",
                 b.name,
                 t.steps,
                 t.summary.max_tracking_error,
                 t.summary.rms_tracking_error,
                 t.wall_seconds * 1e3
-            );
+            )
+            .map_err(stdout_failure)?;
         }
         for arm in &run.arms {
             let s = &arm.summary;
-            println!(
+            writeln!(
+                stdout,
                 "{:<32} {:>6} {:>10.5} m {:>10.5} m {:>7.3} rad/s {:>8} {:>6.1} ms",
                 b.name,
                 s.steps,
@@ -199,7 +232,8 @@ fn demo(out: &Path, flat_figures: Option<&Path>) -> Result<(), Failure> {
                 s.max_joint_rate,
                 if s.reached { "yes" } else { "no" },
                 s.wall_seconds * 1e3
-            );
+            )
+            .map_err(stdout_failure)?;
         }
     }
     let index = out.join("index.html");
@@ -207,8 +241,9 @@ fn demo(out: &Path, flat_figures: Option<&Path>) -> Result<(), Failure> {
         code: 1,
         message: format!("{}: {e}", index.display()),
     })?;
-    println!("\nreport: {}\n", index.display());
-    kinematics_tour().map_err(|message| Failure { code: 1, message })
+    writeln!(stdout, "\nreport: {}\n", index.display()).map_err(stdout_failure)?;
+    drop(stdout);
+    kinematics_tour()
 }
 
 /// The sample configuration of `manip demo`: `0.4 sin(0.9 i + 0.5)` rad,
@@ -237,56 +272,118 @@ fn format_vector(v: &[f64]) -> String {
     format!("[{}]", items.join(", "))
 }
 
-fn models() {
-    println!("{:<14} {:<8} {:>3}  description", "name", "space", "dof");
+fn models() -> Result<(), Failure> {
+    let mut stdout = std::io::stdout().lock();
+    writeln!(
+        stdout,
+        "{:<14} {:<8} {:>3}  description",
+        "name", "space", "dof"
+    )
+    .map_err(stdout_failure)?;
     for m in MODELS {
-        println!(
+        writeln!(
+            stdout,
             "{:<14} {:<8} {:>3}  {}",
             m.name, m.space, m.dof, m.description
-        );
+        )
+        .map_err(stdout_failure)?;
     }
+    Ok(())
 }
 
-fn kinematics_tour() -> Result<(), String> {
-    println!("Bundled arms at a sample configuration:\n");
+fn kinematics_tour() -> Result<(), Failure> {
+    let mut stdout = std::io::stdout().lock();
+    writeln!(stdout, "Bundled arms at a sample configuration:\n").map_err(stdout_failure)?;
     for m in MODELS {
-        let arm = load(m.name).map_err(|e| e.to_string())?;
+        let arm = load(m.name).map_err(|e| Failure {
+            code: 1,
+            message: e.to_string(),
+        })?;
         let q = match &arm {
             BundledArm::Planar(a) => sample_q(a.joint_limits()),
             BundledArm::Spatial(a) => sample_q(a.joint_limits()),
         };
-        println!("{} ({}, {} dof): {}", m.name, m.space, m.dof, m.description);
-        println!("  q        = {}", format_vector(&q));
+        writeln!(
+            stdout,
+            "{} ({}, {} dof): {}",
+            m.name, m.space, m.dof, m.description
+        )
+        .map_err(stdout_failure)?;
+        writeln!(stdout, "  q        = {}", format_vector(&q)).map_err(stdout_failure)?;
         match arm {
             BundledArm::Planar(arm) => {
                 let mut ws = arm.new_workspace();
-                arm.update(&mut ws, &q).map_err(|e| e.to_string())?;
+                arm.update(&mut ws, &q).map_err(|e| Failure {
+                    code: 1,
+                    message: e.to_string(),
+                })?;
                 let tip = arm.tip_position(&ws);
-                println!("  tip      = {}", format_vector(tip.as_slice()));
+                writeln!(stdout, "  tip      = {}", format_vector(tip.as_slice()))
+                    .map_err(stdout_failure)?;
                 let mut j = manip_kinematics::nalgebra::DMatrix::zeros(2, arm.dof());
                 arm.point_jacobian(&ws, arm.dof() - 1, &tip, j.as_view_mut());
                 let jjt = (&j * j.transpose()).determinant();
-                println!("  det(J Jᵀ) = {jjt:.6} m⁴");
+                writeln!(stdout, "  det(J Jᵀ) = {jjt:.6} m⁴").map_err(stdout_failure)?;
             }
             BundledArm::Spatial(arm) => {
                 let mut ws = arm.new_workspace();
-                arm.update(&mut ws, &q).map_err(|e| e.to_string())?;
+                arm.update(&mut ws, &q).map_err(|e| Failure {
+                    code: 1,
+                    message: e.to_string(),
+                })?;
                 let tip = arm.tip_position(&ws);
-                println!("  tip      = {}", format_vector(tip.as_slice()));
+                writeln!(stdout, "  tip      = {}", format_vector(tip.as_slice()))
+                    .map_err(stdout_failure)?;
                 let mut j = manip_kinematics::nalgebra::DMatrix::zeros(6, arm.dof());
                 arm.tip_jacobian(&ws, FrameReference::WorldAligned, j.as_view_mut());
                 let sigma = j.singular_values();
-                println!(
+                writeln!(
+                    stdout,
                     "  σ(J_tip) = {} (max {:.4}, min {:.4})",
                     format_vector(sigma.as_slice()),
                     sigma.max(),
                     sigma.min()
-                );
+                )
+                .map_err(stdout_failure)?;
             }
         }
-        println!();
+        writeln!(stdout).map_err(stdout_failure)?;
     }
     Ok(())
+}
+
+fn check(scenario: &Path) -> Result<(), Failure> {
+    let s = manip_sim::Scenario::load(scenario)?;
+    let arms: Vec<String> = s
+        .arms
+        .iter()
+        .map(|a| format!("{} dof, {} steps", a.arm.dof(), a.steps))
+        .collect();
+    writeln!(std::io::stdout(), "{}: ok ({})", s.name, arms.join("; ")).map_err(stdout_failure)
+}
+
+fn scenarios() -> Result<(), Failure> {
+    let mut stdout = std::io::stdout().lock();
+    for b in manip_sim::BUNDLED {
+        let description = manip_sim::Scenario::from_toml(b.text, Path::new("."))
+            .map(|s| s.description)
+            .unwrap_or_default();
+        writeln!(stdout, "{:<32} {description}", b.name).map_err(stdout_failure)?;
+    }
+    Ok(())
+}
+
+fn show(name: &str) -> Result<(), Failure> {
+    match manip_sim::bundled(name) {
+        Some(b) => write!(std::io::stdout(), "{}", b.text).map_err(stdout_failure),
+        None => Err(Failure {
+            code: 2,
+            message: format!(
+                "unknown scenario `{name}`; scenarios are: {}",
+                manip_sim::BUNDLED.map(|b| b.name).join(", ")
+            ),
+        }),
+    }
 }
 
 fn main() -> ExitCode {
@@ -309,53 +406,20 @@ fn main() -> ExitCode {
             ddq: ddq.as_deref(),
             gravity: gravity.as_deref(),
         })
-        .map(|value| {
-            println!(
-                "{}",
-                serde_json::to_string_pretty(&value).unwrap_or_default()
-            );
+        .and_then(|value| {
+            let text = serde_json::to_string_pretty(&value).unwrap_or_default();
+            writeln!(std::io::stdout(), "{text}").map_err(stdout_failure)
         }),
-        Command::Models => {
-            models();
-            Ok(())
-        }
+        Command::Models => models(),
         Command::Demo { out, figures } => demo(&out, figures.as_deref()),
         Command::Run { scenario, out } => run_command(&scenario, &out),
-        Command::Check { scenario } => manip_sim::Scenario::load(&scenario)
-            .map(|s| {
-                let arms: Vec<String> = s
-                    .arms
-                    .iter()
-                    .map(|a| format!("{} dof, {} steps", a.arm.dof(), a.steps))
-                    .collect();
-                println!("{}: ok ({})", s.name, arms.join("; "));
-            })
-            .map_err(Failure::from),
-        Command::Scenarios => {
-            for b in manip_sim::BUNDLED {
-                let description = manip_sim::Scenario::from_toml(b.text, Path::new("."))
-                    .map(|s| s.description)
-                    .unwrap_or_default();
-                println!("{:<32} {description}", b.name);
-            }
-            Ok(())
-        }
-        Command::Show { name } => match manip_sim::bundled(&name) {
-            Some(b) => {
-                print!("{}", b.text);
-                Ok(())
-            }
-            None => Err(Failure {
-                code: 2,
-                message: format!(
-                    "unknown scenario `{name}`; scenarios are: {}",
-                    manip_sim::BUNDLED.map(|b| b.name).join(", ")
-                ),
-            }),
-        },
+        Command::Check { scenario } => check(&scenario),
+        Command::Scenarios => scenarios(),
+        Command::Show { name } => show(&name),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        Err(failure) if failure.code == 0 => ExitCode::SUCCESS,
         Err(failure) => {
             eprintln!("manip: {}", failure.message);
             ExitCode::from(failure.code)

@@ -430,3 +430,26 @@ fn demo_writes_every_scenario_with_its_expected_outcome() {
                 == html.matches("http://").count()
     );
 }
+
+#[test]
+fn a_closed_stdout_ends_a_command_quietly() {
+    // The reading end is closed before the command starts, so its first
+    // write fails with a broken pipe (as with `manip models | head -0`).
+    for args in [
+        &["models"][..],
+        &["scenarios"],
+        &["show", "thesis-pi-corrected"],
+    ] {
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let out = Command::new(env!("CARGO_BIN_EXE_manip"))
+            .args(args)
+            .stdout(writer)
+            .stderr(std::process::Stdio::piped())
+            .output()
+            .expect("manip runs");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{args:?}: {:?}, {stderr}", out.status);
+        assert!(stderr.is_empty(), "{args:?}: {stderr}");
+    }
+}
