@@ -59,7 +59,6 @@ pub struct SteepestDescentPlanner<A: ArmModel<D>, const D: usize> {
     ws: A::Workspace,
     proximity: ProximityWorkspace<D>,
     raw: Vec<f64>,
-    filtered: Vec<f64>,
     forces: Vec<PointForce<D>>,
     report: SteepestDescentReport,
 }
@@ -82,7 +81,6 @@ impl<A: ArmModel<D>, const D: usize> SteepestDescentPlanner<A, D> {
             ws: arm.new_workspace(),
             proximity: ProximityWorkspace::new(arm.link_count()),
             raw: vec![0.0; n],
-            filtered: vec![0.0; n],
             forces: Vec::with_capacity(arm.link_count() + 1),
             arm,
             gains,
@@ -151,17 +149,20 @@ impl<A: ArmModel<D>, const D: usize> SteepestDescentPlanner<A, D> {
         has_obstacles: bool,
     ) -> Result<(), PlanningError> {
         check_finite("raw rate", &self.raw)?;
-        let (a, dt) = (self.gains.a, self.dt);
-        if self.options.use_filter {
-            let inputs = self.raw.iter().zip(&state.raw_rate);
-            for ((out, y), (u, u_prev)) in self.filtered.iter_mut().zip(&state.dq).zip(inputs) {
-                *out = tustin_lowpass(*y, *u, *u_prev, a, dt);
-            }
-        } else {
-            self.filtered.copy_from_slice(&self.raw);
+        let (a, dt, use_filter) = (self.gains.a, self.dt, self.options.use_filter);
+        // Filter, `set_rate` and the new raw-rate state in one pass, per entry:
+        // `q̇_n` from `q̇_{n−1}`, `u_n`, `u_{n−1}`; then `q̈_n`, then `u_{n−1} ← u_n`.
+        let rates = state.dq.iter_mut().zip(state.ddq.iter_mut());
+        for ((dq, ddq), (u_prev, u)) in rates.zip(state.raw_rate.iter_mut().zip(&self.raw)) {
+            let new = if use_filter {
+                tustin_lowpass(*dq, *u, *u_prev, a, dt)
+            } else {
+                *u
+            };
+            *ddq = (new - *dq) / dt;
+            *dq = new;
+            *u_prev = *u;
         }
-        state.raw_rate.copy_from_slice(&self.raw);
-        state.set_rate(&self.filtered, dt);
         let (goal_gain, obstacle_gain) =
             crate::steepest_descent::schedule(deg, &self.gains, self.options.gain_schedule);
         self.report = SteepestDescentReport {
