@@ -75,8 +75,14 @@ fn reduced(x: f64) -> (f64, f64) {
     let k = (x * TWO_OVER_PI + ROUNDING_SHIFT) - ROUNDING_SHIFT;
     let r = (x - k * PIO2_HI) - k * PIO2_LO;
     let z = r * r;
-    let s = r + r * z * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))));
-    let tail = z * z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+    // Both polynomials by Estrin's scheme (pairs of terms, then powers of z):
+    // three multiply-add steps deep instead of Horner's six, so that the
+    // chain from the angle to the joint positions is shorter.
+    let (z2, z4) = (z * z, (z * z) * (z * z));
+    let sin_poly = ((S1 + z * S2) + z2 * (S3 + z * S4)) + z4 * (S5 + z * S6);
+    let cos_poly = ((C1 + z * C2) + z2 * (C3 + z * C4)) + z4 * (C5 + z * C6);
+    let s = r + r * z * sin_poly;
+    let tail = z2 * cos_poly;
     let half = 0.5 * z;
     let w = 1.0 - half;
     let c = w + (((1.0 - w) - half) + tail);
