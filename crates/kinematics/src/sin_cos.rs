@@ -65,14 +65,16 @@ pub fn sin_cos_slice(angles: &[f64], sin: &mut [f64], cos: &mut [f64]) {
     }
 }
 
-/// The fast path for `|x| ≤ LIMIT`, without branches: the quadrant picks and
-/// negates by selections.
+/// The fast path for `|x| ≤ LIMIT`, without branches: the quadrant swaps and
+/// negates by bit operations.
 #[allow(clippy::inline_always)] // inlined into both callers' loops, or it does not vectorise
 #[inline(always)]
 fn reduced(x: f64) -> (f64, f64) {
     // Round to nearest by the 1.5·2⁵² shift (exact for |x·2/π| < 2⁵¹; no
-    // call to `round`, which the baseline x86-64 target cannot inline).
-    let k = (x * TWO_OVER_PI + ROUNDING_SHIFT) - ROUNDING_SHIFT;
+    // call to `round`, which the baseline x86-64 target cannot inline). The
+    // shifted value holds k in the low bits of its representation.
+    let shifted = x * TWO_OVER_PI + ROUNDING_SHIFT;
+    let k = shifted - ROUNDING_SHIFT;
     let r = (x - k * PIO2_HI) - k * PIO2_LO;
     let z = r * r;
     // Both polynomials by Estrin's scheme (pairs of terms, then powers of z):
@@ -86,13 +88,16 @@ fn reduced(x: f64) -> (f64, f64) {
     let half = 0.5 * z;
     let w = 1.0 - half;
     let c = w + (((1.0 - w) - half) + tail);
-    // The quadrant k mod 4 as q ∈ {−2, −1, 0, 1, 2} (k − 4·round(k/4)):
-    // 0 → (s, c), 1 → (c, −s), ±2 → (−s, −c), −1 → (−c, s).
-    let q = k - 4.0 * ((k * 0.25 + ROUNDING_SHIFT) - ROUNDING_SHIFT);
-    let odd = q == 1.0 || q == -1.0;
-    let (a, b) = if odd { (c, s) } else { (s, c) };
-    let sin = if q < 0.0 || q == 2.0 { -a } else { a };
-    let cos = if (-1.5..=0.5).contains(&q) { b } else { -b };
+    // The quadrant k mod 4 from the low bits (two's complement, so negative
+    // k too): 0 → (s, c), 1 → (c, −s), 2 → (−s, −c), 3 → (−c, s). Swaps and
+    // sign flips are bit operations, without a branch.
+    let quadrant = shifted.to_bits() & 3;
+    let swap = (quadrant & 1).wrapping_neg();
+    let (s_bits, c_bits) = (s.to_bits(), c.to_bits());
+    let exchanged = (s_bits ^ c_bits) & swap;
+    let (a, b) = (s_bits ^ exchanged, c_bits ^ exchanged);
+    let sin = f64::from_bits(a ^ ((quadrant & 2) << 62));
+    let cos = f64::from_bits(b ^ (((quadrant + 1) & 2) << 62));
     (sin, cos)
 }
 
