@@ -220,16 +220,20 @@ impl ArmModel<2> for PlanarChain {
         let n = self.link_lengths.len();
         check_vector("q", q, n)?;
         match self.angles {
-            AngleConvention::Absolute => ws.absolute.copy_from_slice(q),
+            AngleConvention::Absolute => {
+                // From q itself: the copy is not on the way to the positions.
+                crate::sin_cos_slice(q, &mut ws.sin, &mut ws.cos);
+                ws.absolute.copy_from_slice(q);
+            }
             AngleConvention::Relative => {
                 let mut lambda = 0.0;
                 for (a, qi) in ws.absolute.iter_mut().zip(q) {
                     lambda += qi;
                     *a = lambda;
                 }
+                crate::sin_cos_slice(&ws.absolute, &mut ws.sin, &mut ws.cos);
             }
         }
-        crate::sin_cos_slice(&ws.absolute, &mut ws.sin, &mut ws.cos);
         let mut x = self.base;
         ws.joints[0] = x;
         let links = self.link_lengths.iter().zip(&ws.sin).zip(&ws.cos);

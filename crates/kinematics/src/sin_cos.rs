@@ -51,17 +51,18 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 pub fn sin_cos_slice(angles: &[f64], sin: &mut [f64], cos: &mut [f64]) {
     let n = angles.len();
     let (sin, cos) = (&mut sin[..n], &mut cos[..n]);
-    // A NaN fails the comparison too. Counted rather than searched, so the
-    // check is one vector pass without a branch per angle.
-    let in_range: usize = angles.iter().map(|x| usize::from(x.abs() <= LIMIT)).sum();
+    // The fast path for every angle, counting those in its range as it goes
+    // (a NaN fails the comparison too); in the rare case that one is not, the
+    // whole slice is done again by `sin_cos`.
+    let mut in_range = 0usize;
+    for ((x, s), c) in angles.iter().zip(sin.iter_mut()).zip(cos.iter_mut()) {
+        (*s, *c) = reduced(*x);
+        in_range += usize::from(x.abs() <= LIMIT);
+    }
     if in_range != n {
         for ((x, s), c) in angles.iter().zip(sin.iter_mut()).zip(cos.iter_mut()) {
             (*s, *c) = sin_cos(*x);
         }
-        return;
-    }
-    for ((x, s), c) in angles.iter().zip(sin.iter_mut()).zip(cos.iter_mut()) {
-        (*s, *c) = reduced(*x);
     }
 }
 
