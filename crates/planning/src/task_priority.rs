@@ -335,7 +335,11 @@ impl TaskPriority {
             axpy(v[0], &c_pinv[0], &mut qdot);
             axpy(v[1], &c_pinv[1], &mut qdot);
             level.report.inverse = report;
-            *two_rows_mut(&mut level.j_t) = j_t;
+            // `J_i` is read again only by the code update (as a later level's
+            // basis, and by `null_space`).
+            if code {
+                *two_rows_mut(&mut level.j_t) = j_t;
+            }
             *two_rows_mut(&mut level.c_t) = c_t;
             *two_rows_mut(&mut level.c_pinv) = c_pinv;
             if code && i + 1 < tasks.len() {
