@@ -86,18 +86,32 @@ impl PlannerState {
     /// The first half of a planner step (Q-P9): `q ← q + dq dt + ½ ddq dt²`
     /// with the previous rate and acceleration.
     pub fn advance(&mut self, dt: f64) {
-        for ((q, dq), ddq) in self.q.iter_mut().zip(&self.dq).zip(&self.ddq) {
-            *q += dq * dt + 0.5 * ddq * dt * dt;
-        }
+        advance(&mut self.q, &self.dq, &self.ddq, dt);
     }
 
     /// The last part of a step: the new rate, and the acceleration by
     /// difference `ddq = (dq_new − dq_old)/dt`.
     pub fn set_rate(&mut self, dq_new: &[f64], dt: f64) {
-        for ((dq, ddq), new) in self.dq.iter_mut().zip(self.ddq.iter_mut()).zip(dq_new) {
-            *ddq = (new - *dq) / dt;
-            *dq = *new;
-        }
+        set_rate(&mut self.dq, &mut self.ddq, dq_new, dt);
+    }
+}
+
+// The loops of the state updates take their vectors as separate slices: the
+// compiler then knows that they do not overlap and vectorises them without
+// run-time overlap checks (it cannot tell that of a struct's vectors).
+
+/// [`PlannerState::advance`] on slices.
+fn advance(q: &mut [f64], dq: &[f64], ddq: &[f64], dt: f64) {
+    for ((q, dq), ddq) in q.iter_mut().zip(dq).zip(ddq) {
+        *q += dq * dt + 0.5 * ddq * dt * dt;
+    }
+}
+
+/// [`PlannerState::set_rate`] on slices.
+fn set_rate(dq: &mut [f64], ddq: &mut [f64], dq_new: &[f64], dt: f64) {
+    for ((dq, ddq), new) in dq.iter_mut().zip(ddq.iter_mut()).zip(dq_new) {
+        *ddq = (new - *dq) / dt;
+        *dq = *new;
     }
 }
 

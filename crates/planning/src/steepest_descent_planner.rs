@@ -149,20 +149,16 @@ impl<A: ArmModel<D>, const D: usize> SteepestDescentPlanner<A, D> {
         has_obstacles: bool,
     ) -> Result<(), PlanningError> {
         check_finite("raw rate", &self.raw)?;
-        let (a, dt, use_filter) = (self.gains.a, self.dt, self.options.use_filter);
-        // Filter, `set_rate` and the new raw-rate state in one pass, per entry:
-        // `q̇_n` from `q̇_{n−1}`, `u_n`, `u_{n−1}`; then `q̈_n`, then `u_{n−1} ← u_n`.
-        let rates = state.dq.iter_mut().zip(state.ddq.iter_mut());
-        for ((dq, ddq), (u_prev, u)) in rates.zip(state.raw_rate.iter_mut().zip(&self.raw)) {
-            let new = if use_filter {
-                tustin_lowpass(*dq, *u, *u_prev, a, dt)
-            } else {
-                *u
-            };
-            *ddq = (new - *dq) / dt;
-            *dq = new;
-            *u_prev = *u;
-        }
+        let (a, dt) = (self.gains.a, self.dt);
+        let filter = self.options.use_filter.then_some(a);
+        filter_and_set_rate(
+            &mut state.dq,
+            &mut state.ddq,
+            &mut state.raw_rate,
+            &self.raw,
+            filter,
+            dt,
+        );
         let (goal_gain, obstacle_gain) =
             crate::steepest_descent::schedule(deg, &self.gains, self.options.gain_schedule);
         self.report = SteepestDescentReport {
@@ -177,6 +173,30 @@ impl<A: ArmModel<D>, const D: usize> SteepestDescentPlanner<A, D> {
             obstacle_gain,
         };
         Ok(())
+    }
+}
+
+/// The end of a step, per entry: the new rate `q̇_n` (the Tustin filter of
+/// bandwidth `a` from `q̇_{n−1}`, `u_n`, `u_{n−1}`, or `u_n` without filter),
+/// then `q̈_n = (q̇_n − q̇_{n−1})/dt`, then `u_{n−1} ← u_n`. Separate slices,
+/// so that the loop vectorises without overlap checks.
+fn filter_and_set_rate(
+    dq: &mut [f64],
+    ddq: &mut [f64],
+    raw_prev: &mut [f64],
+    raw: &[f64],
+    filter: Option<f64>,
+    dt: f64,
+) {
+    let rates = dq.iter_mut().zip(ddq.iter_mut());
+    for ((dq, ddq), (u_prev, u)) in rates.zip(raw_prev.iter_mut().zip(raw)) {
+        let new = match filter {
+            Some(a) => tustin_lowpass(*dq, *u, *u_prev, a, dt),
+            None => *u,
+        };
+        *ddq = (new - *dq) / dt;
+        *dq = new;
+        *u_prev = *u;
     }
 }
 
