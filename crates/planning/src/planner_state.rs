@@ -51,18 +51,11 @@ impl PlannerState {
                 });
             }
         }
-        // One pass over the four vectors (`v · 0` is 0 exactly for a finite
-        // `v`, as in `all_finite`); the search that names the bad entry runs
-        // only when it fails.
-        let zero_unless_finite = |values: [&[f64]; 4]| -> f64 {
-            let rows = values[0]
-                .iter()
-                .zip(values[1])
-                .zip(values[2].iter().zip(values[3]));
-            rows.map(|((a, b), (c, d))| (a * 0.0 + b * 0.0) + (c * 0.0 + d * 0.0))
-                .sum()
-        };
-        // Two entries at a time, as pairs of lanes.
+        // One pass over the four vectors, two entries at a time (`v · 0` is 0
+        // exactly for a finite `v`, as in `all_finite`); the search that
+        // names the bad entry runs only when it fails.
+        let zero =
+            |q: f64, dq: f64, ddq: f64, raw: f64| (q * 0.0 + dq * 0.0) + (ddq * 0.0 + raw * 0.0);
         let (q2, q1) = self.q.as_chunks::<2>();
         let (dq2, dq1) = self.dq.as_chunks::<2>();
         let (ddq2, ddq1) = self.ddq.as_chunks::<2>();
@@ -70,10 +63,14 @@ impl PlannerState {
         let mut lanes = [0.0f64; 2];
         for (((q, dq), ddq), raw) in q2.iter().zip(dq2).zip(ddq2).zip(raw2) {
             for k in 0..2 {
-                lanes[k] += (q[k] * 0.0 + dq[k] * 0.0) + (ddq[k] * 0.0 + raw[k] * 0.0);
+                lanes[k] += zero(q[k], dq[k], ddq[k], raw[k]);
             }
         }
-        let acc = lanes[0] + lanes[1] + zero_unless_finite([q1, dq1, ddq1, raw1]);
+        let odd = match (q1, dq1, ddq1, raw1) {
+            ([q], [dq], [ddq], [raw]) => zero(*q, *dq, *ddq, *raw),
+            _ => 0.0,
+        };
+        let acc = lanes[0] + lanes[1] + odd;
         if acc == 0.0 {
             return Ok(());
         }
