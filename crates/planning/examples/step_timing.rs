@@ -1,0 +1,145 @@
+//! Quiet-machine estimates of the planner step times quoted in
+//! `docs/task-priority.md` and `docs/steepest-descent.md`.
+//!
+//! The criterion benches (`cargo bench -p manip-planning`) are the reference
+//! figures; their medians move with the load of a shared machine. This
+//! program reports the fastest mean over 20 batches of 50 000 steps from one
+//! state instead, which is what the medians approach when the machine is
+//! quiet. Run it a few times and keep the smallest figures.
+//!
+//! ```text
+//! cargo run --release -p manip-planning --example step_timing
+//! cargo run --release -p manip-planning --example step_timing -- scaling
+//! ```
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use manip_kinematics::{AngleConvention, PlanarChain, Vec2};
+use manip_planning::{
+    PlannerState, Preset, PseudoInverseGains, PseudoInverseOptions, PseudoInversePlanner,
+    SteepestDescentGains, SteepestDescentOptions, SteepestDescentPlanner,
+};
+
+const PI_GAINS: PseudoInverseGains = PseudoInverseGains {
+    k1: 0.3,
+    k2: 0.2,
+    k3: 0.2,
+    k4: 0.2,
+    dta: 0.08,
+    dug: 0.25,
+    dsoi: 0.4,
+};
+
+const SD_GAINS: SteepestDescentGains = SteepestDescentGains {
+    k1: 1.0,
+    k2: 0.02,
+    d1: 0.05,
+    d2: 0.3,
+    a: 10.0,
+};
+
+const BATCHES: usize = 20;
+const STEPS_PER_BATCH: usize = 50_000;
+/// Steps run before timing: the benches' mid-run state.
+const WARM_UP_STEPS: usize = 150;
+
+/// The fastest mean time (ns) over the batches of `step`, each step from the
+/// state `saved` (restored before every step, as the benches do).
+fn fastest_mean(saved: &PlannerState, mut step: impl FnMut(&mut PlannerState) -> f64) -> f64 {
+    let mut state = saved.clone();
+    let mut best = f64::INFINITY;
+    for _ in 0..BATCHES {
+        let start = Instant::now();
+        for _ in 0..STEPS_PER_BATCH {
+            state.q.copy_from_slice(&saved.q);
+            state.dq.copy_from_slice(&saved.dq);
+            state.ddq.copy_from_slice(&saved.ddq);
+            state.raw_rate.copy_from_slice(&saved.raw_rate);
+            black_box(step(&mut state));
+        }
+        best = best.min(start.elapsed().as_secs_f64() * 1e9 / STEPS_PER_BATCH as f64);
+    }
+    best
+}
+
+fn pseudo_inverse(arm: &PlanarChain, q: &[f64], preset: Preset, obstacles: &[Vec2]) -> f64 {
+    let goal = Vec2::new(0.545, 0.94);
+    let options = PseudoInverseOptions::preset(preset);
+    let mut planner =
+        PseudoInversePlanner::new(arm.clone(), PI_GAINS, options, 0.01).expect("valid planner");
+    let mut saved = PlannerState::at_rest(q);
+    for _ in 0..WARM_UP_STEPS {
+        planner
+            .step(&mut saved, &goal, obstacles)
+            .expect("a finite step");
+    }
+    fastest_mean(&saved, |state| {
+        planner
+            .step(state, black_box(&goal), black_box(obstacles))
+            .expect("a finite step")
+            .goal_distance
+    })
+}
+
+fn steepest_descent(arm: &PlanarChain, q: &[f64], obstacles: &[Vec2]) -> f64 {
+    let goal = Vec2::new(0.545, 0.94);
+    let options = SteepestDescentOptions::default();
+    let mut planner =
+        SteepestDescentPlanner::new(arm.clone(), SD_GAINS, options, 0.01).expect("valid planner");
+    let mut saved = PlannerState::at_rest(q);
+    for _ in 0..WARM_UP_STEPS {
+        planner
+            .step(&mut saved, &goal, obstacles)
+            .expect("a finite step");
+    }
+    fastest_mean(&saved, |state| {
+        planner
+            .step(state, black_box(&goal), black_box(obstacles))
+            .expect("a finite step")
+            .goal_distance
+    })
+}
+
+/// The steepest-descent step for `n` equal links (2 m in all) among `p`
+/// obstacle points.
+fn scaling() {
+    println!("steepest-descent step, n equal links, p obstacle points (ns):");
+    println!("{:>4} {:>8} {:>8} {:>8}", "n", "p = 0", "p = 2", "p = 8");
+    for n in [4_usize, 8, 16] {
+        let lengths = vec![2.0 / n as f64; n];
+        let arm = PlanarChain::new(&lengths, Vec2::zeros(), AngleConvention::Absolute)
+            .expect("valid arm");
+        let q: Vec<f64> = (0..n).map(|i| 1.8 - 2.7 * i as f64 / n as f64).collect();
+        let times: Vec<String> = [0_usize, 2, 8]
+            .iter()
+            .map(|&p| {
+                let obstacles: Vec<Vec2> = (0..p)
+                    .map(|i| Vec2::new(0.3 + 0.07 * i as f64, 0.8 - 0.03 * i as f64))
+                    .collect();
+                format!("{:>8.1}", steepest_descent(&arm, &q, &obstacles))
+            })
+            .collect();
+        println!("{n:>4} {}", times.join(" "));
+    }
+}
+
+fn main() {
+    if std::env::args().nth(1).as_deref() == Some("scaling") {
+        scaling();
+        return;
+    }
+    let arm = manip_models::thesis_8link();
+    let q = manip_models::THESIS_8LINK_Q0;
+    let obstacles = [Vec2::new(0.865, 0.692), Vec2::new(0.325, 0.797)];
+    println!("thesis 8-link step, fastest mean over {BATCHES} batches of {STEPS_PER_BATCH} steps:");
+    for (name, preset) in [
+        ("corrected", Preset::Corrected),
+        ("thesis-code", Preset::ThesisCode),
+    ] {
+        let ns = pseudo_inverse(&arm, &q, preset, &obstacles);
+        println!("  pseudo-inverse ({name}): {ns:7.1} ns");
+    }
+    let ns = steepest_descent(&arm, &q, &obstacles);
+    println!("  steepest descent (variant 6): {ns:7.1} ns");
+}
