@@ -150,6 +150,50 @@ impl PlanarChain {
         }
     }
 
+    /// [`ArmModel::generalized_forces`] from the load on each link: `load(j)`
+    /// is the sum of the forces on link `j` and of their moments `p × f`
+    /// about the world origin. It is asked for once per link, from the tip
+    /// down, so a caller can make each link's load where it is needed
+    /// instead of listing point forces first.
+    ///
+    /// # Panics
+    /// If `out` does not have `dof` entries.
+    pub fn generalized_forces_of_loads(
+        &self,
+        ws: &PlanarWorkspace,
+        out: &mut [f64],
+        mut load: impl FnMut(usize) -> (Vec2, f64),
+    ) {
+        let n = self.dof();
+        assert_eq!(out.len(), n, "output must have {n} entries");
+        let cross = |a: Vec2, b: Vec2| a.x * b.y - a.y * b.x;
+        // Sums over the links beyond j (absolute) or from j on (relative).
+        let mut force_sum = Vec2::zeros();
+        let mut moment_sum = 0.0;
+        for j in (0..n).rev() {
+            let (force_on, moment_on) = load(j);
+            let x = ws.joints[j];
+            out[j] = match self.angles {
+                // Column j of GetJ: l_j(−sin λ_j, cos λ_j) for points beyond link j,
+                // perp(p − x_j) for points on it; perp(a)·f = a × f.
+                AngleConvention::Absolute => {
+                    let lever = Vec2::new(
+                        -self.link_lengths[j] * ws.sin[j],
+                        self.link_lengths[j] * ws.cos[j],
+                    );
+                    let beyond = lever.dot(&force_sum);
+                    force_sum += force_on;
+                    moment_on - cross(x, force_on) + beyond
+                }
+                AngleConvention::Relative => {
+                    force_sum += force_on;
+                    moment_sum += moment_on;
+                    moment_sum - cross(x, force_sum)
+                }
+            };
+        }
+    }
+
     /// The lever `∂p/∂q_j` of coordinate `j` for a point `p` on link `link`
     /// (`j ≤ link`).
     #[inline]
@@ -309,37 +353,13 @@ impl ArmModel<2> for PlanarChain {
     }
 
     fn generalized_forces(&self, ws: &PlanarWorkspace, forces: &[PointForce<2>], out: &mut [f64]) {
-        let n = self.dof();
-        assert_eq!(out.len(), n, "output must have {n} entries");
         let cross = |a: Vec2, b: Vec2| a.x * b.y - a.y * b.x;
-        let mut on_link = crate::link_forces::LinkForces::new(forces, n);
-        // Sums over the links beyond j (absolute) or from j on (relative).
-        let mut force_sum = Vec2::zeros();
-        let mut moment_sum = 0.0;
-        for j in (0..n).rev() {
-            let (force_on, moment_on) = on_link.sum(j, Vec2::zeros(), 0.0, |f| {
+        let mut on_link = crate::link_forces::LinkForces::new(forces, self.dof());
+        self.generalized_forces_of_loads(ws, out, |j| {
+            on_link.sum(j, Vec2::zeros(), 0.0, |f| {
                 (f.force, cross(f.point, f.force))
-            });
-            let x = ws.joints[j];
-            out[j] = match self.angles {
-                // Column j of GetJ: l_j(−sin λ_j, cos λ_j) for points beyond link j,
-                // perp(p − x_j) for points on it; perp(a)·f = a × f.
-                AngleConvention::Absolute => {
-                    let lever = Vec2::new(
-                        -self.link_lengths[j] * ws.sin[j],
-                        self.link_lengths[j] * ws.cos[j],
-                    );
-                    let beyond = lever.dot(&force_sum);
-                    force_sum += force_on;
-                    moment_on - cross(x, force_on) + beyond
-                }
-                AngleConvention::Relative => {
-                    force_sum += force_on;
-                    moment_sum += moment_on;
-                    moment_sum - cross(x, force_sum)
-                }
-            };
-        }
+            })
+        });
     }
 
     fn joint_limits(&self) -> &[JointLimits] {

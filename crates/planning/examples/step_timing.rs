@@ -63,18 +63,22 @@ fn fastest_mean(saved: &PlannerState, mut step: impl FnMut(&mut PlannerState) ->
     best
 }
 
+/// The mid-run state of `step` from rest at `q` (the benches' start), then
+/// [`fastest_mean`] of `step` from it.
+fn time_from_mid_run(q: &[f64], mut step: impl FnMut(&mut PlannerState) -> f64) -> f64 {
+    let mut saved = PlannerState::at_rest(q);
+    for _ in 0..WARM_UP_STEPS {
+        step(&mut saved);
+    }
+    fastest_mean(&saved, step)
+}
+
 fn pseudo_inverse(arm: &PlanarChain, q: &[f64], preset: Preset, obstacles: &[Vec2]) -> f64 {
     let goal = Vec2::new(0.545, 0.94);
     let options = PseudoInverseOptions::preset(preset);
     let mut planner =
         PseudoInversePlanner::new(arm.clone(), PI_GAINS, options, 0.01).expect("valid planner");
-    let mut saved = PlannerState::at_rest(q);
-    for _ in 0..WARM_UP_STEPS {
-        planner
-            .step(&mut saved, &goal, obstacles)
-            .expect("a finite step");
-    }
-    fastest_mean(&saved, |state| {
+    time_from_mid_run(q, |state| {
         planner
             .step(state, black_box(&goal), black_box(obstacles))
             .expect("a finite step")
@@ -87,13 +91,7 @@ fn steepest_descent(arm: &PlanarChain, q: &[f64], obstacles: &[Vec2]) -> f64 {
     let options = SteepestDescentOptions::default();
     let mut planner =
         SteepestDescentPlanner::new(arm.clone(), SD_GAINS, options, 0.01).expect("valid planner");
-    let mut saved = PlannerState::at_rest(q);
-    for _ in 0..WARM_UP_STEPS {
-        planner
-            .step(&mut saved, &goal, obstacles)
-            .expect("a finite step");
-    }
-    fastest_mean(&saved, |state| {
+    time_from_mid_run(q, |state| {
         planner
             .step(state, black_box(&goal), black_box(obstacles))
             .expect("a finite step")

@@ -8,7 +8,7 @@
 //! in the same order, so the rates are equal (a test holds them equal value for
 //! value on random arms, obstacles and options).
 
-use manip_kinematics::{AngleConvention, PlanarChain, PlanarWorkspace, ProximityWorkspace, Vec2};
+use manip_kinematics::{ArmModel, PlanarChain, PlanarWorkspace, ProximityWorkspace, Vec2};
 
 use crate::steepest_descent::{ObstaclePotential, ObstacleTerms, schedule};
 use crate::{SteepestDescentGains, SteepestDescentOptions};
@@ -28,14 +28,10 @@ pub(crate) fn planar_steepest_descent_rate(
     options: SteepestDescentOptions,
     raw: &mut [f64],
 ) -> f64 {
-    let lengths = arm.link_lengths();
-    let n = lengths.len();
-    assert_eq!(raw.len(), n, "output must have {n} entries");
+    let n = arm.dof();
     let clearances = proximity.clearances();
     assert_eq!(clearances.len(), n, "proximity workspace size");
-    let joints = ws.joint_positions();
-    let (sin, cos) = (&ws.sin()[..n], &ws.cos()[..n]);
-    let tip = joints[n];
+    let tip = arm.tip_position(ws);
     let offset = tip - goal;
     let deg = offset.norm();
     let (goal_gain, obstacle_gain) = schedule(deg, gains, options.gain_schedule);
@@ -47,9 +43,7 @@ pub(crate) fn planar_steepest_descent_rate(
     // −sat·k1·∂d_eg/∂q at the tip (A.8, A.12), as the general path.
     let tip_force = (deg > 0.0).then(|| offset * (-goal_gain * gains.k1 / deg));
     let cross = |a: Vec2, b: Vec2| a.x * b.y - a.y * b.x;
-    let mut force_sum = Vec2::zeros();
-    let mut moment_sum = 0.0;
-    for j in (0..n).rev() {
+    arm.generalized_forces_of_loads(ws, raw, |j| {
         let (mut force_on, mut moment_on) = (Vec2::zeros(), 0.0);
         if j + 1 == n
             && let Some(f) = tip_force
@@ -73,23 +67,8 @@ pub(crate) fn planar_steepest_descent_rate(
             force_on += f;
             moment_on += cross(c.arm_point, f);
         }
-        let x = joints[j];
-        raw[j] = match arm.angle_convention() {
-            // Column j of GetJ: l_j(−sin λ_j, cos λ_j) for points beyond
-            // link j, perp(p − x_j) for points on it; perp(a)·f = a × f.
-            AngleConvention::Absolute => {
-                let lever = Vec2::new(-lengths[j] * sin[j], lengths[j] * cos[j]);
-                let beyond = lever.dot(&force_sum);
-                force_sum += force_on;
-                moment_on - cross(x, force_on) + beyond
-            }
-            AngleConvention::Relative => {
-                force_sum += force_on;
-                moment_sum += moment_on;
-                moment_sum - cross(x, force_sum)
-            }
-        };
-    }
+        (force_on, moment_on)
+    });
     deg
 }
 

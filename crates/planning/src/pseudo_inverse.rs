@@ -242,6 +242,17 @@ pub fn pseudo_inverse(
     }
 }
 
+/// Inv2 on the Gram matrix `G = C Cᵀ = [[g00, g01], [g01, g11]]` of a 2-row
+/// `C`: `det G`, and the entries `(G⁻¹)₀₀, (G⁻¹)₀₁, (G⁻¹)₁₁` (the adjugate
+/// divided element-wise by the determinant) when `|det G| > det_tol`, else
+/// `None` (the listing drops the task).
+#[inline]
+pub(crate) fn inverse_gram(g00: f64, g01: f64, g11: f64, det_tol: f64) -> (f64, Option<[f64; 3]>) {
+    let det = g00 * g11 - g01 * g01;
+    let inverse = (det.abs() > det_tol).then(|| [g11 / det, -g01 / det, g00 / det]);
+    (det, inverse)
+}
+
 /// The listing's PseudoInv + Inv2 for a 2-row matrix, written out. Without
 /// rank tolerances the singular values are not computed (NaN, rank 0): three
 /// square roots on the critical path of the thesis planner's step.
@@ -255,7 +266,7 @@ pub(crate) fn closed_two_rows(
 ) -> InverseReport {
     let (c0, c1) = (column(c_t, n, 0), column(c_t, n, 1));
     let (g00, g01, g11) = (dot(c0, c0), dot(c0, c1), dot(c1, c1));
-    let det = g00 * g11 - g01 * g01;
+    let (det, inverse) = inverse_gram(g00, g01, g11, det_tol);
     let (sigma_min, sigma_max, rank) = match rank_tolerances {
         Some(tolerances) => {
             let mean = 0.5 * (g00 + g11);
@@ -274,11 +285,9 @@ pub(crate) fn closed_two_rows(
         }
         None => (f64::NAN, f64::NAN, 0),
     };
-    let active = det.abs() > det_tol;
     let (out0, out1) = out.split_at_mut(n);
-    if active {
-        // Inv2: the adjugate divided element-wise by the determinant; C⁺ = Cᵀ G⁻¹.
-        let (i00, i01, i11) = (g11 / det, -g01 / det, g00 / det);
+    if let Some([i00, i01, i11]) = inverse {
+        // C⁺ = Cᵀ G⁻¹.
         for k in 0..n {
             out0[k] = c0[k] * i00 + c1[k] * i01;
             out1[k] = c0[k] * i01 + c1[k] * i11;
@@ -293,7 +302,7 @@ pub(crate) fn closed_two_rows(
         sigma_max,
         rank,
         damping: 0.0,
-        active,
+        active: inverse.is_some(),
     }
 }
 

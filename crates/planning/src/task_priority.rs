@@ -19,7 +19,7 @@ use crate::dense::{LANES, axpy, column, column_mut, dot, padded};
 use crate::error::PlanningError;
 use crate::pseudo_inverse::{
     DEFAULT_RANK_TOLERANCES, InverseMethod, InverseReport, InverseScratch, closed_two_rows,
-    pseudo_inverse,
+    inverse_gram, pseudo_inverse,
 };
 
 /// Which null-space update the recursion uses (Q-P2).
@@ -298,16 +298,9 @@ impl TaskPriority {
             let j = task.jacobian.as_slice();
             let mut j_t: Rows = [[0.0; LANES]; 2];
             // Column-major J: the pairs (J_0c, J_1c) one after the other.
-            if let Ok(pairs) = <&[f64; 2 * LANES]>::try_from(j) {
-                for (c, pair) in pairs.as_chunks::<2>().0.iter().enumerate() {
-                    j_t[0][c] = pair[0];
-                    j_t[1][c] = pair[1];
-                }
-            } else {
-                for (c, pair) in j.as_chunks::<2>().0.iter().enumerate() {
-                    j_t[0][c] = pair[0];
-                    j_t[1][c] = pair[1];
-                }
+            for (c, pair) in j.as_chunks::<2>().0.iter().enumerate() {
+                j_t[0][c] = pair[0];
+                j_t[1][c] = pair[1];
             }
             let mut c_t = j_t;
             if !done.is_empty() {
@@ -489,17 +482,15 @@ fn project_pair(x: &mut [f64; LANES], basis: &[[f64; LANES]; 2], pinv: &[[f64; L
 }
 
 /// [`closed_two_rows`] on two rows of one block: the report and `C⁺`, by
-/// the same operations on fixed-size rows.
+/// the same operations on fixed-size rows (calling `closed_two_rows` on the
+/// flattened rows measured 50 ns slower per thesis step).
 #[allow(clippy::inline_always)] // as `project_pair`
 #[inline(always)]
 fn closed_pair(c_t: &[[f64; LANES]; 2], det_tol: f64) -> (InverseReport, [[f64; LANES]; 2]) {
     let [c0, c1] = c_t;
-    let (g00, g01, g11) = (dot(c0, c0), dot(c0, c1), dot(c1, c1));
-    let det = g00 * g11 - g01 * g01;
-    let active = det.abs() > det_tol;
+    let (det, inverse) = inverse_gram(dot(c0, c0), dot(c0, c1), dot(c1, c1), det_tol);
     let mut out = [[0.0; LANES]; 2];
-    if active {
-        let (i00, i01, i11) = (g11 / det, -g01 / det, g00 / det);
+    if let Some([i00, i01, i11]) = inverse {
         for k in 0..LANES {
             out[0][k] = c0[k] * i00 + c1[k] * i01;
             out[1][k] = c0[k] * i01 + c1[k] * i11;
@@ -511,7 +502,7 @@ fn closed_pair(c_t: &[[f64; LANES]; 2], det_tol: f64) -> (InverseReport, [[f64; 
         sigma_max: f64::NAN,
         rank: 0,
         damping: 0.0,
-        active,
+        active: inverse.is_some(),
     };
     (report, out)
 }
