@@ -63,10 +63,17 @@ impl<const D: usize> ProximityWorkspace<D> {
         for (key, &link) in keys.iter_mut().zip(order.iter()) {
             *key = self.clearances[link].distance;
         }
-        for i in 1..order.len() {
+        let before = |key: f64, link: usize, other_key: f64, other_link: usize| {
+            key < other_key || (key == other_key && link < other_link)
+        };
+        for i in 1..order.len().min(keys.len()) {
             let (link, key) = (order[i], keys[i]);
+            if !before(key, link, keys[i - 1], order[i - 1]) {
+                // In place already (the common case): nothing moves.
+                continue;
+            }
             let mut j = i;
-            while j > 0 && (key < keys[j - 1] || (key == keys[j - 1] && link < order[j - 1])) {
+            while j > 0 && before(key, link, keys[j - 1], order[j - 1]) {
                 order[j] = order[j - 1];
                 keys[j] = keys[j - 1];
                 j -= 1;

@@ -54,7 +54,7 @@ pub(crate) fn planar_steepest_descent_rate(
         let c = &clearances[j];
         let d = c.distance;
         // Contact, no obstacle (+∞) or NaN: no term (Q-S6).
-        let usable = d > 0.0 && d < f64::INFINITY && c.obstacle.is_some();
+        let usable = d > 0.0 && d <= f64::MAX && c.obstacle.is_some();
         if obstacles_on && usable && only.is_none_or(|link| link == j) {
             let weight = obstacle_gain
                 * gains.k2
