@@ -242,9 +242,13 @@ impl TaskPriority {
                     &mut level.norms,
                 );
             }
-            // v_i = ṗ_i − J_i q̇_{i−1} (Q-P1: the accumulated rate).
+            // v_i = ṗ_i − J_i q̇_{i−1} (Q-P1: the accumulated rate); q̇_0 = 0.
             for r in 0..m {
-                level.v[r] = task.rate[r] - dot(column(&level.j_t, stride, r), &self.qdot);
+                level.v[r] = if i == 0 {
+                    task.rate[r]
+                } else {
+                    task.rate[r] - dot(column(&level.j_t, stride, r), &self.qdot)
+                };
             }
             level.report.inverse = match (settings.inverse, m, settings.singular_values) {
                 (InverseMethod::Closed { det_tol }, 2, false) => {
@@ -320,10 +324,15 @@ impl TaskPriority {
                     }
                 }
             }
-            let v = [
-                task.rate[0] - dot(&j_t[0], &qdot),
-                task.rate[1] - dot(&j_t[1], &qdot),
-            ];
+            // q̇ is still zero at the first level.
+            let v = if i == 0 {
+                [task.rate[0], task.rate[1]]
+            } else {
+                [
+                    task.rate[0] - dot(&j_t[0], &qdot),
+                    task.rate[1] - dot(&j_t[1], &qdot),
+                ]
+            };
             let (report, c_pinv) = closed_pair(&c_t, det_tol);
             axpy(v[0], &c_pinv[0], &mut qdot);
             axpy(v[1], &c_pinv[1], &mut qdot);
