@@ -307,21 +307,21 @@ impl TaskPriority {
                 j_t[1][c] = pair[1];
             }
             let mut c_t = j_t;
-            if !done.is_empty() {
-                let mut norms = [dot(&c_t[0], &c_t[0]), dot(&c_t[1], &c_t[1])];
-                for previous in done.iter() {
-                    let (basis, pinv) = if code {
-                        (two_rows(&previous.j_t), two_rows(&previous.j_pinv))
-                    } else {
-                        (two_rows(&previous.c_t), two_rows(&previous.c_pinv))
-                    };
-                    for (x, norm) in c_t.iter_mut().zip(norms.iter_mut()) {
-                        let mut after = project_pair(x, basis, pinv);
-                        if after < 1e-4 * *norm {
-                            after = project_pair(x, basis, pinv);
-                        }
-                        *norm = after;
+            // |row|² of C_i: after the last projection, the Gram matrix's
+            // diagonal (the same dot of the same row).
+            let mut norms = [dot(&c_t[0], &c_t[0]), dot(&c_t[1], &c_t[1])];
+            for previous in done.iter() {
+                let (basis, pinv) = if code {
+                    (two_rows(&previous.j_t), two_rows(&previous.j_pinv))
+                } else {
+                    (two_rows(&previous.c_t), two_rows(&previous.c_pinv))
+                };
+                for (x, norm) in c_t.iter_mut().zip(norms.iter_mut()) {
+                    let mut after = project_pair(x, basis, pinv);
+                    if after < 1e-4 * *norm {
+                        after = project_pair(x, basis, pinv);
                     }
+                    *norm = after;
                 }
             }
             // q̇ is still zero at the first level.
@@ -333,7 +333,7 @@ impl TaskPriority {
                     task.rate[1] - dot(&j_t[1], &qdot),
                 ]
             };
-            let (report, c_pinv) = closed_pair(&c_t, det_tol);
+            let (report, c_pinv) = closed_pair(&c_t, norms, det_tol);
             axpy(v[0], &c_pinv[0], &mut qdot);
             axpy(v[1], &c_pinv[1], &mut qdot);
             level.report.inverse = report;
@@ -345,7 +345,8 @@ impl TaskPriority {
             *two_rows_mut(&mut level.c_t) = c_t;
             *two_rows_mut(&mut level.c_pinv) = c_pinv;
             if code && i + 1 < tasks.len() {
-                *two_rows_mut(&mut level.j_pinv) = closed_pair(&j_t, det_tol).1;
+                let j_norms = [dot(&j_t[0], &j_t[0]), dot(&j_t[1], &j_t[1])];
+                *two_rows_mut(&mut level.j_pinv) = closed_pair(&j_t, j_norms, det_tol).1;
             }
         }
         self.qdot.copy_from_slice(&qdot);
@@ -492,12 +493,17 @@ fn project_pair(x: &mut [f64; LANES], basis: &[[f64; LANES]; 2], pinv: &[[f64; L
 
 /// [`closed_two_rows`] on two rows of one block: the report and `C⁺`, by
 /// the same operations on fixed-size rows (calling `closed_two_rows` on the
-/// flattened rows measured 50 ns slower per thesis step).
+/// flattened rows measured 50 ns slower per thesis step). `norms` are the
+/// rows' `|c|²`, which the caller has at hand.
 #[allow(clippy::inline_always)] // as `project_pair`
 #[inline(always)]
-fn closed_pair(c_t: &[[f64; LANES]; 2], det_tol: f64) -> (InverseReport, [[f64; LANES]; 2]) {
+fn closed_pair(
+    c_t: &[[f64; LANES]; 2],
+    norms: [f64; 2],
+    det_tol: f64,
+) -> (InverseReport, [[f64; LANES]; 2]) {
     let [c0, c1] = c_t;
-    let (det, inverse) = inverse_gram(dot(c0, c0), dot(c0, c1), dot(c1, c1), det_tol);
+    let (det, inverse) = inverse_gram(norms[0], dot(c0, c1), norms[1], det_tol);
     let mut out = [[0.0; LANES]; 2];
     if let Some([i00, i01, i11]) = inverse {
         for k in 0..LANES {
