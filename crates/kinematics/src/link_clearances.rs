@@ -66,6 +66,8 @@ impl<const D: usize> ProximityWorkspace<D> {
         let before = |key: f64, link: usize, other_key: f64, other_link: usize| {
             key < other_key || (key == other_key && link < other_link)
         };
+        // `order` and `keys` have the same length; the bound says so to the
+        // compiler, which then drops the index checks of `keys`.
         for i in 1..order.len().min(keys.len()) {
             let (link, key) = (order[i], keys[i]);
             if !before(key, link, keys[i - 1], order[i - 1]) {

@@ -53,7 +53,8 @@ pub(crate) fn planar_steepest_descent_rate(
         }
         let c = &clearances[j];
         let d = c.distance;
-        // Contact, no obstacle (+∞) or NaN: no term (Q-S6).
+        // Contact, no obstacle (+∞) or NaN: no term (Q-S6). `d ≤ f64::MAX`
+        // is `d < +∞` (NaN fails both), which compiled to integer bit tests.
         let usable = d > 0.0 && d <= f64::MAX && c.obstacle.is_some();
         if obstacles_on && usable && only.is_none_or(|link| link == j) {
             let weight = obstacle_gain
