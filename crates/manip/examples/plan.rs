@@ -9,15 +9,7 @@ use manip::planning::{
 };
 
 fn main() -> Result<(), manip::planning::PlanningError> {
-    let gains = PseudoInverseGains {
-        k1: 0.3,
-        k2: 0.2,
-        k3: 0.2,
-        k4: 0.2,
-        dta: 0.08,
-        dug: 0.25,
-        dsoi: 0.4,
-    };
+    let gains = PseudoInverseGains::THESIS_REFERENCE;
     let arm = manip::models::thesis_8link();
     let mut planner = PseudoInversePlanner::new(arm, gains, PseudoInverseOptions::default(), 0.01)?;
     let mut state = PlannerState::at_rest(&manip::models::THESIS_8LINK_Q0);

@@ -14,13 +14,7 @@ use manip_planning::{
     PlannerState, SteepestDescentGains, SteepestDescentOptions, SteepestDescentPlanner,
 };
 
-const GAINS: SteepestDescentGains = SteepestDescentGains {
-    k1: 1.0,
-    k2: 0.02,
-    d1: 0.05,
-    d2: 0.3,
-    a: 10.0,
-};
+const GAINS: SteepestDescentGains = SteepestDescentGains::THESIS_REFERENCE;
 
 fn restore(state: &mut PlannerState, from: &PlannerState) {
     state.q.copy_from_slice(&from.q);

@@ -23,15 +23,7 @@ use manip_planning::{
 };
 use nalgebra::{Rotation3, Translation3};
 
-const GAINS: PseudoInverseGains = PseudoInverseGains {
-    k1: 0.3,
-    k2: 0.2,
-    k3: 0.2,
-    k4: 0.2,
-    dta: 0.08,
-    dug: 0.25,
-    dsoi: 0.4,
-};
+const GAINS: PseudoInverseGains = PseudoInverseGains::THESIS_REFERENCE;
 
 fn mid_run(preset: Preset) -> (PseudoInversePlanner, PlannerState) {
     let mut planner = PseudoInversePlanner::new(

@@ -21,23 +21,9 @@ use manip_planning::{
     SteepestDescentGains, SteepestDescentOptions, SteepestDescentPlanner,
 };
 
-const PI_GAINS: PseudoInverseGains = PseudoInverseGains {
-    k1: 0.3,
-    k2: 0.2,
-    k3: 0.2,
-    k4: 0.2,
-    dta: 0.08,
-    dug: 0.25,
-    dsoi: 0.4,
-};
+const PI_GAINS: PseudoInverseGains = PseudoInverseGains::THESIS_REFERENCE;
 
-const SD_GAINS: SteepestDescentGains = SteepestDescentGains {
-    k1: 1.0,
-    k2: 0.02,
-    d1: 0.05,
-    d2: 0.3,
-    a: 10.0,
-};
+const SD_GAINS: SteepestDescentGains = SteepestDescentGains::THESIS_REFERENCE;
 
 const BATCHES: usize = 20;
 const STEPS_PER_BATCH: usize = 50_000;

@@ -100,6 +100,20 @@ pub struct PseudoInverseGains {
 }
 
 impl PseudoInverseGains {
+    /// The values of the thesis' 8-link reference scenario (THESIS-NOTES
+    /// §11, the values of the reference cases): `k1 = 0.3 m^0.5/s`,
+    /// `k2 = k3 = k4 = 0.2 m/s`, `dta = 0.08 m`, `dug = 0.25 m`,
+    /// `dsoi = 0.4 m`. Not a default: the thesis gives no gains (Q-G1).
+    pub const THESIS_REFERENCE: PseudoInverseGains = PseudoInverseGains {
+        k1: 0.3,
+        k2: 0.2,
+        k3: 0.2,
+        k4: 0.2,
+        dta: 0.08,
+        dug: 0.25,
+        dsoi: 0.4,
+    };
+
     /// Checks the values.
     ///
     /// # Errors
@@ -149,7 +163,7 @@ pub struct PseudoInverseReport<const D: usize = 2> {
 /// ```
 /// use manip_kinematics::Vec2;
 /// use manip_planning::{PlannerState, PseudoInverseGains, PseudoInverseOptions, PseudoInversePlanner};
-/// let gains = PseudoInverseGains { k1: 0.3, k2: 0.2, k3: 0.2, k4: 0.2, dta: 0.08, dug: 0.25, dsoi: 0.4 };
+/// let gains = PseudoInverseGains::THESIS_REFERENCE;
 /// let mut planner = PseudoInversePlanner::new(manip_models::thesis_8link(), gains, PseudoInverseOptions::default(), 0.01)?;
 /// let mut state = PlannerState::at_rest(&manip_models::THESIS_8LINK_Q0);
 /// let goal = Vec2::new(0.545, 0.94);

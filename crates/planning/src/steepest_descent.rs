@@ -105,6 +105,18 @@ pub struct SteepestDescentGains {
 }
 
 impl SteepestDescentGains {
+    /// The values of the thesis' 8-link reference scenario (THESIS-NOTES
+    /// §11, the values of the reference cases): `k1 = 1`, `k2 = 0.02`,
+    /// `d1 = 0.05 m`, `d2 = 0.3 m`, `a = 10 rad/s`. Not a default: the thesis
+    /// gives no gains (Q-G1).
+    pub const THESIS_REFERENCE: SteepestDescentGains = SteepestDescentGains {
+        k1: 1.0,
+        k2: 0.02,
+        d1: 0.05,
+        d2: 0.3,
+        a: 10.0,
+    };
+
     /// Checks the values.
     ///
     /// # Errors

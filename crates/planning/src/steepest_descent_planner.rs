@@ -40,7 +40,7 @@ pub struct SteepestDescentReport {
 /// ```
 /// use manip_kinematics::Vec2;
 /// use manip_planning::{PlannerState, SteepestDescentGains, SteepestDescentOptions, SteepestDescentPlanner};
-/// let gains = SteepestDescentGains { k1: 1.0, k2: 0.02, d1: 0.05, d2: 0.3, a: 10.0 };
+/// let gains = SteepestDescentGains::THESIS_REFERENCE;
 /// let mut planner = SteepestDescentPlanner::new(manip_models::thesis_8link(), gains, SteepestDescentOptions::default(), 0.01)?;
 /// let mut state = PlannerState::at_rest(&manip_models::THESIS_8LINK_Q0);
 /// let (goal, obstacles) = (Vec2::new(0.545, 0.94), [Vec2::new(0.865, 0.692), Vec2::new(0.325, 0.797)]);

@@ -15,15 +15,7 @@ use nalgebra::{Rotation3, Translation3};
 #[global_allocator]
 static GLOBAL: CountingAllocator = CountingAllocator;
 
-const GAINS: PseudoInverseGains = PseudoInverseGains {
-    k1: 0.3,
-    k2: 0.2,
-    k3: 0.2,
-    k4: 0.2,
-    dta: 0.08,
-    dug: 0.25,
-    dsoi: 0.4,
-};
+const GAINS: PseudoInverseGains = PseudoInverseGains::THESIS_REFERENCE;
 
 #[test]
 fn planner_steps_do_not_allocate() {
@@ -160,13 +152,7 @@ fn steepest_descent_steps_do_not_allocate() {
     use manip_planning::{
         Fig213Variant, SteepestDescentGains, SteepestDescentOptions, SteepestDescentPlanner,
     };
-    let gains = SteepestDescentGains {
-        k1: 1.0,
-        k2: 0.02,
-        d1: 0.05,
-        d2: 0.3,
-        a: 10.0,
-    };
+    let gains = SteepestDescentGains::THESIS_REFERENCE;
     let goal = Vec2::new(0.545, 0.94);
     let obstacles = [Vec2::new(0.865, 0.692), Vec2::new(0.325, 0.797)];
     for variant in [Fig213Variant::V1, Fig213Variant::V3, Fig213Variant::V6] {

@@ -106,3 +106,18 @@ fn thesis_code_polyline_run() {
 fn corrected_eq_points_run() {
     replay("run_pi_8link_eq_points.json");
 }
+
+#[test]
+fn the_reference_gains_are_those_of_the_public_runs() {
+    for file in [
+        "run_pi_8link_code_polyline.json",
+        "run_pi_8link_eq_points.json",
+    ] {
+        let run = load_file(file);
+        assert_eq!(
+            pi_gains(&run["params"]),
+            manip_planning::PseudoInverseGains::THESIS_REFERENCE,
+            "{file}"
+        );
+    }
+}

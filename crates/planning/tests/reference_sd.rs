@@ -149,3 +149,12 @@ fn sd_run_8link() {
         (1e-8, 1e-7),
     );
 }
+
+#[test]
+fn the_reference_gains_are_those_of_the_public_run() {
+    let run = load_file("run_sd_8link.json");
+    assert_eq!(
+        sd_gains(&run["params"]),
+        manip_planning::SteepestDescentGains::THESIS_REFERENCE
+    );
+}

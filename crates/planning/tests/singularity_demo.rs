@@ -30,15 +30,7 @@ struct Outcome {
 }
 
 fn run(inverse: InverseMethod) -> Outcome {
-    let gains = PseudoInverseGains {
-        k1: 0.3,
-        k2: 0.2,
-        k3: 0.2,
-        k4: 0.2,
-        dta: 0.08,
-        dug: 0.25,
-        dsoi: 0.4,
-    };
+    let gains = PseudoInverseGains::THESIS_REFERENCE;
     let options = PseudoInverseOptions {
         inverse,
         ..PseudoInverseOptions::preset(Preset::Corrected)

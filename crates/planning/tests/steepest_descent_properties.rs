@@ -12,13 +12,7 @@ use manip_planning::{
 };
 use proptest::prelude::*;
 
-const GAINS: SteepestDescentGains = SteepestDescentGains {
-    k1: 1.0,
-    k2: 0.02,
-    d1: 0.05,
-    d2: 0.3,
-    a: 10.0,
-};
+const GAINS: SteepestDescentGains = SteepestDescentGains::THESIS_REFERENCE;
 
 /// The unscheduled index function whose descent the rate is:
 /// `k1 d_eg − k2 Σ ln d_i` (code) or `k1 d_eg + k2 Σ 1/d_i` (inverse).
