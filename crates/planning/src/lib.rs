@@ -24,6 +24,8 @@ mod steepest_descent;
 mod steepest_descent_planner;
 mod task;
 mod task_priority;
+#[cfg(test)]
+mod test_random;
 
 pub use avoidance_task::AvoidanceTask;
 pub use dual_arm::{DualArmPlanner, arm_as_obstacle_points, obstacle_point_count};

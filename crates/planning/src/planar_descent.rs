@@ -77,19 +77,12 @@ pub(crate) fn planar_steepest_descent_rate(
 mod tests {
     use super::planar_steepest_descent_rate;
     use crate::steepest_descent::{ObstaclePotential, ObstacleTerms};
+    use crate::test_random::uniform;
     use crate::{SteepestDescentGains, SteepestDescentOptions, steepest_descent_rate};
     use manip_kinematics::{
         AngleConvention, ArmModel, PlanarChain, ProximityWorkspace, Vec2,
         compute_link_clearances_to_points,
     };
-
-    /// A small linear congruential generator in [−1, 1).
-    fn uniform(state: &mut u64) -> f64 {
-        *state = state
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        (*state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    }
 
     #[test]
     fn the_one_sweep_rate_equals_the_general_path() {
@@ -136,11 +129,8 @@ mod tests {
             };
             let k2 = if trial % 13 == 0 { 0.0 } else { 0.02 };
             let gains = SteepestDescentGains {
-                k1: 1.0,
                 k2,
-                d1: 0.05,
-                d2: 0.3,
-                a: 10.0,
+                ..SteepestDescentGains::THESIS_REFERENCE
             };
             for terms in [ObstacleTerms::AllLinks, ObstacleTerms::NearestLink] {
                 for potential in [ObstaclePotential::Code, ObstaclePotential::Inverse] {

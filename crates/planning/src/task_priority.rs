@@ -545,16 +545,8 @@ fn project_once(
 mod tests {
     use super::{NullSpaceUpdate, TaskPriority, TaskPrioritySettings};
     use crate::TaskRows;
+    use crate::test_random::uniform;
     use nalgebra::DMatrix;
-
-    /// A small linear congruential generator: reproducible inputs without a
-    /// dependency.
-    fn uniform(state: &mut u64) -> f64 {
-        *state = state
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        (*state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    }
 
     #[test]
     fn the_two_row_path_equals_the_general_loop_bit_for_bit() {
