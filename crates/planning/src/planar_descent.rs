@@ -10,7 +10,7 @@
 
 use manip_kinematics::{ArmModel, PlanarChain, PlanarWorkspace, ProximityWorkspace, Vec2};
 
-use crate::steepest_descent::{ObstaclePotential, ObstacleTerms, schedule};
+use crate::steepest_descent::{ObstacleTerms, goal_force, obstacle_force, schedule};
 use crate::{SteepestDescentGains, SteepestDescentOptions};
 
 /// [`crate::steepest_descent_rate`] for a planar chain: writes the raw rate
@@ -40,8 +40,7 @@ pub(crate) fn planar_steepest_descent_rate(
         ObstacleTerms::AllLinks => None,
         ObstacleTerms::NearestLink => Some(proximity.order()[0]),
     };
-    // −sat·k1·∂d_eg/∂q at the tip (A.8, A.12), as the general path.
-    let tip_force = (deg > 0.0).then(|| offset * (-goal_gain * gains.k1 / deg));
+    let tip_force = goal_force(offset, deg, goal_gain, gains.k1);
     let cross = |a: Vec2, b: Vec2| a.x * b.y - a.y * b.x;
     arm.generalized_forces_of_loads(ws, raw, |j| {
         let (mut force_on, mut moment_on) = (Vec2::zeros(), 0.0);
@@ -52,19 +51,10 @@ pub(crate) fn planar_steepest_descent_rate(
             moment_on += cross(tip, f);
         }
         let c = &clearances[j];
-        let d = c.distance;
-        // Contact, no obstacle (+∞) or NaN: no term (Q-S6). `d ≤ f64::MAX`
-        // is `d < +∞` (NaN fails both), which compiled to integer bit tests.
-        let usable = d > 0.0 && d <= f64::MAX && c.obstacle.is_some();
-        if obstacles_on && usable && only.is_none_or(|link| link == j) {
-            let weight = obstacle_gain
-                * gains.k2
-                * match options.obstacle_potential {
-                    ObstaclePotential::Code => 1.0 / d,
-                    ObstaclePotential::Inverse => 1.0 / (d * d),
-                };
-            // +w·∂d/∂q with ∂d/∂q = −J_pᵀ u.
-            let f = c.direction * (-weight);
+        if obstacles_on
+            && only.is_none_or(|link| link == j)
+            && let Some(f) = obstacle_force(c, obstacle_gain, gains.k2, options.obstacle_potential)
+        {
             force_on += f;
             moment_on += cross(c.arm_point, f);
         }

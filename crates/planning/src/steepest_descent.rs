@@ -7,7 +7,7 @@
 //! `Jᵀ` products (A.8 in absolute angles, A.12 in relative angles and 3D), so
 //! any [`ArmModel`] works.
 
-use manip_kinematics::{ArmModel, PointForce, ProximityWorkspace, VecD};
+use manip_kinematics::{ArmModel, Clearance, PointForce, ProximityWorkspace, VecD};
 
 use crate::error::{PlanningError, check_non_negative, check_positive};
 use crate::profiles::{prox, sat};
@@ -147,6 +147,45 @@ pub fn schedule(deg: f64, gains: &SteepestDescentGains, enabled: bool) -> (f64, 
     }
 }
 
+/// The force `+w·(−u)` of a link's obstacle term at its witness point, with
+/// `u` the clearance direction and `w = prox·k2/d` (code potential) or
+/// `prox·k2/d²` (inverse); `obstacle_gain` is `prox`. `None` for a link in
+/// contact, without obstacle, or at a non-finite distance (Q-S6).
+#[inline]
+pub(crate) fn obstacle_force<const D: usize>(
+    c: &Clearance<D>,
+    obstacle_gain: f64,
+    k2: f64,
+    potential: ObstaclePotential,
+) -> Option<VecD<D>> {
+    let d = c.distance;
+    // `d ≤ f64::MAX` is `d < +∞` (NaN fails both), which compiled to
+    // integer bit tests.
+    let usable = d > 0.0 && d <= f64::MAX && c.obstacle.is_some();
+    usable.then(|| {
+        let weight = obstacle_gain
+            * k2
+            * match potential {
+                ObstaclePotential::Code => 1.0 / d,
+                ObstaclePotential::Inverse => 1.0 / (d * d),
+            };
+        // +w·∂d/∂q with ∂d/∂q = −J_pᵀ u.
+        c.direction * (-weight)
+    })
+}
+
+/// The goal term's force `−sat·k1·(x_e − x_g)/d_eg` at the tip (A.8, A.12;
+/// `offset = x_e − x_g`, `deg = |offset|`), `None` at the goal (Q-S6).
+#[inline]
+pub(crate) fn goal_force<const D: usize>(
+    offset: VecD<D>,
+    deg: f64,
+    goal_gain: f64,
+    k1: f64,
+) -> Option<VecD<D>> {
+    (deg > 0.0).then(|| offset * (-goal_gain * k1 / deg))
+}
+
 /// Writes the raw (unfiltered) steepest-descent rate into `raw` and returns
 /// the goal distance `d_eg`. `proximity` holds the link clearances at the
 /// same configuration; `forces` is scratch (cleared; give it a capacity of
@@ -187,34 +226,24 @@ pub fn steepest_descent_rate<const D: usize, A: ArmModel<D>>(
                 ObstacleTerms::AllLinks => &proximity.clearances()[rank],
                 ObstacleTerms::NearestLink => proximity.nearest(rank),
             };
-            let d = c.distance;
-            // Contact, no obstacle (+∞) or NaN: no term.
-            let usable = d > 0.0 && d < f64::INFINITY;
-            if c.obstacle.is_none() || !usable {
-                continue;
+            if let Some(force) =
+                obstacle_force(c, obstacle_gain, gains.k2, options.obstacle_potential)
+            {
+                forces.push(PointForce {
+                    link: c.link,
+                    point: c.arm_point,
+                    force,
+                });
             }
-            let weight = obstacle_gain
-                * gains.k2
-                * match options.obstacle_potential {
-                    ObstaclePotential::Code => 1.0 / d,
-                    ObstaclePotential::Inverse => 1.0 / (d * d),
-                };
-            // +w·∂d/∂q with ∂d/∂q = −J_pᵀ u.
-            forces.push(PointForce {
-                link: c.link,
-                point: c.arm_point,
-                force: c.direction * (-weight),
-            });
         }
     }
     // Pushed last: the forces stay ordered by link (the tip is on the last
     // one), which lets `generalized_forces` merge instead of scanning.
-    if deg > 0.0 {
-        // −sat·k1·∂d_eg/∂q, with ∂d_eg/∂q = J_eᵀ (x_e − x_g)/d_eg (A.8, A.12).
+    if let Some(force) = goal_force(offset, deg, goal_gain, gains.k1) {
         forces.push(PointForce {
             link: arm.link_count() - 1,
             point: tip,
-            force: offset * (-goal_gain * gains.k1 / deg),
+            force,
         });
     }
     arm.generalized_forces(ws, forces, raw);
