@@ -253,6 +253,28 @@ pub(crate) fn inverse_gram(g00: f64, g01: f64, g11: f64, det_tol: f64) -> (f64, 
     (det, inverse)
 }
 
+/// `C⁺ = Cᵀ G⁻¹` of the rows `c0, c1` of a 2-row `C`, from the entries of
+/// [`inverse_gram`], into `out0, out1`; zero for a dropped task.
+#[inline]
+pub(crate) fn two_row_pseudo_inverse(
+    c0: &[f64],
+    c1: &[f64],
+    inverse: Option<[f64; 3]>,
+    out0: &mut [f64],
+    out1: &mut [f64],
+) {
+    if let Some([i00, i01, i11]) = inverse {
+        let rows = out0.iter_mut().zip(out1.iter_mut());
+        for ((o0, o1), (a, b)) in rows.zip(c0.iter().zip(c1)) {
+            *o0 = a * i00 + b * i01;
+            *o1 = a * i01 + b * i11;
+        }
+    } else {
+        out0.fill(0.0);
+        out1.fill(0.0);
+    }
+}
+
 /// The listing's PseudoInv + Inv2 for a 2-row matrix, written out. Without
 /// rank tolerances the singular values are not computed (NaN, rank 0): three
 /// square roots on the critical path of the thesis planner's step.
@@ -286,16 +308,7 @@ pub(crate) fn closed_two_rows(
         None => (f64::NAN, f64::NAN, 0),
     };
     let (out0, out1) = out.split_at_mut(n);
-    if let Some([i00, i01, i11]) = inverse {
-        // C⁺ = Cᵀ G⁻¹.
-        for k in 0..n {
-            out0[k] = c0[k] * i00 + c1[k] * i01;
-            out1[k] = c0[k] * i01 + c1[k] * i11;
-        }
-    } else {
-        out0.fill(0.0);
-        out1.fill(0.0);
-    }
+    two_row_pseudo_inverse(c0, c1, inverse, out0, out1);
     InverseReport {
         det: det.abs(),
         sigma_min,

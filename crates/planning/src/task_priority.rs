@@ -19,7 +19,7 @@ use crate::dense::{LANES, axpy, column, column_mut, dot, padded};
 use crate::error::PlanningError;
 use crate::pseudo_inverse::{
     DEFAULT_RANK_TOLERANCES, InverseMethod, InverseReport, InverseScratch, closed_two_rows,
-    inverse_gram, pseudo_inverse,
+    inverse_gram, pseudo_inverse, two_row_pseudo_inverse,
 };
 
 /// Which null-space update the recursion uses (Q-P2).
@@ -307,9 +307,10 @@ impl TaskPriority {
                 j_t[1][c] = pair[1];
             }
             let mut c_t = j_t;
-            // |row|² of C_i: after the last projection, the Gram matrix's
-            // diagonal (the same dot of the same row).
-            let mut norms = [dot(&c_t[0], &c_t[0]), dot(&c_t[1], &c_t[1])];
+            // |row|² of J_i; after the last projection those of C_i, the
+            // Gram matrix's diagonal (the same dot of the same row).
+            let j_norms = [dot(&c_t[0], &c_t[0]), dot(&c_t[1], &c_t[1])];
+            let mut norms = j_norms;
             for previous in done.iter() {
                 let (basis, pinv) = if code {
                     (two_rows(&previous.j_t), two_rows(&previous.j_pinv))
@@ -345,7 +346,6 @@ impl TaskPriority {
             *two_rows_mut(&mut level.c_t) = c_t;
             *two_rows_mut(&mut level.c_pinv) = c_pinv;
             if code && i + 1 < tasks.len() {
-                let j_norms = [dot(&j_t[0], &j_t[0]), dot(&j_t[1], &j_t[1])];
                 *two_rows_mut(&mut level.j_pinv) = closed_pair(&j_t, j_norms, det_tol).1;
             }
         }
@@ -505,12 +505,8 @@ fn closed_pair(
     let [c0, c1] = c_t;
     let (det, inverse) = inverse_gram(norms[0], dot(c0, c1), norms[1], det_tol);
     let mut out = [[0.0; LANES]; 2];
-    if let Some([i00, i01, i11]) = inverse {
-        for k in 0..LANES {
-            out[0][k] = c0[k] * i00 + c1[k] * i01;
-            out[1][k] = c0[k] * i01 + c1[k] * i11;
-        }
-    }
+    let [out0, out1] = &mut out;
+    two_row_pseudo_inverse(c0, c1, inverse, out0, out1);
     let report = InverseReport {
         det: det.abs(),
         sigma_min: f64::NAN,
