@@ -95,6 +95,16 @@ struct Failure {
     message: String,
 }
 
+impl Failure {
+    /// A failed run (exit code 1).
+    fn run(message: impl std::fmt::Display) -> Failure {
+        Failure {
+            code: 1,
+            message: message.to_string(),
+        }
+    }
+}
+
 impl From<manip_sim::ScenarioError> for Failure {
     fn from(e: manip_sim::ScenarioError) -> Failure {
         Failure {
@@ -114,10 +124,7 @@ fn stdout_failure(e: std::io::Error) -> Failure {
             message: String::new(),
         }
     } else {
-        Failure {
-            code: 1,
-            message: format!("writing to stdout: {e}"),
-        }
+        Failure::run(format!("writing to stdout: {e}"))
     }
 }
 
@@ -168,10 +175,8 @@ fn run_command(scenario: &str, out: &Path) -> Result<(), Failure> {
 fn demo(out: &Path, flat_figures: Option<&Path>) -> Result<(), Failure> {
     let mut stdout = std::io::stdout().lock();
     if let Some(dir) = flat_figures {
-        std::fs::create_dir_all(dir).map_err(|e| Failure {
-            code: 1,
-            message: format!("{}: {e}", dir.display()),
-        })?;
+        std::fs::create_dir_all(dir)
+            .map_err(|e| Failure::run(format!("{}: {e}", dir.display())))?;
     }
     writeln!(
         stdout,
@@ -237,10 +242,8 @@ fn demo(out: &Path, flat_figures: Option<&Path>) -> Result<(), Failure> {
         }
     }
     let index = out.join("index.html");
-    std::fs::write(&index, manip_sim::html_report(&entries)).map_err(|e| Failure {
-        code: 1,
-        message: format!("{}: {e}", index.display()),
-    })?;
+    std::fs::write(&index, manip_sim::html_report(&entries))
+        .map_err(|e| Failure::run(format!("{}: {e}", index.display())))?;
     writeln!(stdout, "\nreport: {}\n", index.display()).map_err(stdout_failure)?;
     drop(stdout);
     kinematics_tour()
@@ -295,10 +298,7 @@ fn kinematics_tour() -> Result<(), Failure> {
     let mut stdout = std::io::stdout().lock();
     writeln!(stdout, "Bundled arms at a sample configuration:\n").map_err(stdout_failure)?;
     for m in MODELS {
-        let arm = load(m.name).map_err(|e| Failure {
-            code: 1,
-            message: e.to_string(),
-        })?;
+        let arm = load(m.name).map_err(Failure::run)?;
         let q = match &arm {
             BundledArm::Planar(a) => sample_q(a.joint_limits()),
             BundledArm::Spatial(a) => sample_q(a.joint_limits()),
@@ -313,10 +313,7 @@ fn kinematics_tour() -> Result<(), Failure> {
         match arm {
             BundledArm::Planar(arm) => {
                 let mut ws = arm.new_workspace();
-                arm.update(&mut ws, &q).map_err(|e| Failure {
-                    code: 1,
-                    message: e.to_string(),
-                })?;
+                arm.update(&mut ws, &q).map_err(Failure::run)?;
                 let tip = arm.tip_position(&ws);
                 writeln!(stdout, "  tip      = {}", format_vector(tip.as_slice()))
                     .map_err(stdout_failure)?;
@@ -327,10 +324,7 @@ fn kinematics_tour() -> Result<(), Failure> {
             }
             BundledArm::Spatial(arm) => {
                 let mut ws = arm.new_workspace();
-                arm.update(&mut ws, &q).map_err(|e| Failure {
-                    code: 1,
-                    message: e.to_string(),
-                })?;
+                arm.update(&mut ws, &q).map_err(Failure::run)?;
                 let tip = arm.tip_position(&ws);
                 writeln!(stdout, "  tip      = {}", format_vector(tip.as_slice()))
                     .map_err(stdout_failure)?;
