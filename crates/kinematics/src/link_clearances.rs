@@ -262,16 +262,9 @@ impl BlockNearest {
     #[inline(always)]
     fn write(&self, first: usize, points: &[Vec2], out: &mut [Clearance<2>]) {
         let b = &self.block;
-        let mut distance = [0.0; BLOCK];
-        let mut inverse = [0.0; BLOCK];
         let (mut sx, mut sy) = ([0.0; BLOCK], [0.0; BLOCK]);
+        let (distance, inverse) = roots_and_reciprocals(self.d2);
         for k in 0..BLOCK {
-            distance[k] = self.d2[k].sqrt();
-            inverse[k] = if distance[k] > 0.0 {
-                1.0 / distance[k]
-            } else {
-                0.0
-            };
             sx[k] = b.ax[k] + b.dx[k] * self.fraction[k];
             sy[k] = b.ay[k] + b.dy[k] * self.fraction[k];
         }
@@ -294,4 +287,17 @@ impl BlockNearest {
             };
         }
     }
+}
+
+/// The distances `√d²` of a block's lanes and their reciprocals (0 at
+/// distance 0), two lanes per instruction. A call of its own on purpose:
+/// inlined into `write`, the compiler takes the lanes one by one (four
+/// scalar roots and four scalar divisions queueing for the one divider
+/// instead of two packed ones of each), which measured 3–5 ns slower per
+/// planner step than the call.
+#[inline(never)]
+fn roots_and_reciprocals(d2: [f64; BLOCK]) -> ([f64; BLOCK], [f64; BLOCK]) {
+    let distance = d2.map(f64::sqrt);
+    let inverse = distance.map(|d| if d > 0.0 { 1.0 / d } else { 0.0 });
+    (distance, inverse)
 }

@@ -17,6 +17,7 @@ use nalgebra::DMatrix;
 use crate::TaskRows;
 use crate::dense::{LANES, axpy, column, column_mut, dot, padded};
 use crate::error::PlanningError;
+use crate::gram_levels::{self, LEVELS, Rows};
 use crate::pseudo_inverse::{
     DEFAULT_RANK_TOLERANCES, InverseMethod, InverseReport, InverseScratch, closed_two_rows,
     inverse_gram, pseudo_inverse, two_row_pseudo_inverse,
@@ -124,6 +125,13 @@ pub struct TaskPriority {
     solved: usize,
     qdot: Vec<f64>,
     scratch: InverseScratch,
+    /// Whether the levels' `J_iᵀ`, `C_iᵀ`, `C_i⁺` (and `J_i⁺`) hold the last
+    /// solve; after a solve by the Gram path they are formed on demand.
+    explicit: bool,
+    /// The task rows of the last two-row solve.
+    two_row_rows: [Rows; LEVELS],
+    /// Their rates.
+    two_row_rates: [[f64; 2]; LEVELS],
 }
 
 impl TaskPriority {
@@ -168,6 +176,9 @@ impl TaskPriority {
             solved: 0,
             qdot: vec![0.0; stride],
             scratch: InverseScratch::new(stride, max_rows.max(1)),
+            explicit: true,
+            two_row_rows: [[[0.0; LANES]; 2]; LEVELS],
+            two_row_rates: [[0.0; 2]; LEVELS],
         })
     }
 
@@ -196,11 +207,17 @@ impl TaskPriority {
             && stride == LANES
             && !settings.singular_values
             && self.levels[..tasks.len()].iter().all(|l| l.rows == 2)
+            && tasks.len() <= LEVELS
         {
-            self.solve_two_row_levels(tasks, det_tol);
+            self.keep_two_row_tasks(tasks);
+            let solved = self.solve_by_gram(tasks.len(), det_tol);
+            if !solved {
+                self.solve_two_row_levels(tasks.len(), det_tol, true);
+            }
             self.solved = tasks.len();
             return &self.qdot[..n];
         }
+        self.explicit = true;
         for (i, task) in tasks.iter().enumerate() {
             let (done, rest) = self.levels.split_at_mut(i);
             let level = &mut rest[0];
@@ -281,31 +298,93 @@ impl TaskPriority {
         &self.qdot[..n]
     }
 
-    /// [`TaskPriority::solve`] for the thesis' case, written for it: every
-    /// level two rows, at most [`LANES`] coordinates, the closed-form
-    /// inverse without singular values. The same operations in the same
-    /// order as the general loop (a test holds them equal bit for bit), on
-    /// fixed-size rows that the compiler keeps in registers.
-    fn solve_two_row_levels(&mut self, tasks: &[TaskRows], det_tol: f64) {
-        type Rows = [[f64; LANES]; 2];
+    /// Copies the rows (as rows: `J` is column-major) and rates of 2-row
+    /// tasks, at most [`LEVELS`], for the two-row paths; the levels beyond
+    /// are empty (zero).
+    fn keep_two_row_tasks(&mut self, tasks: &[TaskRows]) {
         let n = self.n;
-        let code = self.settings.null_update == NullSpaceUpdate::Code;
-        let mut qdot = [0.0; LANES];
-        for (i, task) in tasks.iter().enumerate() {
+        let kept = self.two_row_rows.iter_mut().zip(&mut self.two_row_rates);
+        for (i, (rows, rate)) in kept.enumerate() {
+            let Some(task) = tasks.get(i) else {
+                (*rows, *rate) = ([[0.0; LANES]; 2], [0.0; 2]);
+                continue;
+            };
             assert_eq!(
                 (task.rows(), task.dof()),
                 (2, n),
                 "task {i} must be 2 x {n}"
             );
+            // Column-major J: the pairs (J_0c, J_1c) one after the other.
+            for (c, pair) in task
+                .jacobian
+                .as_slice()
+                .as_chunks::<2>()
+                .0
+                .iter()
+                .enumerate()
+            {
+                rows[0][c] = pair[0];
+                rows[1][c] = pair[1];
+            }
+            *rate = [task.rate[0], task.rate[1]];
+        }
+    }
+
+    /// [`TaskPriority::solve`] of the `count` kept two-row tasks by their
+    /// Gram matrix ([`gram_levels`]); `false`, with nothing solved, where
+    /// that would be inaccurate.
+    fn solve_by_gram(&mut self, count: usize, det_tol: f64) -> bool {
+        let Some(solution) = gram_levels::solve(
+            &self.two_row_rows,
+            &self.two_row_rates,
+            self.settings.null_update,
+            det_tol,
+        ) else {
+            return false;
+        };
+        for (i, level) in self.levels.iter_mut().take(count).enumerate() {
+            level.report.inverse = InverseReport {
+                det: solution.det[i].abs(),
+                sigma_min: f64::NAN,
+                sigma_max: f64::NAN,
+                rank: 0,
+                damping: 0.0,
+                active: solution.active[i],
+            };
+        }
+        let qdot: &mut [f64; LANES] = (&mut self.qdot[..]).try_into().expect("one block");
+        *qdot = solution.qdot;
+        self.explicit = false;
+        true
+    }
+
+    /// Forms the levels' `J_iᵀ`, `C_iᵀ`, `C_i⁺` and `J_i⁺` after a solve by
+    /// the Gram path, by the explicit two-row path on the same tasks (its
+    /// rate and reports are not kept: they are the last solve's up to
+    /// rounding).
+    fn make_explicit(&mut self) {
+        if self.explicit {
+            return;
+        }
+        if let InverseMethod::Closed { det_tol } = self.settings.inverse {
+            self.solve_two_row_levels(self.solved, det_tol, false);
+        }
+        self.explicit = true;
+    }
+
+    /// [`TaskPriority::solve`] of the `count` kept two-row tasks by explicit
+    /// projections of their rows: the same operations in the same order as
+    /// the general loop (a test holds them equal bit for bit), on fixed-size
+    /// rows that the compiler keeps in registers. Where the Gram path
+    /// declines, and to form the matrices after it (`write_rate` false: the
+    /// rate and the reports are left as they are).
+    fn solve_two_row_levels(&mut self, count: usize, det_tol: f64, write_rate: bool) {
+        let code = self.settings.null_update == NullSpaceUpdate::Code;
+        let mut qdot = [0.0; LANES];
+        for i in 0..count {
+            let (j_t, rate) = (self.two_row_rows[i], self.two_row_rates[i]);
             let (done, rest) = self.levels.split_at_mut(i);
             let level = &mut rest[0];
-            let j = task.jacobian.as_slice();
-            let mut j_t: Rows = [[0.0; LANES]; 2];
-            // Column-major J: the pairs (J_0c, J_1c) one after the other.
-            for (c, pair) in j.as_chunks::<2>().0.iter().enumerate() {
-                j_t[0][c] = pair[0];
-                j_t[1][c] = pair[1];
-            }
             let mut c_t = j_t;
             // |row|² of J_i; after the last projection those of C_i, the
             // Gram matrix's diagonal (the same dot of the same row).
@@ -327,17 +406,16 @@ impl TaskPriority {
             }
             // q̇ is still zero at the first level.
             let v = if i == 0 {
-                [task.rate[0], task.rate[1]]
+                rate
             } else {
-                [
-                    task.rate[0] - dot(&j_t[0], &qdot),
-                    task.rate[1] - dot(&j_t[1], &qdot),
-                ]
+                [rate[0] - dot(&j_t[0], &qdot), rate[1] - dot(&j_t[1], &qdot)]
             };
             let (report, c_pinv) = closed_pair(&c_t, norms, det_tol);
             axpy(v[0], &c_pinv[0], &mut qdot);
             axpy(v[1], &c_pinv[1], &mut qdot);
-            level.report.inverse = report;
+            if write_rate {
+                level.report.inverse = report;
+            }
             // `J_i` is read again only by the code update (as a later level's
             // basis, and by `null_space`).
             if code {
@@ -345,11 +423,14 @@ impl TaskPriority {
             }
             *two_rows_mut(&mut level.c_t) = c_t;
             *two_rows_mut(&mut level.c_pinv) = c_pinv;
-            if code && i + 1 < tasks.len() {
+            if code && i + 1 < count {
                 *two_rows_mut(&mut level.j_pinv) = closed_pair(&j_t, j_norms, det_tol).1;
             }
         }
-        self.qdot.copy_from_slice(&qdot);
+        if write_rate {
+            self.qdot.copy_from_slice(&qdot);
+        }
+        self.explicit = true;
     }
 
     /// The rate of the last solve.
@@ -371,7 +452,9 @@ impl TaskPriority {
         &self.levels[i].report
     }
 
-    /// `C_i` of the last solve, written into `out` (m × n).
+    /// `C_i` of the last solve, written into `out` (m × n). After a solve by
+    /// the two-row Gram path (the thesis' case) the rows are formed here, on
+    /// a copy of the resolver: this allocates, and is meant for analysis.
     ///
     /// # Panics
     /// If level `i` was not solved or `out` has the wrong shape.
@@ -379,6 +462,13 @@ impl TaskPriority {
         assert!(i < self.solved, "level {i} was not solved");
         let level = &self.levels[i];
         assert_eq!(out.shape(), (level.rows, self.n), "output shape");
+        if !self.explicit {
+            // Solved by the Gram path: form the matrices on a copy.
+            let mut explicit = self.clone();
+            explicit.make_explicit();
+            explicit.task_matrix(i, out);
+            return;
+        }
         for r in 0..level.rows {
             for (c, value) in column(&level.c_t, self.stride, r)[..self.n]
                 .iter()
@@ -398,6 +488,7 @@ impl TaskPriority {
     pub fn null_space(&mut self, out: &mut DMatrix<f64>) {
         let (n, stride) = (self.n, self.stride);
         assert_eq!(out.shape(), (n, n), "output must be {n} x {n}");
+        self.make_explicit();
         let settings = self.settings;
         if settings.null_update == NullSpaceUpdate::Code && self.solved > 0 {
             let last = &mut self.levels[self.solved - 1];
@@ -544,58 +635,183 @@ mod tests {
     use crate::test_random::uniform;
     use nalgebra::DMatrix;
 
+    /// Random 2-row tasks for the two-row paths: `levels` of them on `n`
+    /// coordinates, now and then with nearly dependent rows (so that tasks
+    /// drop, rows get projected twice and the Gram path declines).
+    fn random_tasks(seed: &mut u64, n: usize, levels: usize, trial: usize) -> Vec<TaskRows> {
+        let mut tasks: Vec<TaskRows> = Vec::new();
+        for l in 0..levels {
+            let mut t = TaskRows::new(2, n);
+            for v in t.jacobian.iter_mut() {
+                *v = uniform(seed);
+            }
+            if trial.is_multiple_of(5) && l > 0 {
+                for c in 0..n {
+                    t.jacobian[(1, c)] = t.jacobian[(0, c)] * 0.999_999_9 + 1e-6 * uniform(seed);
+                }
+            }
+            if trial % 5 == 3 && l > 0 {
+                // A row mostly along the previous level's: projected, it
+                // keeps about 1e-3 of its squared norm.
+                for c in 0..n {
+                    t.jacobian[(1, c)] = tasks[l - 1].jacobian[(0, c)] + 0.03 * uniform(seed);
+                }
+            }
+            for v in t.rate.iter_mut() {
+                *v = uniform(seed);
+            }
+            tasks.push(t);
+        }
+        tasks
+    }
+
+    /// The rate, the task matrices, the dets and the null space of a solve.
+    type Outcome = (Vec<f64>, Vec<DMatrix<f64>>, Vec<f64>, DMatrix<f64>);
+
+    fn outcome(solver: &mut TaskPriority, tasks: &[TaskRows]) -> Outcome {
+        let n = solver.n;
+        let qdot = solver.qdot().to_vec();
+        let mut matrices = Vec::new();
+        let mut dets = Vec::new();
+        for i in 0..tasks.len() {
+            let mut c = DMatrix::zeros(2, n);
+            solver.task_matrix(i, &mut c);
+            matrices.push(c);
+            dets.push(solver.report(i).inverse.det);
+        }
+        let mut b = DMatrix::zeros(n, n);
+        solver.null_space(&mut b);
+        (qdot, matrices, dets, b)
+    }
+
+    fn solver(n: usize, null_update: NullSpaceUpdate, singular_values: bool) -> TaskPriority {
+        let settings = TaskPrioritySettings {
+            null_update,
+            singular_values,
+            ..TaskPrioritySettings::default()
+        };
+        TaskPriority::new(n, &[2; 3], settings).unwrap()
+    }
+
     #[test]
-    fn the_two_row_path_equals_the_general_loop_bit_for_bit() {
+    fn the_explicit_two_row_path_equals_the_general_loop_bit_for_bit() {
         let mut seed = 20_261_213;
         for null_update in [NullSpaceUpdate::Eq, NullSpaceUpdate::Code] {
             for n in 1..=8 {
                 for trial in 0..40 {
                     let levels = 1 + trial % 3;
-                    let tasks: Vec<TaskRows> = (0..levels)
-                        .map(|l| {
-                            let mut t = TaskRows::new(2, n);
-                            for v in t.jacobian.iter_mut() {
-                                *v = uniform(&mut seed);
-                            }
-                            // Some nearly dependent rows, so that tasks drop
-                            // and rows get projected twice.
-                            if trial % 5 == 0 && l > 0 {
-                                for c in 0..n {
-                                    t.jacobian[(1, c)] = t.jacobian[(0, c)] * 0.999_999_9
-                                        + 1e-6 * uniform(&mut seed);
-                                }
-                            }
-                            for v in t.rate.iter_mut() {
-                                *v = uniform(&mut seed);
-                            }
-                            t
-                        })
-                        .collect();
-                    let solve = |singular_values: bool| {
-                        let settings = TaskPrioritySettings {
-                            null_update,
-                            singular_values,
-                            ..TaskPrioritySettings::default()
-                        };
-                        let mut solver = TaskPriority::new(n, &[2; 3], settings).unwrap();
-                        let qdot = solver.solve(&tasks).to_vec();
-                        let mut matrices = Vec::new();
-                        let mut dets = Vec::new();
-                        for i in 0..levels {
-                            let mut c = DMatrix::zeros(2, n);
-                            solver.task_matrix(i, &mut c);
-                            matrices.push(c);
-                            dets.push(solver.report(i).inverse.det);
-                        }
-                        let mut b = DMatrix::zeros(n, n);
-                        solver.null_space(&mut b);
-                        (qdot, matrices, dets, b)
-                    };
-                    // Singular values on: the general loop; off: the two-row path.
-                    let (general, fast) = (solve(true), solve(false));
-                    assert_eq!(general, fast, "n = {n}, trial {trial}, {null_update:?}");
+                    let tasks = random_tasks(&mut seed, n, levels, trial);
+                    // Singular values on: the general loop.
+                    let mut general = solver(n, null_update, true);
+                    general.solve(&tasks);
+                    let general = outcome(&mut general, &tasks);
+                    let mut explicit = solver(n, null_update, false);
+                    explicit.keep_two_row_tasks(&tasks);
+                    explicit.solve_two_row_levels(levels, 1e-9, true);
+                    explicit.solved = levels;
+                    let explicit = outcome(&mut explicit, &tasks);
+                    assert_eq!(general, explicit, "n = {n}, trial {trial}, {null_update:?}");
                 }
             }
         }
+    }
+
+    #[test]
+    fn the_gram_path_agrees_with_the_general_loop_or_declines() {
+        let mut seed = 20_261_215;
+        let (mut taken, mut declined) = (0, 0);
+        for null_update in [NullSpaceUpdate::Eq, NullSpaceUpdate::Code] {
+            for n in 1..=8 {
+                for trial in 0..60 {
+                    let levels = 1 + trial % 3;
+                    let tasks = random_tasks(&mut seed, n, levels, trial);
+                    let mut general = solver(n, null_update, true);
+                    general.solve(&tasks);
+                    let mut fast = solver(n, null_update, false);
+                    fast.keep_two_row_tasks(&tasks);
+                    let by_gram = fast.solve_by_gram(levels, 1e-9);
+                    fast.solved = levels;
+                    if !by_gram {
+                        // Declined: the explicit path, as `solve` then takes it.
+                        declined += 1;
+                        let mut solved = solver(n, null_update, false);
+                        solved.solve(&tasks);
+                        let mut explicit = solver(n, null_update, false);
+                        explicit.keep_two_row_tasks(&tasks);
+                        explicit.solve_two_row_levels(levels, 1e-9, true);
+                        explicit.solved = levels;
+                        assert_eq!(outcome(&mut solved, &tasks), outcome(&mut explicit, &tasks));
+                        continue;
+                    }
+                    taken += 1;
+                    let context = format!("n = {n}, trial {trial}, {null_update:?}");
+                    // Rounding is amplified by each level's condition: the
+                    // bound is relative to the worst (σ_max/σ_min)² of C_i.
+                    let condition = general
+                        .reports()
+                        .filter(|r| r.inverse.active)
+                        .map(|r| (r.inverse.sigma_max / r.inverse.sigma_min).powi(2))
+                        .fold(1.0f64, f64::max);
+                    let scale = general.qdot().iter().fold(1.0f64, |m, v| m.max(v.abs()));
+                    for (a, b) in fast.qdot().iter().zip(general.qdot()) {
+                        let error = (a - b).abs() / (scale * condition);
+                        assert!(
+                            error <= 1e-13,
+                            "{context}: q̇ {a} vs {b}, condition {condition:e}"
+                        );
+                    }
+                    for ((f, g), task) in fast.reports().zip(general.reports()).zip(&tasks) {
+                        let (f, g) = (f.inverse, g.inverse);
+                        assert_eq!(f.active, g.active, "{context}");
+                        // A det formed from entries of the size of the
+                        // level's |J|² carries rounding relative to |J|⁴.
+                        let scale = task.jacobian.norm_squared().powi(2);
+                        assert!(
+                            (f.det - g.det).abs() <= 1e-15 * scale + 1e-10 * g.det,
+                            "{context}: det {} vs {}",
+                            f.det,
+                            g.det
+                        );
+                    }
+                    // The matrices are formed by the explicit path: as the
+                    // general loop's, bit for bit.
+                    let (_, matrices, _, b) = outcome(&mut general, &tasks);
+                    let (_, fast_matrices, _, fast_b) = outcome(&mut fast, &tasks);
+                    assert_eq!((matrices, b), (fast_matrices, fast_b), "{context}");
+                }
+            }
+        }
+        // Both ways are exercised.
+        assert!(
+            taken > 600 && declined > 20,
+            "taken {taken}, declined {declined}"
+        );
+    }
+
+    #[test]
+    fn the_gram_path_declines_a_row_shrunk_by_more_than_ten() {
+        // Level 1's second row is level 0's first plus a small part: the
+        // projection keeps 1e-4 of its squared norm, and the level stays
+        // active (det ≈ 1e-4 ≫ 1e-9).
+        let n = 4;
+        let mut first = TaskRows::new(2, n);
+        first
+            .jacobian
+            .copy_from_slice(&[1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0]);
+        let mut second = TaskRows::new(2, n);
+        second
+            .jacobian
+            .copy_from_slice(&[0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.01]);
+        let tasks = [first, second];
+        let mut fast = solver(n, NullSpaceUpdate::Eq, false);
+        fast.keep_two_row_tasks(&tasks);
+        assert!(!fast.solve_by_gram(2, 1e-9));
+        // And takes an ordinary case.
+        let mut third = TaskRows::new(2, n);
+        third
+            .jacobian
+            .copy_from_slice(&[0.0, 1.0, 0.0, 0.0, 1.0, 0.5, 0.0, 0.0]);
+        fast.keep_two_row_tasks(&[tasks[0].clone(), third]);
+        assert!(fast.solve_by_gram(2, 1e-9));
     }
 }
