@@ -9,8 +9,6 @@ use crate::{ArmModel, Clearance, PlanarObstacle, Vec2};
 pub struct ProximityWorkspace<const D: usize> {
     clearances: Vec<Clearance<D>>,
     order: Vec<usize>,
-    /// The distances in `order`'s order (sort keys next to each other).
-    keys: Vec<f64>,
 }
 
 impl<const D: usize> ProximityWorkspace<D> {
@@ -19,7 +17,6 @@ impl<const D: usize> ProximityWorkspace<D> {
         ProximityWorkspace {
             clearances: (0..link_count).map(Clearance::none).collect(),
             order: (0..link_count).collect(),
-            keys: vec![f64::INFINITY; link_count],
         }
     }
 
@@ -59,29 +56,31 @@ impl<const D: usize> ProximityWorkspace<D> {
     /// step's order, which is nearly right when the arm moves a little: no
     /// allocation, and about one comparison per link.
     pub(crate) fn sort(&mut self) {
-        let (order, keys) = (&mut self.order, &mut self.keys);
-        for (key, &link) in keys.iter_mut().zip(order.iter()) {
-            *key = self.clearances[link].distance;
-        }
+        let (order, clearances) = (&mut self.order, &self.clearances);
+        let key = |link: usize| clearances[link].distance;
         let before = |key: f64, link: usize, other_key: f64, other_link: usize| {
             key < other_key || (key == other_key && link < other_link)
         };
-        // `order` and `keys` have the same length; the bound says so to the
-        // compiler, which then drops the index checks of `keys`.
-        for i in 1..order.len().min(keys.len()) {
-            let (link, key) = (order[i], keys[i]);
-            if !before(key, link, keys[i - 1], order[i - 1]) {
+        let Some(&first) = order.first() else {
+            return;
+        };
+        let mut previous = (key(first), first);
+        for i in 1..order.len() {
+            let link = order[i];
+            let current = (key(link), link);
+            if !before(current.0, link, previous.0, previous.1) {
                 // In place already (the common case): nothing moves.
+                previous = current;
                 continue;
             }
             let mut j = i;
-            while j > 0 && before(key, link, keys[j - 1], order[j - 1]) {
+            while j > 0 && before(current.0, link, key(order[j - 1]), order[j - 1]) {
                 order[j] = order[j - 1];
-                keys[j] = keys[j - 1];
                 j -= 1;
             }
             order[j] = link;
-            keys[j] = key;
+            // The entry now at i is the largest of the first i + 1.
+            previous = (key(order[i]), order[i]);
         }
     }
 }

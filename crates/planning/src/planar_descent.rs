@@ -10,15 +10,16 @@
 
 use manip_kinematics::{ArmModel, PlanarChain, PlanarWorkspace, ProximityWorkspace, Vec2};
 
-use crate::steepest_descent::{ObstacleTerms, goal_force, obstacle_force, schedule};
+use crate::steepest_descent::{ObstacleTerms, goal_force, obstacle_weight, schedule, usable};
 use crate::{SteepestDescentGains, SteepestDescentOptions};
 
 /// [`crate::steepest_descent_rate`] for a planar chain: writes the raw rate
-/// into `raw` and returns the goal distance `d_eg`.
+/// into `raw` and returns the goal distance `d_eg`. `loads` is scratch of
+/// one entry per link.
 ///
 /// # Panics
-/// If `raw` does not have `dof` entries or `proximity` was made for another
-/// number of links.
+/// If `raw` or `loads` does not have `dof` entries or `proximity` was made
+/// for another number of links.
 pub(crate) fn planar_steepest_descent_rate(
     arm: &PlanarChain,
     ws: &PlanarWorkspace,
@@ -27,10 +28,12 @@ pub(crate) fn planar_steepest_descent_rate(
     gains: &SteepestDescentGains,
     options: SteepestDescentOptions,
     raw: &mut [f64],
+    loads: &mut [(Vec2, f64)],
 ) -> f64 {
     let n = arm.dof();
     let clearances = proximity.clearances();
     assert_eq!(clearances.len(), n, "proximity workspace size");
+    assert_eq!(loads.len(), n, "loads scratch size");
     let tip = arm.tip_position(ws);
     let offset = tip - goal;
     let deg = offset.norm();
@@ -42,23 +45,29 @@ pub(crate) fn planar_steepest_descent_rate(
     };
     let tip_force = goal_force(offset, deg, goal_gain, gains.k1);
     let cross = |a: Vec2, b: Vec2| a.x * b.y - a.y * b.x;
+    // Each link's obstacle force and its moment about the origin, for all
+    // links in one loop without a branch: a link whose term is off gets
+    // weight 0, so a zero force (the direction is a unit vector or zero).
+    for (j, (load, c)) in loads.iter_mut().zip(clearances).enumerate() {
+        let on = obstacles_on && only.is_none_or(|link| link == j) && usable(c);
+        let weight = obstacle_weight(
+            c.distance,
+            obstacle_gain,
+            gains.k2,
+            options.obstacle_potential,
+        );
+        let f = c.direction * (-if on { weight } else { 0.0 });
+        *load = (f, cross(c.arm_point, f));
+    }
     arm.generalized_forces_of_loads(ws, raw, |j| {
-        let (mut force_on, mut moment_on) = (Vec2::zeros(), 0.0);
+        let (f, moment) = loads[j];
         if j + 1 == n
-            && let Some(f) = tip_force
+            && let Some(t) = tip_force
         {
-            force_on += f;
-            moment_on += cross(tip, f);
+            (t + f, cross(tip, t) + moment)
+        } else {
+            (f, moment)
         }
-        let c = &clearances[j];
-        if obstacles_on
-            && only.is_none_or(|link| link == j)
-            && let Some(f) = obstacle_force(c, obstacle_gain, gains.k2, options.obstacle_potential)
-        {
-            force_on += f;
-            moment_on += cross(c.arm_point, f);
-        }
-        (force_on, moment_on)
     });
     deg
 }
@@ -143,8 +152,9 @@ mod tests {
                             &mut general,
                             &mut forces,
                         );
+                        let mut loads = vec![(Vec2::zeros(), f64::NAN); n];
                         let deg_swept = planar_steepest_descent_rate(
-                            &arm, &ws, &goal, &proximity, &gains, options, &mut swept,
+                            &arm, &ws, &goal, &proximity, &gains, options, &mut swept, &mut loads,
                         );
                         assert_eq!(deg, deg_swept, "trial {trial}");
                         assert_eq!(general, swept, "trial {trial}, {options:?}");

@@ -158,20 +158,35 @@ pub(crate) fn obstacle_force<const D: usize>(
     k2: f64,
     potential: ObstaclePotential,
 ) -> Option<VecD<D>> {
+    usable(c).then(|| c.direction * (-obstacle_weight(c.distance, obstacle_gain, k2, potential)))
+}
+
+/// Whether a clearance gives an obstacle term: a positive, finite distance
+/// to an obstacle (Q-S6).
+#[inline]
+pub(crate) fn usable<const D: usize>(c: &Clearance<D>) -> bool {
     let d = c.distance;
     // `d ≤ f64::MAX` is `d < +∞` (NaN fails both), which compiled to
     // integer bit tests.
-    let usable = d > 0.0 && d <= f64::MAX && c.obstacle.is_some();
-    usable.then(|| {
-        let weight = obstacle_gain
-            * k2
-            * match potential {
-                ObstaclePotential::Code => 1.0 / d,
-                ObstaclePotential::Inverse => 1.0 / (d * d),
-            };
-        // +w·∂d/∂q with ∂d/∂q = −J_pᵀ u.
-        c.direction * (-weight)
-    })
+    d > 0.0 && d <= f64::MAX && c.obstacle.is_some()
+}
+
+/// The weight `w = prox·k2/d` (code potential) or `prox·k2/d²` (inverse)
+/// of an obstacle term at distance `d`; the force is `+w·∂d/∂q` with
+/// `∂d/∂q = −J_pᵀ u`, `u` the clearance direction.
+#[inline]
+pub(crate) fn obstacle_weight(
+    d: f64,
+    obstacle_gain: f64,
+    k2: f64,
+    potential: ObstaclePotential,
+) -> f64 {
+    obstacle_gain
+        * k2
+        * match potential {
+            ObstaclePotential::Code => 1.0 / d,
+            ObstaclePotential::Inverse => 1.0 / (d * d),
+        }
 }
 
 /// The goal term's force `−sat·k1·(x_e − x_g)/d_eg` at the tip (A.8, A.12;

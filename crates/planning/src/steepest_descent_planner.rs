@@ -60,6 +60,8 @@ pub struct SteepestDescentPlanner<A: ArmModel<D>, const D: usize> {
     proximity: ProximityWorkspace<D>,
     raw: Vec<f64>,
     forces: Vec<PointForce<D>>,
+    /// Scratch of the planar rate: each link's obstacle force and moment.
+    loads: Vec<(Vec2, f64)>,
     report: SteepestDescentReport,
 }
 
@@ -82,6 +84,7 @@ impl<A: ArmModel<D>, const D: usize> SteepestDescentPlanner<A, D> {
             proximity: ProximityWorkspace::new(arm.link_count()),
             raw: vec![0.0; n],
             forces: Vec::with_capacity(arm.link_count() + 1),
+            loads: vec![(Vec2::zeros(), 0.0); arm.link_count()],
             arm,
             gains,
             options,
@@ -227,6 +230,7 @@ impl SteepestDescentPlanner<PlanarChain, 2> {
             &self.gains,
             self.options,
             &mut self.raw,
+            &mut self.loads,
         );
         self.finish(state, deg, !obstacles.is_empty())?;
         Ok(&self.report)
