@@ -10,12 +10,12 @@
 
 use manip_kinematics::{ArmModel, PlanarChain, PlanarWorkspace, ProximityWorkspace, Vec2};
 
-use crate::steepest_descent::{ObstacleTerms, goal_force, obstacle_weight, schedule, usable};
+use crate::steepest_descent::{ObstacleTerms, ScheduledGoal, goal_force, obstacle_weight, usable};
 use crate::{SteepestDescentGains, SteepestDescentOptions};
 
 /// [`crate::steepest_descent_rate`] for a planar chain: writes the raw rate
-/// into `raw` and returns the goal distance `d_eg`. `loads` is scratch of
-/// one entry per link.
+/// into `raw` and returns the goal distance `d_eg` with the schedule's gains
+/// there. `loads` is scratch of one entry per link.
 ///
 /// # Panics
 /// If `raw` or `loads` does not have `dof` entries or `proximity` was made
@@ -29,7 +29,7 @@ pub(crate) fn planar_steepest_descent_rate(
     options: SteepestDescentOptions,
     raw: &mut [f64],
     loads: &mut [(Vec2, f64)],
-) -> f64 {
+) -> ScheduledGoal {
     let n = arm.dof();
     let clearances = proximity.clearances();
     assert_eq!(clearances.len(), n, "proximity workspace size");
@@ -37,7 +37,8 @@ pub(crate) fn planar_steepest_descent_rate(
     let tip = arm.tip_position(ws);
     let offset = tip - goal;
     let deg = offset.norm();
-    let (goal_gain, obstacle_gain) = schedule(deg, gains, options.gain_schedule);
+    let scheduled = ScheduledGoal::at(deg, gains, options.gain_schedule);
+    let (goal_gain, obstacle_gain) = (scheduled.goal_gain, scheduled.obstacle_gain);
     let obstacles_on = obstacle_gain != 0.0 && gains.k2 != 0.0;
     let only = match options.obstacle_terms {
         ObstacleTerms::AllLinks => None,
@@ -69,7 +70,7 @@ pub(crate) fn planar_steepest_descent_rate(
             (f, moment)
         }
     });
-    deg
+    scheduled
 }
 
 #[cfg(test)]
@@ -153,10 +154,10 @@ mod tests {
                             &mut forces,
                         );
                         let mut loads = vec![(Vec2::zeros(), f64::NAN); n];
-                        let deg_swept = planar_steepest_descent_rate(
+                        let swept_goal = planar_steepest_descent_rate(
                             &arm, &ws, &goal, &proximity, &gains, options, &mut swept, &mut loads,
                         );
-                        assert_eq!(deg, deg_swept, "trial {trial}");
+                        assert_eq!(deg, swept_goal.distance, "trial {trial}");
                         assert_eq!(general, swept, "trial {trial}, {options:?}");
                         compared += 1;
                     }

@@ -137,6 +137,30 @@ impl SteepestDescentGains {
     }
 }
 
+/// The goal distance of a step and the schedule's two gains there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct ScheduledGoal {
+    /// `d_eg`.
+    pub distance: f64,
+    /// `sat(d_eg/d2)` (1 without schedule).
+    pub goal_gain: f64,
+    /// `prox(d_eg, d1, d2)` (1 without schedule).
+    pub obstacle_gain: f64,
+}
+
+impl ScheduledGoal {
+    /// The schedule at goal distance `deg`.
+    #[inline]
+    pub(crate) fn at(deg: f64, gains: &SteepestDescentGains, enabled: bool) -> ScheduledGoal {
+        let (goal_gain, obstacle_gain) = schedule(deg, gains, enabled);
+        ScheduledGoal {
+            distance: deg,
+            goal_gain,
+            obstacle_gain,
+        }
+    }
+}
+
 /// The two gains of the schedule at goal distance `deg` (Q-S4): `(sat(deg/d2),
 /// prox(deg, d1, d2))`, or `(1, 1)` without schedule.
 pub fn schedule(deg: f64, gains: &SteepestDescentGains, enabled: bool) -> (f64, f64) {

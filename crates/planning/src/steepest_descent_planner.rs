@@ -17,6 +17,7 @@ use manip_kinematics::{
 use crate::error::{PlanningError, check_finite, check_positive};
 use crate::planar_descent::planar_steepest_descent_rate;
 use crate::profiles::tustin_lowpass;
+use crate::steepest_descent::ScheduledGoal;
 use crate::{PlannerState, SteepestDescentGains, SteepestDescentOptions, steepest_descent_rate};
 
 /// What a step found, at the advanced configuration.
@@ -143,12 +144,12 @@ impl<A: ArmModel<D>, const D: usize> SteepestDescentPlanner<A, D> {
     }
 
     /// Filter and report (second half of a step), once the raw rate is in
-    /// `self.raw` and the clearances in `self.proximity`; `deg` is the goal
-    /// distance.
+    /// `self.raw` and the clearances in `self.proximity`; `goal` is the goal
+    /// distance with the schedule there.
     fn finish(
         &mut self,
         state: &mut PlannerState,
-        deg: f64,
+        goal: ScheduledGoal,
         has_obstacles: bool,
     ) -> Result<(), PlanningError> {
         check_finite("raw rate", &self.raw)?;
@@ -162,18 +163,16 @@ impl<A: ArmModel<D>, const D: usize> SteepestDescentPlanner<A, D> {
             filter,
             dt,
         );
-        let (goal_gain, obstacle_gain) =
-            crate::steepest_descent::schedule(deg, &self.gains, self.options.gain_schedule);
         self.report = SteepestDescentReport {
-            goal_distance: deg,
+            goal_distance: goal.distance,
             clearance: self.proximity.min_distance(),
             nearest_link: if has_obstacles {
                 Some(self.proximity.order()[0])
             } else {
                 None
             },
-            goal_gain,
-            obstacle_gain,
+            goal_gain: goal.goal_gain,
+            obstacle_gain: goal.obstacle_gain,
         };
         Ok(())
     }
@@ -222,7 +221,7 @@ impl SteepestDescentPlanner<PlanarChain, 2> {
         }
         self.begin(state)?;
         compute_link_clearances_to_points(&self.arm, &self.ws, obstacles, &mut self.proximity);
-        let deg = planar_steepest_descent_rate(
+        let goal = planar_steepest_descent_rate(
             &self.arm,
             &self.ws,
             goal,
@@ -232,7 +231,7 @@ impl SteepestDescentPlanner<PlanarChain, 2> {
             &mut self.raw,
             &mut self.loads,
         );
-        self.finish(state, deg, !obstacles.is_empty())?;
+        self.finish(state, goal, !obstacles.is_empty())?;
         Ok(&self.report)
     }
 }
@@ -270,7 +269,8 @@ impl SteepestDescentPlanner<SpatialChain, 3> {
             &mut self.raw,
             &mut self.forces,
         );
-        self.finish(state, deg, !obstacles.is_empty())?;
+        let goal = ScheduledGoal::at(deg, &self.gains, self.options.gain_schedule);
+        self.finish(state, goal, !obstacles.is_empty())?;
         Ok(&self.report)
     }
 }
