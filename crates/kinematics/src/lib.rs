@@ -35,6 +35,7 @@ pub use gradients::{clearance_gradient, goal_distance_gradient};
 pub use joint_limits::JointLimits;
 pub use link_clearances::{
     ProximityWorkspace, compute_link_clearances, compute_link_clearances_to_points,
+    fill_link_clearances_to_points,
 };
 pub use math::{Mat3, MatrixViewMut, Pose3, Real, UnitVec3, Vec2, Vec3, VecD, perp};
 pub use planar_chain::{PlanarChain, PlanarWorkspace};

@@ -293,5 +293,5 @@ pub fn compute_spatial_link_clearances<A: ArmModel<3>>(
         }
         *slot = best;
     }
-    out.sort();
+    out.sort_links();
 }

@@ -11,13 +11,13 @@
 
 use manip_kinematics::{
     ArmModel, PlanarChain, PointForce, ProximityWorkspace, SpatialChain, SpatialObstacle, Vec2,
-    Vec3, compute_link_clearances_to_points, compute_spatial_link_clearances,
+    Vec3, compute_spatial_link_clearances, fill_link_clearances_to_points,
 };
 
 use crate::error::{PlanningError, check_finite, check_positive};
 use crate::planar_descent::planar_steepest_descent_rate;
 use crate::profiles::tustin_lowpass;
-use crate::steepest_descent::ScheduledGoal;
+use crate::steepest_descent::{ObstacleTerms, ScheduledGoal};
 use crate::{PlannerState, SteepestDescentGains, SteepestDescentOptions, steepest_descent_rate};
 
 /// What a step found, at the advanced configuration.
@@ -152,6 +152,9 @@ impl<A: ArmModel<D>, const D: usize> SteepestDescentPlanner<A, D> {
         goal: ScheduledGoal,
         has_obstacles: bool,
     ) -> Result<(), PlanningError> {
+        // The link order (left by the planar step's fill) is needed only by
+        // the report from here on.
+        self.proximity.sort_links();
         check_finite("raw rate", &self.raw)?;
         let (a, dt) = (self.gains.a, self.dt);
         let filter = self.options.use_filter.then_some(a);
@@ -220,7 +223,11 @@ impl SteepestDescentPlanner<PlanarChain, 2> {
             check_finite("obstacle", p.as_slice())?;
         }
         self.begin(state)?;
-        compute_link_clearances_to_points(&self.arm, &self.ws, obstacles, &mut self.proximity);
+        fill_link_clearances_to_points(&self.arm, &self.ws, obstacles, &mut self.proximity);
+        if self.options.obstacle_terms == ObstacleTerms::NearestLink {
+            // The rate needs the nearest link now.
+            self.proximity.sort_links();
+        }
         let goal = planar_steepest_descent_rate(
             &self.arm,
             &self.ws,
