@@ -329,3 +329,34 @@ fn point_clearances_without_points_see_nothing() {
     assert_eq!(prox.min_distance(), f64::INFINITY);
     assert_eq!(prox.order(), &[0, 1, 2, 3, 4]);
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    /// `fill_link_clearances_to_points` leaves the order as it was, and
+    /// `sort_links` after it gives what `compute_link_clearances_to_points`
+    /// gives.
+    #[test]
+    fn filling_then_sorting_is_computing(
+        (arm, q) in planar_chain_and_q(),
+        p in point(),
+        o in point(),
+        shift in -3.0..3.0f64,
+    ) {
+        let points = [p, o];
+        let mut ws = arm.new_workspace();
+        let other: Vec<f64> = q.iter().map(|x| shift - x).collect();
+        arm.update(&mut ws, &other).unwrap();
+        let mut split = ProximityWorkspace::new(arm.link_count());
+        manip_kinematics::compute_link_clearances_to_points(&arm, &ws, &points, &mut split);
+        let order_before = split.order().to_vec();
+        arm.update(&mut ws, &q).unwrap();
+        manip_kinematics::fill_link_clearances_to_points(&arm, &ws, &points, &mut split);
+        prop_assert_eq!(split.order(), &order_before[..]);
+        split.sort_links();
+        let mut whole = ProximityWorkspace::new(arm.link_count());
+        manip_kinematics::compute_link_clearances_to_points(&arm, &ws, &points, &mut whole);
+        prop_assert_eq!(split.clearances(), whole.clearances());
+        prop_assert_eq!(split.order(), whole.order());
+    }
+}
