@@ -693,6 +693,15 @@ mod tests {
         TaskPriority::new(n, &[2; 3], settings).unwrap()
     }
 
+    /// The outcome of `tasks` solved by the explicit two-row path.
+    fn explicit_outcome(n: usize, null_update: NullSpaceUpdate, tasks: &[TaskRows]) -> Outcome {
+        let mut explicit = solver(n, null_update, false);
+        explicit.keep_two_row_tasks(tasks);
+        explicit.solve_two_row_levels(tasks.len(), 1e-9, true);
+        explicit.solved = tasks.len();
+        outcome(&mut explicit, tasks)
+    }
+
     #[test]
     fn the_explicit_two_row_path_equals_the_general_loop_bit_for_bit() {
         let mut seed = 20_261_213;
@@ -705,11 +714,7 @@ mod tests {
                     let mut general = solver(n, null_update, true);
                     general.solve(&tasks);
                     let general = outcome(&mut general, &tasks);
-                    let mut explicit = solver(n, null_update, false);
-                    explicit.keep_two_row_tasks(&tasks);
-                    explicit.solve_two_row_levels(levels, 1e-9, true);
-                    explicit.solved = levels;
-                    let explicit = outcome(&mut explicit, &tasks);
+                    let explicit = explicit_outcome(n, null_update, &tasks);
                     assert_eq!(general, explicit, "n = {n}, trial {trial}, {null_update:?}");
                 }
             }
@@ -736,11 +741,8 @@ mod tests {
                         declined += 1;
                         let mut solved = solver(n, null_update, false);
                         solved.solve(&tasks);
-                        let mut explicit = solver(n, null_update, false);
-                        explicit.keep_two_row_tasks(&tasks);
-                        explicit.solve_two_row_levels(levels, 1e-9, true);
-                        explicit.solved = levels;
-                        assert_eq!(outcome(&mut solved, &tasks), outcome(&mut explicit, &tasks));
+                        let explicit = explicit_outcome(n, null_update, &tasks);
+                        assert_eq!(outcome(&mut solved, &tasks), explicit);
                         continue;
                     }
                     taken += 1;
