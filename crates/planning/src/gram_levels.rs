@@ -256,11 +256,10 @@ pub(crate) fn solve(
             )
         }
         NullSpaceUpdate::Code => {
-            // V_j = (J_j J_jᵀ)⁻¹ of the two levels with a successor.
-            let v0_inv = invert(&g00, det_tol).1;
-            let v1_inv = invert(&g11, det_tol).1;
-            // Level 0: C_0 = J_0.
+            // Level 0: C_0 = J_0, so its inverse is also V_0 = (J_0 J_0ᵀ)⁻¹,
+            // the basis inverse of the later levels.
             let (det0, w0_inv) = invert(&g00, det_tol);
+            let (v0_inv, v1_inv) = (w0_inv, invert(&g11, det_tol).1);
             let y0 = apply_symmetric(w0_inv, p0);
             // Level 1: C_1 = J_1 + a_10 J_0.
             let a10 = neg(&mul_symmetric(&g10, v0_inv));
