@@ -50,7 +50,7 @@ const KEPT: f64 = 1e-2;
 const SURELY_DROPPED: f64 = 1e-6;
 
 /// A 2×2 block.
-pub(crate) type Block = [[f64; 2]; 2];
+type Block = [[f64; 2]; 2];
 
 /// Two rows of one kernel block.
 pub(crate) type Rows = [[f64; LANES]; 2];

@@ -202,7 +202,6 @@ impl TaskPriority {
         );
         let (n, stride) = (self.n, self.stride);
         let settings = self.settings;
-        self.qdot.fill(0.0);
         if let InverseMethod::Closed { det_tol } = settings.inverse
             && stride == LANES
             && !settings.singular_values
@@ -217,6 +216,8 @@ impl TaskPriority {
             self.solved = tasks.len();
             return &self.qdot[..n];
         }
+        // Both two-row paths write all of q̇; the general loop accumulates it.
+        self.qdot.fill(0.0);
         self.explicit = true;
         for (i, task) in tasks.iter().enumerate() {
             let (done, rest) = self.levels.split_at_mut(i);
@@ -366,10 +367,10 @@ impl TaskPriority {
         if self.explicit {
             return;
         }
-        if let InverseMethod::Closed { det_tol } = self.settings.inverse {
-            self.solve_two_row_levels(self.solved, det_tol, false);
-        }
-        self.explicit = true;
+        let InverseMethod::Closed { det_tol } = self.settings.inverse else {
+            unreachable!("only the closed inverse takes the Gram path");
+        };
+        self.solve_two_row_levels(self.solved, det_tol, false);
     }
 
     /// [`TaskPriority::solve`] of the `count` kept two-row tasks by explicit
@@ -630,7 +631,7 @@ fn project_once(
 
 #[cfg(test)]
 mod tests {
-    use super::{NullSpaceUpdate, TaskPriority, TaskPrioritySettings};
+    use super::{InverseMethod, NullSpaceUpdate, TaskPriority, TaskPrioritySettings};
     use crate::TaskRows;
     use crate::test_random::uniform;
     use nalgebra::DMatrix;
@@ -684,6 +685,28 @@ mod tests {
         (qdot, matrices, dets, b)
     }
 
+    /// The drop threshold of the thesis' closed inverse, which the tests'
+    /// solvers use.
+    fn det_tol() -> f64 {
+        let InverseMethod::Closed { det_tol } = InverseMethod::THESIS else {
+            unreachable!("the thesis' inverse is the closed one");
+        };
+        det_tol
+    }
+
+    /// `tasks` solved by `solve` (the general loop with singular values,
+    /// a two-row path without).
+    fn solved(
+        n: usize,
+        null_update: NullSpaceUpdate,
+        singular_values: bool,
+        tasks: &[TaskRows],
+    ) -> TaskPriority {
+        let mut s = solver(n, null_update, singular_values);
+        s.solve(tasks);
+        s
+    }
+
     fn solver(n: usize, null_update: NullSpaceUpdate, singular_values: bool) -> TaskPriority {
         let settings = TaskPrioritySettings {
             null_update,
@@ -697,7 +720,7 @@ mod tests {
     fn explicit_outcome(n: usize, null_update: NullSpaceUpdate, tasks: &[TaskRows]) -> Outcome {
         let mut explicit = solver(n, null_update, false);
         explicit.keep_two_row_tasks(tasks);
-        explicit.solve_two_row_levels(tasks.len(), 1e-9, true);
+        explicit.solve_two_row_levels(tasks.len(), det_tol(), true);
         explicit.solved = tasks.len();
         outcome(&mut explicit, tasks)
     }
@@ -711,9 +734,7 @@ mod tests {
                     let levels = 1 + trial % 3;
                     let tasks = random_tasks(&mut seed, n, levels, trial);
                     // Singular values on: the general loop.
-                    let mut general = solver(n, null_update, true);
-                    general.solve(&tasks);
-                    let general = outcome(&mut general, &tasks);
+                    let general = outcome(&mut solved(n, null_update, true, &tasks), &tasks);
                     let explicit = explicit_outcome(n, null_update, &tasks);
                     assert_eq!(general, explicit, "n = {n}, trial {trial}, {null_update:?}");
                 }
@@ -730,19 +751,16 @@ mod tests {
                 for trial in 0..60 {
                     let levels = 1 + trial % 3;
                     let tasks = random_tasks(&mut seed, n, levels, trial);
-                    let mut general = solver(n, null_update, true);
-                    general.solve(&tasks);
+                    let mut general = solved(n, null_update, true, &tasks);
                     let mut fast = solver(n, null_update, false);
                     fast.keep_two_row_tasks(&tasks);
-                    let by_gram = fast.solve_by_gram(levels, 1e-9);
+                    let by_gram = fast.solve_by_gram(levels, det_tol());
                     fast.solved = levels;
                     if !by_gram {
                         // Declined: the explicit path, as `solve` then takes it.
                         declined += 1;
-                        let mut solved = solver(n, null_update, false);
-                        solved.solve(&tasks);
-                        let explicit = explicit_outcome(n, null_update, &tasks);
-                        assert_eq!(outcome(&mut solved, &tasks), explicit);
+                        let by_solve = outcome(&mut solved(n, null_update, false, &tasks), &tasks);
+                        assert_eq!(by_solve, explicit_outcome(n, null_update, &tasks));
                         continue;
                     }
                     taken += 1;
@@ -807,13 +825,13 @@ mod tests {
         let tasks = [first, second];
         let mut fast = solver(n, NullSpaceUpdate::Eq, false);
         fast.keep_two_row_tasks(&tasks);
-        assert!(!fast.solve_by_gram(2, 1e-9));
+        assert!(!fast.solve_by_gram(2, det_tol()));
         // And takes an ordinary case.
         let mut third = TaskRows::new(2, n);
         third
             .jacobian
             .copy_from_slice(&[0.0, 1.0, 0.0, 0.0, 1.0, 0.5, 0.0, 0.0]);
         fast.keep_two_row_tasks(&[tasks[0].clone(), third]);
-        assert!(fast.solve_by_gram(2, 1e-9));
+        assert!(fast.solve_by_gram(2, det_tol()));
     }
 }
