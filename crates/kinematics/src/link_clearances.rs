@@ -61,30 +61,31 @@ impl<const D: usize> ProximityWorkspace<D> {
     /// link.
     pub fn sort_links(&mut self) {
         let (order, clearances) = (&mut self.order, &self.clearances);
-        let key = |link: usize| clearances[link].distance;
-        let before = |key: f64, link: usize, other_key: f64, other_link: usize| {
+        // (distance, link): ties go to the lower link.
+        let entry = |link: usize| (clearances[link].distance, link);
+        let before = |(key, link): (f64, usize), (other_key, other_link): (f64, usize)| {
             key < other_key || (key == other_key && link < other_link)
         };
         let Some(&first) = order.first() else {
             return;
         };
-        let mut previous = (key(first), first);
+        // The largest entry so far, which is the one just before `i`.
+        let mut previous = entry(first);
         for i in 1..order.len() {
-            let link = order[i];
-            let current = (key(link), link);
-            if !before(current.0, link, previous.0, previous.1) {
+            let current = entry(order[i]);
+            if !before(current, previous) {
                 // In place already (the common case): nothing moves.
                 previous = current;
                 continue;
             }
             let mut j = i;
-            while j > 0 && before(current.0, link, key(order[j - 1]), order[j - 1]) {
+            while j > 0 && before(current, entry(order[j - 1])) {
                 order[j] = order[j - 1];
                 j -= 1;
             }
-            order[j] = link;
+            order[j] = current.1;
             // The entry now at i is the largest of the first i + 1.
-            previous = (key(order[i]), order[i]);
+            previous = entry(order[i]);
         }
     }
 }
@@ -133,7 +134,7 @@ pub fn compute_link_clearances_to_points<A: ArmModel<2>>(
 /// until [`ProximityWorkspace::sort_links`] is called. For a caller that
 /// needs the order only later in its step: the sort then runs where it does
 /// not hold up the work on the clearances (the steepest-descent planner's
-/// step is 8 ns faster so).
+/// step is about 4 ns faster so).
 ///
 /// # Panics
 /// If `out` was made for another number of links.

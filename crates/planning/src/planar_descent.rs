@@ -2,11 +2,12 @@
 //!
 //! [`crate::steepest_descent_rate`] works for any [`manip_kinematics::ArmModel`]:
 //! it lists the point forces (one per usable clearance, one at the tip) and
-//! hands them to `generalized_forces`. For a [`PlanarChain`] both steps fold
-//! into one backward sweep: each link's force is made where it is summed, and
-//! nothing is stored in between. The operations are those of the general path,
-//! in the same order, so the rates are equal (a test holds them equal value for
-//! value on random arms, obstacles and options).
+//! hands them to `generalized_forces`. For a [`PlanarChain`] every link's
+//! obstacle load (force and moment) is made in one loop without branches, and
+//! one backward sweep sums them with the tip's goal force; no force list is
+//! built. The operations are those of the general path, in the same order, so
+//! the rates are equal (a test holds them equal value for value on random
+//! arms, obstacles and options).
 
 use manip_kinematics::{ArmModel, PlanarChain, PlanarWorkspace, ProximityWorkspace, Vec2};
 

@@ -152,9 +152,6 @@ impl<A: ArmModel<D>, const D: usize> SteepestDescentPlanner<A, D> {
         goal: ScheduledGoal,
         has_obstacles: bool,
     ) -> Result<(), PlanningError> {
-        // The link order (left by the planar step's fill) is needed only by
-        // the report from here on.
-        self.proximity.sort_links();
         check_finite("raw rate", &self.raw)?;
         let (a, dt) = (self.gains.a, self.dt);
         let filter = self.options.use_filter.then_some(a);
@@ -224,8 +221,11 @@ impl SteepestDescentPlanner<PlanarChain, 2> {
         }
         self.begin(state)?;
         fill_link_clearances_to_points(&self.arm, &self.ws, obstacles, &mut self.proximity);
-        if self.options.obstacle_terms == ObstacleTerms::NearestLink {
-            // The rate needs the nearest link now.
+        // The link order: before the rate where the rate needs the nearest
+        // link, otherwise after it (only the report reads it), where it does
+        // not hold up the sweep.
+        let order_first = self.options.obstacle_terms == ObstacleTerms::NearestLink;
+        if order_first {
             self.proximity.sort_links();
         }
         let goal = planar_steepest_descent_rate(
@@ -238,6 +238,9 @@ impl SteepestDescentPlanner<PlanarChain, 2> {
             &mut self.raw,
             &mut self.loads,
         );
+        if !order_first {
+            self.proximity.sort_links();
+        }
         self.finish(state, goal, !obstacles.is_empty())?;
         Ok(&self.report)
     }
