@@ -99,19 +99,10 @@ fn mul(a: &Block, b: &Block) -> Block {
     ]
 }
 
-/// `a bᵀ`.
+/// `a bᵀ` (the same products in the same order as writing it out).
 #[inline]
 fn mul_t(a: &Block, b: &Block) -> Block {
-    [
-        [
-            a[0][0] * b[0][0] + a[0][1] * b[0][1],
-            a[0][0] * b[1][0] + a[0][1] * b[1][1],
-        ],
-        [
-            a[1][0] * b[0][0] + a[1][1] * b[0][1],
-            a[1][0] * b[1][0] + a[1][1] * b[1][1],
-        ],
-    ]
+    mul(a, &transpose(b))
 }
 
 /// `aᵀ`.
