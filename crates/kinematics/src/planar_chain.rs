@@ -265,9 +265,8 @@ impl ArmModel<2> for PlanarChain {
         check_vector("q", q, n)?;
         match self.angles {
             AngleConvention::Absolute => {
-                // From q itself: the copy is not on the way to the positions.
+                // From q itself; q is copied in the loop of the positions.
                 crate::sin_cos_slice(q, &mut ws.sin, &mut ws.cos);
-                ws.absolute.copy_from_slice(q);
             }
             AngleConvention::Relative => {
                 let mut lambda = 0.0;
@@ -281,9 +280,14 @@ impl ArmModel<2> for PlanarChain {
         let mut x = self.base;
         ws.joints[0] = x;
         let links = self.link_lengths.iter().zip(&ws.sin).zip(&ws.cos);
-        for (joint, ((l, s), c)) in ws.joints[1..].iter_mut().zip(links) {
+        let copy = self.angles == AngleConvention::Absolute;
+        let angles = ws.absolute.iter_mut().zip(q);
+        for ((joint, ((l, s), c)), (a, qi)) in ws.joints[1..].iter_mut().zip(links).zip(angles) {
             x += Vec2::new(l * c, l * s);
             *joint = x;
+            if copy {
+                *a = *qi;
+            }
         }
         Ok(())
     }

@@ -9,7 +9,9 @@
 //! the rates are equal (a test holds them equal value for value on random
 //! arms, obstacles and options).
 
-use manip_kinematics::{ArmModel, PlanarChain, PlanarWorkspace, ProximityWorkspace, Vec2};
+use manip_kinematics::{
+    AngleConvention, ArmModel, Clearance, PlanarChain, PlanarWorkspace, ProximityWorkspace, Vec2,
+};
 
 use crate::steepest_descent::{ObstacleTerms, ScheduledGoal, goal_force, obstacle_weight, usable};
 use crate::{SteepestDescentGains, SteepestDescentOptions};
@@ -46,11 +48,9 @@ pub(crate) fn planar_steepest_descent_rate(
         ObstacleTerms::NearestLink => Some(proximity.order()[0]),
     };
     let tip_force = goal_force(offset, deg, goal_gain, gains.k1);
-    let cross = |a: Vec2, b: Vec2| a.x * b.y - a.y * b.x;
-    // Each link's obstacle force and its moment about the origin, for all
-    // links in one loop without a branch: a link whose term is off gets
-    // weight 0, so a zero force (the direction is a unit vector or zero).
-    for (j, (load, c)) in loads.iter_mut().zip(clearances).enumerate() {
+    // Link j's obstacle force, zero where its term is off (the direction is
+    // a unit vector or zero, so a zero weight gives a zero force).
+    let obstacle_force = |j: usize, c: &Clearance<2>| {
         let on = obstacles_on && only.is_none_or(|link| link == j) && usable(c);
         let weight = obstacle_weight(
             c.distance,
@@ -58,20 +58,58 @@ pub(crate) fn planar_steepest_descent_rate(
             gains.k2,
             options.obstacle_potential,
         );
-        let f = c.direction * (-if on { weight } else { 0.0 });
-        *load = (f, cross(c.arm_point, f));
-    }
-    arm.generalized_forces_of_loads(ws, raw, |j| {
-        let (f, moment) = loads[j];
-        if j + 1 == n
-            && let Some(t) = tip_force
-        {
-            (t + f, cross(tip, t) + moment)
-        } else {
-            (f, moment)
+        c.direction * (-if on { weight } else { 0.0 })
+    };
+    match arm.angle_convention() {
+        AngleConvention::Absolute => {
+            absolute_sweep(arm, ws, clearances, tip_force, obstacle_force, raw);
         }
-    });
+        AngleConvention::Relative => {
+            let cross = |a: Vec2, b: Vec2| a.x * b.y - a.y * b.x;
+            for (j, (load, c)) in loads.iter_mut().zip(clearances).enumerate() {
+                let f = obstacle_force(j, c);
+                *load = (f, cross(c.arm_point, f));
+            }
+            arm.generalized_forces_of_loads(ws, raw, |j| {
+                let (f, moment) = loads[j];
+                if j + 1 == n
+                    && let Some(t) = tip_force
+                {
+                    (t + f, cross(tip, t) + moment)
+                } else {
+                    (f, moment)
+                }
+            });
+        }
+    }
     scheduled
+}
+
+/// The rate in absolute angles, from the tip down. Column `j` of the point
+/// Jacobian (A.5) is the lever `l_j (−sin λ_j, cos λ_j)` for a point beyond
+/// link `j`, and `perp(p − x_j) = s_j · lever_j` for the point `p` at
+/// fraction `s_j` of link `j` itself (the tip is at fraction 1 of the last
+/// link). So `u_j = lever_j · (F_{j+1} + s_j f_j)` with `F_{j+1}` the sum of
+/// the forces beyond link `j` (the tip's among them): one dot product per
+/// link, no moments.
+fn absolute_sweep(
+    arm: &PlanarChain,
+    ws: &PlanarWorkspace,
+    clearances: &[Clearance<2>],
+    tip_force: Option<Vec2>,
+    obstacle_force: impl Fn(usize, &Clearance<2>) -> Vec2,
+    raw: &mut [f64],
+) {
+    let links = arm.link_lengths().iter().zip(ws.sin()).zip(ws.cos());
+    let mut beyond = tip_force.unwrap_or_else(Vec2::zeros);
+    for (j, ((out, c), ((l, sin), cos))) in
+        raw.iter_mut().zip(clearances).zip(links).enumerate().rev()
+    {
+        let f = obstacle_force(j, c);
+        let lever = Vec2::new(-l * sin, l * cos);
+        *out = lever.dot(&(beyond + f * c.fraction));
+        beyond += f;
+    }
 }
 
 #[cfg(test)]
@@ -86,9 +124,10 @@ mod tests {
     };
 
     #[test]
-    fn the_one_sweep_rate_equals_the_general_path() {
+    fn the_one_sweep_rate_equals_the_general_path_to_rounding() {
         let mut seed = 20_261_213;
         let mut compared = 0;
+        let mut worst: f64 = 0.0;
         for trial in 0..400 {
             let n = 1 + trial % 9;
             let lengths: Vec<f64> = (0..n)
@@ -159,12 +198,31 @@ mod tests {
                             &arm, &ws, &goal, &proximity, &gains, options, &mut swept, &mut loads,
                         );
                         assert_eq!(deg, swept_goal.distance, "trial {trial}");
-                        assert_eq!(general, swept, "trial {trial}, {options:?}");
+                        if convention == AngleConvention::Relative {
+                            // The same operations in the same order.
+                            assert_eq!(general, swept, "trial {trial}, {options:?}");
+                        } else {
+                            // Levers instead of moments about the origin:
+                            // equal up to rounding of terms no larger than
+                            // the reach times the forces.
+                            let reach = base.norm() + lengths.iter().sum::<f64>();
+                            let load: f64 = forces.iter().map(|f| f.force.norm()).sum();
+                            let bound = 16.0 * f64::EPSILON * reach * load;
+                            for (j, (a, b)) in general.iter().zip(&swept).enumerate() {
+                                worst = worst.max((a - b).abs() / bound.max(f64::MIN_POSITIVE));
+                                assert!(
+                                    (a - b).abs() <= bound,
+                                    "trial {trial}, {options:?}, entry {j}: {a} vs {b}"
+                                );
+                            }
+                        }
                         compared += 1;
                     }
                 }
             }
         }
         assert_eq!(compared, 3200);
+        // The bound is not loose beyond reason.
+        assert!(worst > 1e-3, "worst difference {worst} of the bound");
     }
 }
