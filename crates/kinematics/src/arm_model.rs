@@ -55,6 +55,20 @@ pub trait ArmModel<const D: usize> {
     /// If `link >= link_count()`.
     fn link_segment(&self, ws: &Self::Workspace, link: usize) -> (VecD<D>, VecD<D>);
 
+    /// `1/l²` for a link whose segment has the same length `l` in every
+    /// configuration (0 for a zero-length link), `None` if its length
+    /// varies. The point clearances project onto a segment with it instead
+    /// of the segment's own `1/|b − a|²` (the same up to the rounding of the
+    /// joint positions), which saves a division on every query, right where
+    /// the query waits on the joint positions.
+    ///
+    /// # Panics
+    /// If `link >= link_count()` (the default, `None`, never panics).
+    fn link_inverse_squared_length(&self, link: usize) -> Option<f64> {
+        let _ = link;
+        None
+    }
+
     /// The point at fraction `s` along link `link` (m).
     ///
     /// # Panics

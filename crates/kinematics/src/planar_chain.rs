@@ -29,6 +29,8 @@ pub struct PlanarChain {
     base: Vec2,
     angles: AngleConvention,
     limits: Vec<JointLimits>,
+    /// `1/l²` per link, 0 for a zero-length link.
+    inverse_squared_lengths: Vec<f64>,
 }
 
 /// The configuration-dependent data of a [`PlanarChain`].
@@ -95,6 +97,10 @@ impl PlanarChain {
             base,
             angles,
             limits: vec![JointLimits::UNBOUNDED; link_lengths.len()],
+            inverse_squared_lengths: link_lengths
+                .iter()
+                .map(|&l| inverse_squared_length(l))
+                .collect(),
         })
     }
 
@@ -209,6 +215,11 @@ impl PlanarChain {
     }
 }
 
+/// `1/l²`, 0 for `l = 0` (NearPt's `k = 0` for a point link, Q-D2).
+pub(crate) fn inverse_squared_length(l: f64) -> f64 {
+    if l == 0.0 { 0.0 } else { 1.0 / (l * l) }
+}
+
 pub(crate) fn check_limits(limits: &[JointLimits], dof: usize) -> Result<(), KinematicsError> {
     if limits.len() != dof {
         return Err(KinematicsError::WrongLength {
@@ -290,6 +301,10 @@ impl ArmModel<2> for PlanarChain {
             }
         }
         Ok(())
+    }
+
+    fn link_inverse_squared_length(&self, link: usize) -> Option<f64> {
+        Some(self.inverse_squared_lengths[link])
     }
 
     fn link_segment(&self, ws: &PlanarWorkspace, link: usize) -> (Vec2, Vec2) {

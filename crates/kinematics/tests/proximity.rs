@@ -234,23 +234,31 @@ proptest! {
     }
 }
 
+/// `1/x`, 0 for `x = 0`.
+fn inverse_or_zero(x: f64) -> f64 {
+    if x == 0.0 { 0.0 } else { 1.0 / x }
+}
+
 /// The plain per-link scan that `compute_link_clearances_to_points` computes
 /// several links at a time: NearPt for every point, the first strictly
 /// nearer one wins, the root and the direction for the winner only.
+/// NearPt divides by the link's squared length `l²` (`fixed_lengths`) or, for
+/// an arm without fixed lengths, by the segment's own `|b − a|²`.
 fn clearances_one_link_at_a_time(
     arm: &manip_kinematics::PlanarChain,
     ws: &<manip_kinematics::PlanarChain as ArmModel<2>>::Workspace,
     points: &[Vec2],
+    fixed_lengths: bool,
 ) -> Vec<manip_kinematics::Clearance<2>> {
     (0..arm.link_count())
         .map(|link| {
             let (a0, a1) = arm.link_segment(ws, link);
             let d = a1 - a0;
-            let length_squared = d.x * d.x + d.y * d.y;
-            let inverse = if length_squared == 0.0 {
-                0.0
+            let inverse = if fixed_lengths {
+                let l = arm.link_lengths()[link];
+                inverse_or_zero(l * l)
             } else {
-                1.0 / length_squared
+                inverse_or_zero(d.x * d.x + d.y * d.y)
             };
             let mut best: Option<(usize, f64, f64)> = None;
             for (i, p) in points.iter().enumerate() {
@@ -283,6 +291,76 @@ fn clearances_one_link_at_a_time(
         .collect()
 }
 
+/// A planar chain that keeps its link lengths to itself: the default
+/// `link_inverse_squared_length`, everything else the chain's.
+struct WithoutLinkLengths(manip_kinematics::PlanarChain);
+
+impl ArmModel<2> for WithoutLinkLengths {
+    type Workspace = <manip_kinematics::PlanarChain as ArmModel<2>>::Workspace;
+
+    fn dof(&self) -> usize {
+        self.0.dof()
+    }
+
+    fn link_count(&self) -> usize {
+        self.0.link_count()
+    }
+
+    fn new_workspace(&self) -> Self::Workspace {
+        self.0.new_workspace()
+    }
+
+    fn update(
+        &self,
+        ws: &mut Self::Workspace,
+        q: &[f64],
+    ) -> Result<(), manip_kinematics::KinematicsError> {
+        self.0.update(ws, q)
+    }
+
+    fn link_segment(&self, ws: &Self::Workspace, link: usize) -> (Vec2, Vec2) {
+        self.0.link_segment(ws, link)
+    }
+
+    fn tip_position(&self, ws: &Self::Workspace) -> Vec2 {
+        self.0.tip_position(ws)
+    }
+
+    fn point_jacobian(
+        &self,
+        ws: &Self::Workspace,
+        link: usize,
+        point: &Vec2,
+        out: manip_kinematics::MatrixViewMut<'_>,
+    ) {
+        self.0.point_jacobian(ws, link, point, out);
+    }
+
+    fn jacobian_transpose_mul(
+        &self,
+        ws: &Self::Workspace,
+        link: usize,
+        point: &Vec2,
+        f: &Vec2,
+        out: &mut [f64],
+    ) {
+        self.0.jacobian_transpose_mul(ws, link, point, f, out);
+    }
+
+    fn generalized_forces(
+        &self,
+        ws: &Self::Workspace,
+        forces: &[manip_kinematics::PointForce<2>],
+        out: &mut [f64],
+    ) {
+        self.0.generalized_forces(ws, forces, out);
+    }
+
+    fn joint_limits(&self) -> &[manip_kinematics::JointLimits] {
+        self.0.joint_limits()
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(96))]
 
@@ -306,8 +384,25 @@ proptest! {
         points.push(joints[on_joint % joints.len()]);
         let mut prox = ProximityWorkspace::new(arm.link_count());
         manip_kinematics::compute_link_clearances_to_points(&arm, &ws, &points, &mut prox);
-        prop_assert_eq!(prox.clearances(), &clearances_one_link_at_a_time(&arm, &ws, &points)[..]);
+        let plain = clearances_one_link_at_a_time(&arm, &ws, &points, true);
+        prop_assert_eq!(prox.clearances(), &plain[..]);
         prop_assert_eq!(prox.clearances().len(), arm.link_count());
+        // An arm that does not give its links' lengths: the segments' own.
+        let unsized_arm = WithoutLinkLengths(arm.clone());
+        let mut by_segments = ProximityWorkspace::new(arm.link_count());
+        manip_kinematics::compute_link_clearances_to_points(&unsized_arm, &ws, &points, &mut by_segments);
+        let segments = clearances_one_link_at_a_time(&arm, &ws, &points, false);
+        prop_assert_eq!(by_segments.clearances(), &segments[..]);
+        // The two differ by the rounding of the joint positions only.
+        for (a, b) in plain.iter().zip(&segments) {
+            prop_assert_eq!(a.obstacle, b.obstacle);
+            prop_assert!((a.fraction - b.fraction).abs() <= 1e-14, "{} vs {}", a.fraction, b.fraction);
+            prop_assert!(
+                (a.distance - b.distance).abs() <= 1e-14 * (1.0 + a.distance.abs())
+                    || a.distance == b.distance,
+                "{} vs {}", a.distance, b.distance
+            );
+        }
     }
 }
 
