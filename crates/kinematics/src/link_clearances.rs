@@ -246,7 +246,7 @@ impl LinkBlock {
             dy: [0.0; BLOCK],
             inverse_length_squared: [0.0; BLOCK],
         };
-        for k in 0..BLOCK.min(links - first) {
+        let lane = |b: &mut LinkBlock, k: usize| {
             let (a0, a1) = arm.link_segment(ws, first + k);
             (b.ax[k], b.ay[k]) = (a0.x, a0.y);
             (b.dx[k], b.dy[k]) = (a1.x - a0.x, a1.y - a0.y);
@@ -260,6 +260,16 @@ impl LinkBlock {
                         1.0 / length_squared
                     }
                 });
+        };
+        if first + BLOCK <= links {
+            // A whole block: the lanes without a test between them.
+            for k in 0..BLOCK {
+                lane(&mut b, k);
+            }
+        } else {
+            for k in 0..links - first {
+                lane(&mut b, k);
+            }
         }
         b
     }
