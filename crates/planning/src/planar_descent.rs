@@ -2,12 +2,17 @@
 //!
 //! [`crate::steepest_descent_rate`] works for any [`manip_kinematics::ArmModel`]:
 //! it lists the point forces (one per usable clearance, one at the tip) and
-//! hands them to `generalized_forces`. For a [`PlanarChain`] every link's
-//! obstacle load (force and moment) is made in one loop without branches, and
-//! one backward sweep sums them with the tip's goal force; no force list is
-//! built. The operations are those of the general path, in the same order, so
-//! the rates are equal (a test holds them equal value for value on random
-//! arms, obstacles and options).
+//! hands them to `generalized_forces`. For a [`PlanarChain`] one backward
+//! sweep over the links sums the obstacle forces with the tip's goal force;
+//! no force list is built.
+//!
+//! - In absolute angles each entry is one lever times the forces beyond and
+//!   on its link (`absolute_sweep`): equal to the general path up to
+//!   rounding (a test bounds the difference by `16 ε · reach · Σ|f|`).
+//! - In relative angles every link's load (force and moment about the
+//!   origin) is made first, then summed from the tip down: the general
+//!   path's operations in its order, so the rates are equal value for value
+//!   (tested).
 
 use manip_kinematics::{
     AngleConvention, ArmModel, Clearance, PlanarChain, PlanarWorkspace, ProximityWorkspace, Vec2,
@@ -18,7 +23,8 @@ use crate::{SteepestDescentGains, SteepestDescentOptions};
 
 /// [`crate::steepest_descent_rate`] for a planar chain: writes the raw rate
 /// into `raw` and returns the goal distance `d_eg` with the schedule's gains
-/// there. `loads` is scratch of one entry per link.
+/// there. `loads` is scratch of one entry per link (used in relative
+/// angles).
 ///
 /// # Panics
 /// If `raw` or `loads` does not have `dof` entries or `proximity` was made
