@@ -253,12 +253,7 @@ impl LinkBlock {
             b.inverse_length_squared[k] = arm
                 .link_inverse_squared_length(first + k)
                 .unwrap_or_else(|| {
-                    let length_squared = b.dx[k] * b.dx[k] + b.dy[k] * b.dy[k];
-                    if length_squared == 0.0 {
-                        0.0
-                    } else {
-                        1.0 / length_squared
-                    }
+                    crate::math::reciprocal_or_zero(b.dx[k] * b.dx[k] + b.dy[k] * b.dy[k])
                 });
         };
         if first + BLOCK <= links {

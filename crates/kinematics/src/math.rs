@@ -26,6 +26,13 @@ pub fn perp(v: Vec2) -> Vec2 {
     Vec2::new(-v.y, v.x)
 }
 
+/// `1/x`, and 0 for `x = 0`: the inverse squared length of a segment with
+/// NearPt's `k = 0` for a zero-length one (Q-D2).
+#[inline]
+pub(crate) fn reciprocal_or_zero(x: f64) -> f64 {
+    if x == 0.0 { 0.0 } else { 1.0 / x }
+}
+
 /// A mutable view of an output matrix with any strides (column-major
 /// matrices, their sub-blocks, or row-major buffers): what the Jacobian
 /// methods write into. `DMatrix::as_view_mut()` converts to it.

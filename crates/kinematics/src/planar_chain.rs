@@ -99,7 +99,7 @@ impl PlanarChain {
             limits: vec![JointLimits::UNBOUNDED; link_lengths.len()],
             inverse_squared_lengths: link_lengths
                 .iter()
-                .map(|&l| inverse_squared_length(l))
+                .map(|&l| crate::math::reciprocal_or_zero(l * l))
                 .collect(),
         })
     }
@@ -213,11 +213,6 @@ impl PlanarChain {
             _ => perp(point - ws.joints[j]),
         }
     }
-}
-
-/// `1/l²`, 0 for `l = 0` (NearPt's `k = 0` for a point link, Q-D2).
-pub(crate) fn inverse_squared_length(l: f64) -> f64 {
-    if l == 0.0 { 0.0 } else { 1.0 / (l * l) }
 }
 
 pub(crate) fn check_limits(limits: &[JointLimits], dof: usize) -> Result<(), KinematicsError> {
