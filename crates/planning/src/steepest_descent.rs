@@ -250,11 +250,27 @@ pub fn steepest_descent_rate<const D: usize, A: ArmModel<D>>(
     raw: &mut [f64],
     forces: &mut Vec<PointForce<D>>,
 ) -> f64 {
+    scheduled_rate(arm, ws, goal, proximity, gains, *options, raw, forces).distance
+}
+
+/// [`steepest_descent_rate`], returning the goal distance with the
+/// schedule's gains there (for the planner's report).
+pub(crate) fn scheduled_rate<const D: usize, A: ArmModel<D>>(
+    arm: &A,
+    ws: &A::Workspace,
+    goal: &VecD<D>,
+    proximity: &ProximityWorkspace<D>,
+    gains: &SteepestDescentGains,
+    options: SteepestDescentOptions,
+    raw: &mut [f64],
+    forces: &mut Vec<PointForce<D>>,
+) -> ScheduledGoal {
     forces.clear();
     let tip = arm.tip_position(ws);
     let offset = tip - goal;
     let deg = offset.norm();
-    let (goal_gain, obstacle_gain) = schedule(deg, gains, options.gain_schedule);
+    let scheduled = ScheduledGoal::at(deg, gains, options.gain_schedule);
+    let (goal_gain, obstacle_gain) = (scheduled.goal_gain, scheduled.obstacle_gain);
     if obstacle_gain != 0.0 && gains.k2 != 0.0 {
         let links = match options.obstacle_terms {
             ObstacleTerms::AllLinks => proximity.clearances().len(),
@@ -286,5 +302,5 @@ pub fn steepest_descent_rate<const D: usize, A: ArmModel<D>>(
         });
     }
     arm.generalized_forces(ws, forces, raw);
-    deg
+    scheduled
 }

@@ -4,7 +4,7 @@
 //!
 //! Each step has the same state semantics as the pseudo-inverse planner
 //! (Q-P9): advance `q_d` with the previous rate and acceleration; geometry at
-//! the advanced `q_d`; the raw rate `u_n` of [`steepest_descent_rate`]; the
+//! the advanced `q_d`; the raw rate `u_n` of [`crate::steepest_descent_rate`]; the
 //! Tustin filter `q̇_n = ((2 − a dt) q̇_{n−1} + a dt (u_n + u_{n−1}))/(2 + a dt)`
 //! with the raw rate kept as persistent state (Q-S1), or `q̇_n = u_n` without
 //! filter; `q̈_n = (q̇_n − q̇_{n−1})/dt`.
@@ -17,8 +17,8 @@ use manip_kinematics::{
 use crate::error::{PlanningError, check_finite, check_positive};
 use crate::planar_descent::planar_steepest_descent_rate;
 use crate::profiles::tustin_lowpass;
-use crate::steepest_descent::{ObstacleTerms, ScheduledGoal};
-use crate::{PlannerState, SteepestDescentGains, SteepestDescentOptions, steepest_descent_rate};
+use crate::steepest_descent::{ObstacleTerms, ScheduledGoal, scheduled_rate};
+use crate::{PlannerState, SteepestDescentGains, SteepestDescentOptions};
 
 /// What a step found, at the advanced configuration.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -61,7 +61,8 @@ pub struct SteepestDescentPlanner<A: ArmModel<D>, const D: usize> {
     proximity: ProximityWorkspace<D>,
     raw: Vec<f64>,
     forces: Vec<PointForce<D>>,
-    /// Scratch of the planar rate: each link's obstacle force and moment.
+    /// Scratch of the planar rate in relative angles: each link's obstacle
+    /// force and moment.
     loads: Vec<(Vec2, f64)>,
     report: SteepestDescentReport,
 }
@@ -269,17 +270,16 @@ impl SteepestDescentPlanner<SpatialChain, 3> {
             obstacles,
             &mut self.proximity,
         );
-        let deg = steepest_descent_rate(
+        let goal = scheduled_rate(
             &self.arm,
             &self.ws,
             goal,
             &self.proximity,
             &self.gains,
-            &self.options,
+            self.options,
             &mut self.raw,
             &mut self.forces,
         );
-        let goal = ScheduledGoal::at(deg, &self.gains, self.options.gain_schedule);
         self.finish(state, goal, !obstacles.is_empty())?;
         Ok(&self.report)
     }
