@@ -393,14 +393,33 @@ proptest! {
         manip_kinematics::compute_link_clearances_to_points(&unsized_arm, &ws, &points, &mut by_segments);
         let segments = clearances_one_link_at_a_time(&arm, &ws, &points, false);
         prop_assert_eq!(by_segments.clearances(), &segments[..]);
-        // The two differ by the rounding of the joint positions only.
-        for (a, b) in plain.iter().zip(&segments) {
+        // The two differ by the rounding of the joint positions only: the
+        // projections `t/l²` and `t/|b − a|²` of the winner differ by
+        // `|t|·|1/l² − 1/|b − a|²|` and their own rounding (the clamp does
+        // not widen it), and the distances by the segment's length times
+        // that, and the rounding of a few products of the coordinates.
+        for (link, (a, b)) in plain.iter().zip(&segments).enumerate() {
             prop_assert_eq!(a.obstacle, b.obstacle);
-            prop_assert!((a.fraction - b.fraction).abs() <= 1e-14, "{} vs {}", a.fraction, b.fraction);
+            let Some(i) = a.obstacle else {
+                prop_assert_eq!(a, b);
+                continue;
+            };
+            let (a0, a1) = arm.link_segment(&ws, link);
+            let (d, p) = (a1 - a0, points[i] - a0);
+            let t = p.dot(&d);
+            let l = arm.link_lengths()[link];
+            let (by_length, by_segment) = (inverse_or_zero(l * l), inverse_or_zero(d.norm_squared()));
+            let eps = f64::EPSILON;
+            let fraction_bound = t.abs() * (by_length - by_segment).abs()
+                + 2.0 * eps * t.abs() * by_length.max(by_segment);
             prop_assert!(
-                (a.distance - b.distance).abs() <= 1e-14 * (1.0 + a.distance.abs())
-                    || a.distance == b.distance,
-                "{} vs {}", a.distance, b.distance
+                (a.fraction - b.fraction).abs() <= fraction_bound,
+                "link {link}: {} vs {} (bound {fraction_bound:e})", a.fraction, b.fraction
+            );
+            let distance_bound = d.norm() * fraction_bound + 8.0 * eps * (d.norm() + p.norm());
+            prop_assert!(
+                (a.distance - b.distance).abs() <= distance_bound,
+                "link {link}: {} vs {} (bound {distance_bound:e})", a.distance, b.distance
             );
         }
     }
