@@ -4,7 +4,14 @@
 //!   all links) on the 8-link arm, from a mid-run state of the reference
 //!   scenario: advance, kinematics, clearances, gradient, filter.
 //! - `panda/step`: the same on the Panda with a ball obstacle and capsule links.
+//!
+//! Each timed step first restores its start state (a few 16-byte moves; see
+//! `support/saved_state.rs`).
 #![allow(missing_docs)]
+
+mod support {
+    pub mod saved_state;
+}
 
 use std::hint::black_box;
 
@@ -14,14 +21,9 @@ use manip_planning::{
     PlannerState, SteepestDescentGains, SteepestDescentOptions, SteepestDescentPlanner,
 };
 
-const GAINS: SteepestDescentGains = SteepestDescentGains::THESIS_REFERENCE;
+use support::saved_state::SavedState;
 
-fn restore(state: &mut PlannerState, from: &PlannerState) {
-    state.q.copy_from_slice(&from.q);
-    state.dq.copy_from_slice(&from.dq);
-    state.ddq.copy_from_slice(&from.ddq);
-    state.raw_rate.copy_from_slice(&from.raw_rate);
-}
+const GAINS: SteepestDescentGains = SteepestDescentGains::THESIS_REFERENCE;
 
 fn planar8(c: &mut Criterion) {
     let mut planner = SteepestDescentPlanner::new(
@@ -31,16 +33,16 @@ fn planar8(c: &mut Criterion) {
         0.01,
     )
     .unwrap();
-    let mut saved = PlannerState::at_rest(&manip_models::THESIS_8LINK_Q0);
+    let mut state = PlannerState::at_rest(&manip_models::THESIS_8LINK_Q0);
     let goal = Vec2::new(0.545, 0.94);
     let obstacles = [Vec2::new(0.865, 0.692), Vec2::new(0.325, 0.797)];
     for _ in 0..150 {
-        planner.step(&mut saved, &goal, &obstacles).unwrap();
+        planner.step(&mut state, &goal, &obstacles).unwrap();
     }
-    let mut state = saved.clone();
+    let saved = SavedState::<8>::of(&state);
     c.bench_function("planar8/thesis_step", |b| {
         b.iter(|| {
-            restore(&mut state, &saved);
+            saved.restore(&mut state);
             black_box(
                 planner
                     .step(&mut state, black_box(&goal), black_box(&obstacles))
@@ -59,14 +61,14 @@ fn panda(c: &mut Criterion) {
         0.01,
     )
     .unwrap();
-    let saved = PlannerState::at_rest(&[0.1, -0.4, 0.3, -2.0, 0.2, 1.6, 0.7]);
-    let mut state = saved.clone();
+    let mut state = PlannerState::at_rest(&[0.1, -0.4, 0.3, -2.0, 0.2, 1.6, 0.7]);
+    let saved = SavedState::<7>::of(&state);
     let goal = Vec3::new(0.45, 0.1, 0.4);
     let ball = [SpatialObstacle::ball(Vec3::new(0.3, -0.2, 0.5), 0.08).unwrap()];
     let radii = [0.05; 7];
     c.bench_function("panda/step", |b| {
         b.iter(|| {
-            restore(&mut state, &saved);
+            saved.restore(&mut state);
             black_box(
                 planner
                     .step(&mut state, black_box(&goal), &ball, &radii)

@@ -7,7 +7,14 @@
 //!   coordinates, closed-form inverse.
 //! - `panda/two_tasks_adaptive`: Panda, kinematics + 6-row tip frame task +
 //!   3-row avoidance task at the closest point to a ball, adaptive inverse.
+//!
+//! Each timed step first restores its start state (a few 16-byte moves; see
+//! `support/saved_state.rs`).
 #![allow(missing_docs)]
+
+mod support {
+    pub mod saved_state;
+}
 
 use std::hint::black_box;
 
@@ -22,6 +29,7 @@ use manip_planning::{
     TaskPrioritySettings, TaskRows,
 };
 use nalgebra::{Rotation3, Translation3};
+use support::saved_state::SavedState;
 
 const GAINS: PseudoInverseGains = PseudoInverseGains::THESIS_REFERENCE;
 
@@ -42,12 +50,6 @@ fn mid_run(preset: Preset) -> (PseudoInversePlanner, PlannerState) {
     (planner, state)
 }
 
-fn restore(state: &mut PlannerState, from: &PlannerState) {
-    state.q.copy_from_slice(&from.q);
-    state.dq.copy_from_slice(&from.dq);
-    state.ddq.copy_from_slice(&from.ddq);
-}
-
 fn planar8(c: &mut Criterion) {
     let goal = Vec2::new(0.545, 0.94);
     let obstacles = [Vec2::new(0.865, 0.692), Vec2::new(0.325, 0.797)];
@@ -55,11 +57,11 @@ fn planar8(c: &mut Criterion) {
         ("planar8/thesis_step_corrected", Preset::Corrected),
         ("planar8/thesis_step_code", Preset::ThesisCode),
     ] {
-        let (mut planner, saved) = mid_run(preset);
-        let mut state = saved.clone();
+        let (mut planner, mut state) = mid_run(preset);
+        let saved = SavedState::<8>::of(&state);
         c.bench_function(id, |b| {
             b.iter(|| {
-                restore(&mut state, &saved);
+                saved.restore(&mut state);
                 black_box(
                     planner
                         .step(&mut state, black_box(&goal), black_box(&obstacles))

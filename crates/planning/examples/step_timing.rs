@@ -12,6 +12,9 @@
 //! cargo run --release -p manip-planning --example step_timing -- scaling
 //! ```
 
+#[path = "../benches/support/saved_state.rs"]
+mod saved_state;
+
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -20,6 +23,7 @@ use manip_planning::{
     PlannerState, Preset, PseudoInverseGains, PseudoInverseOptions, PseudoInversePlanner,
     SteepestDescentGains, SteepestDescentOptions, SteepestDescentPlanner,
 };
+use saved_state::SavedState;
 
 const PI_GAINS: PseudoInverseGains = PseudoInverseGains::THESIS_REFERENCE;
 
@@ -31,18 +35,19 @@ const STEPS_PER_BATCH: usize = 50_000;
 const WARM_UP_STEPS: usize = 150;
 
 /// The fastest mean time (ns) over the batches of `step`, each step from the
-/// state `saved` (restored before every step, as the benches do).
-fn fastest_mean(saved: &PlannerState, mut step: impl FnMut(&mut PlannerState) -> f64) -> f64 {
-    let mut state = saved.clone();
+/// state `saved` (restored into `state` before every step, as the benches
+/// do).
+fn fastest_mean<const N: usize>(
+    saved: &SavedState<N>,
+    state: &mut PlannerState,
+    mut step: impl FnMut(&mut PlannerState) -> f64,
+) -> f64 {
     let mut best = f64::INFINITY;
     for _ in 0..BATCHES {
         let start = Instant::now();
         for _ in 0..STEPS_PER_BATCH {
-            state.q.copy_from_slice(&saved.q);
-            state.dq.copy_from_slice(&saved.dq);
-            state.ddq.copy_from_slice(&saved.ddq);
-            state.raw_rate.copy_from_slice(&saved.raw_rate);
-            black_box(step(&mut state));
+            saved.restore(state);
+            black_box(step(state));
         }
         best = best.min(start.elapsed().as_secs_f64() * 1e9 / STEPS_PER_BATCH as f64);
     }
@@ -50,16 +55,25 @@ fn fastest_mean(saved: &PlannerState, mut step: impl FnMut(&mut PlannerState) ->
 }
 
 /// The mid-run state of `step` from rest at `q` (the benches' start), then
-/// [`fastest_mean`] of `step` from it.
-fn time_from_mid_run(q: &[f64], mut step: impl FnMut(&mut PlannerState) -> f64) -> f64 {
-    let mut saved = PlannerState::at_rest(q);
+/// [`fastest_mean`] of `step` from it, for an arm of `N` coordinates.
+fn time_from_mid_run<const N: usize>(
+    q: &[f64; N],
+    mut step: impl FnMut(&mut PlannerState) -> f64,
+) -> f64 {
+    let mut state = PlannerState::at_rest(q);
     for _ in 0..WARM_UP_STEPS {
-        step(&mut saved);
+        step(&mut state);
     }
-    fastest_mean(&saved, step)
+    let saved = SavedState::<N>::of(&state);
+    fastest_mean(&saved, &mut state, step)
 }
 
-fn pseudo_inverse(arm: &PlanarChain, q: &[f64], preset: Preset, obstacles: &[Vec2]) -> f64 {
+fn pseudo_inverse<const N: usize>(
+    arm: &PlanarChain,
+    q: &[f64; N],
+    preset: Preset,
+    obstacles: &[Vec2],
+) -> f64 {
     let goal = Vec2::new(0.545, 0.94);
     let options = PseudoInverseOptions::preset(preset);
     let mut planner =
@@ -72,7 +86,7 @@ fn pseudo_inverse(arm: &PlanarChain, q: &[f64], preset: Preset, obstacles: &[Vec
     })
 }
 
-fn steepest_descent(arm: &PlanarChain, q: &[f64], obstacles: &[Vec2]) -> f64 {
+fn steepest_descent<const N: usize>(arm: &PlanarChain, q: &[f64; N], obstacles: &[Vec2]) -> f64 {
     let goal = Vec2::new(0.545, 0.94);
     let options = SteepestDescentOptions::default();
     let mut planner =
@@ -85,27 +99,33 @@ fn steepest_descent(arm: &PlanarChain, q: &[f64], obstacles: &[Vec2]) -> f64 {
     })
 }
 
+/// The steepest-descent step for `N` equal links (2 m in all) among 0, 2
+/// and 8 obstacle points, as a row of the table.
+fn scaling_row<const N: usize>() -> String {
+    let lengths = [2.0 / N as f64; N];
+    let arm =
+        PlanarChain::new(&lengths, Vec2::zeros(), AngleConvention::Absolute).expect("valid arm");
+    let q: [f64; N] = std::array::from_fn(|i| 1.8 - 2.7 * i as f64 / N as f64);
+    let times: Vec<String> = [0_usize, 2, 8]
+        .iter()
+        .map(|&p| {
+            let obstacles: Vec<Vec2> = (0..p)
+                .map(|i| Vec2::new(0.3 + 0.07 * i as f64, 0.8 - 0.03 * i as f64))
+                .collect();
+            format!("{:>8.1}", steepest_descent(&arm, &q, &obstacles))
+        })
+        .collect();
+    format!("{N:>4} {}", times.join(" "))
+}
+
 /// The steepest-descent step for `n` equal links (2 m in all) among `p`
 /// obstacle points.
 fn scaling() {
     println!("steepest-descent step, n equal links, p obstacle points (ns):");
     println!("{:>4} {:>8} {:>8} {:>8}", "n", "p = 0", "p = 2", "p = 8");
-    for n in [4_usize, 8, 16] {
-        let lengths = vec![2.0 / n as f64; n];
-        let arm = PlanarChain::new(&lengths, Vec2::zeros(), AngleConvention::Absolute)
-            .expect("valid arm");
-        let q: Vec<f64> = (0..n).map(|i| 1.8 - 2.7 * i as f64 / n as f64).collect();
-        let times: Vec<String> = [0_usize, 2, 8]
-            .iter()
-            .map(|&p| {
-                let obstacles: Vec<Vec2> = (0..p)
-                    .map(|i| Vec2::new(0.3 + 0.07 * i as f64, 0.8 - 0.03 * i as f64))
-                    .collect();
-                format!("{:>8.1}", steepest_descent(&arm, &q, &obstacles))
-            })
-            .collect();
-        println!("{n:>4} {}", times.join(" "));
-    }
+    println!("{}", scaling_row::<4>());
+    println!("{}", scaling_row::<8>());
+    println!("{}", scaling_row::<16>());
 }
 
 fn main() {
