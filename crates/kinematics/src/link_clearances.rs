@@ -124,8 +124,8 @@ pub fn compute_link_clearances<A: ArmModel<2>>(
 /// ([`ArmModel::link_inverse_squared_length`]; a [`crate::PlanarChain`] does),
 /// instead of by the segment's `|b − a|²`. The two differ by the rounding of
 /// the joint positions only (a test bounds the difference), and the constant
-/// saves the division that the query would otherwise wait for (−7 ns on
-/// either planner's step). Results therefore equal those of
+/// saves the division that the query would otherwise wait for (measured in
+/// `docs/steepest-descent.md`). Results therefore equal those of
 /// [`compute_link_clearances`] with point obstacles up to rounding, not bit
 /// for bit.
 ///
@@ -145,8 +145,8 @@ pub fn compute_link_clearances_to_points<A: ArmModel<2>>(
 /// clearances are filled, and [`ProximityWorkspace::order`] stays as it was
 /// until [`ProximityWorkspace::sort_links`] is called. For a caller that
 /// needs the order only later in its step: the sort then runs where it does
-/// not hold up the work on the clearances (the steepest-descent planner's
-/// step is about 4 ns faster so).
+/// not hold up the work on the clearances (the steepest-descent planner
+/// does so).
 ///
 /// # Panics
 /// If `out` was made for another number of links.
@@ -321,7 +321,8 @@ impl BlockNearest {
                 Some(&obstacle_point) => {
                     // Field by field: `slot.link` is `link` already (see
                     // `ProximityWorkspace::clearances`), and not writing it
-                    // again saves the step 3 ns.
+                    // again makes the planner steps faster
+                    // (`docs/steepest-descent.md`).
                     debug_assert_eq!(slot.link, link, "slot of another link");
                     let arm_point = Vec2::new(sx[k], sy[k]);
                     slot.distance = distance[k];
