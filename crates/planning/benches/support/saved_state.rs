@@ -42,14 +42,14 @@ impl<const N: usize> SavedState<N> {
     /// If a vector of `state` does not have `N` entries.
     #[inline]
     pub fn restore(&self, state: &mut PlannerState) {
-        *array(&mut state.q) = self.q;
-        *array(&mut state.dq) = self.dq;
-        *array(&mut state.ddq) = self.ddq;
-        *array(&mut state.raw_rate) = self.raw_rate;
+        *as_array_mut(&mut state.q) = self.q;
+        *as_array_mut(&mut state.dq) = self.dq;
+        *as_array_mut(&mut state.ddq) = self.ddq;
+        *as_array_mut(&mut state.raw_rate) = self.raw_rate;
     }
 }
 
-/// `v` as an array of `N` entries.
-fn array<const N: usize>(v: &mut [f64]) -> &mut [f64; N] {
+/// `v` as an array of `N` entries, to be written whole.
+fn as_array_mut<const N: usize>(v: &mut [f64]) -> &mut [f64; N] {
     v.try_into().expect("a state of N coordinates")
 }
