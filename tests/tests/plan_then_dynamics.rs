@@ -25,14 +25,16 @@ fn panda_plan() -> Vec<PlannerState> {
         },
         ..PseudoInverseOptions::default()
     };
-    let mut planner =
-        PseudoInversePlanner::new(manip::models::panda(), gains, options, 0.01).unwrap();
+    let arm = manip::models::panda();
+    let mut planner = PseudoInversePlanner::new(&arm, gains, options, 0.01).unwrap();
     let ball = [SpatialObstacle::ball(Vec3::new(0.55, 0.0, 0.3), 0.08).unwrap()];
     let mut state = PlannerState::at_rest(&[0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.8]);
     let goal = Vec3::new(0.45, -0.25, 0.35);
     let mut plan = Vec::new();
     for _ in 0..300 {
-        planner.step(&mut state, &goal, &ball, &[0.04; 7]).unwrap();
+        planner
+            .step_among_solids(&mut state, &goal, &ball, &[0.04; 7])
+            .unwrap();
         plan.push(state.clone());
     }
     assert!(planner.report().goal_distance < 0.05);

@@ -11,7 +11,8 @@ use manip::planning::{
 fn main() -> Result<(), manip::planning::PlanningError> {
     let gains = PseudoInverseGains::THESIS_REFERENCE;
     let arm = manip::models::thesis_8link();
-    let mut planner = PseudoInversePlanner::new(arm, gains, PseudoInverseOptions::default(), 0.01)?;
+    let mut planner =
+        PseudoInversePlanner::new(&arm, gains, PseudoInverseOptions::default(), 0.01)?;
     let mut state = PlannerState::at_rest(&manip::models::THESIS_8LINK_Q0);
     let goal = Vec2::new(0.545, 0.94);
     let obstacles = [Vec2::new(0.865, 0.692), Vec2::new(0.325, 0.797)];
@@ -20,7 +21,7 @@ fn main() -> Result<(), manip::planning::PlanningError> {
         "t (s)", "d_eg (m)", "d_co (m)", "link"
     );
     for step in 0..600_u32 {
-        let report = planner.step(&mut state, &goal, &obstacles)?;
+        let report = planner.step_among_points(&mut state, &goal, &obstacles)?;
         if step % 50 == 0 || step == 599 {
             println!(
                 "{:>6.2} {:>12.3e} {:>12.4} {:>8}",

@@ -56,12 +56,13 @@
 //!     inverse: InverseMethod::Adaptive { max_damping: 0.05, threshold: 0.05 },
 //!     ..PseudoInverseOptions::default()
 //! };
-//! let mut planner = PseudoInversePlanner::new(manip::models::thesis_4link(), gains, options, 0.01)?;
+//! let arm = manip::models::thesis_4link();
+//! let mut planner = PseudoInversePlanner::new(&arm, gains, options, 0.01)?;
 //! let mut state = PlannerState::at_rest(&[0.3, 0.9, 1.5, 2.0]);
 //! let (goal, obstacle) = (Vec2::new(0.1, 0.55), [Vec2::new(0.25, 0.45)]);
 //! let (mut closest, mut peak) = (f64::INFINITY, 0.0f64);
 //! for _ in 0..400 {
-//!     let report = planner.step(&mut state, &goal, &obstacle)?;
+//!     let report = planner.step_among_points(&mut state, &goal, &obstacle)?;
 //!     closest = closest.min(report.clearance);
 //!     peak = state.dq.iter().fold(peak, |p, v| p.max(v.abs()));
 //! }
@@ -83,13 +84,14 @@
 //! use manip::dynamics::{Integrator, Plant};
 //! # let gains = PseudoInverseGains { k1: 0.3, k2: 0.2, k3: 0.2, k4: 0.2, dta: 0.05, dug: 0.15, dsoi: 0.4 };
 //! # let options = PseudoInverseOptions { inverse: InverseMethod::Adaptive { max_damping: 0.05, threshold: 0.05 }, ..PseudoInverseOptions::default() };
-//! # let mut planner = PseudoInversePlanner::new(manip::models::thesis_4link(), gains, options, 0.01)?;
+//! # let arm = manip::models::thesis_4link();
+//! # let mut planner = PseudoInversePlanner::new(&arm, gains, options, 0.01)?;
 //! # let mut state = PlannerState::at_rest(&[0.3, 0.9, 1.5, 2.0]);
 //! # let (goal, obstacle) = (Vec2::new(0.1, 0.55), [Vec2::new(0.25, 0.45)]);
 //! // Record the plan at the planner's 10 ms period.
 //! let mut plan = vec![state.clone()];
 //! for _ in 0..400 {
-//!     planner.step(&mut state, &goal, &obstacle)?;
+//!     planner.step_among_points(&mut state, &goal, &obstacle)?;
 //!     plan.push(state.clone());
 //! }
 //! // The controller runs at 1 ms between planner samples: interpolate q and q̇

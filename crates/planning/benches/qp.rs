@@ -14,7 +14,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use manip_kinematics::{JointLimits, PlanarChain, SpatialObstacle, Vec2, Vec3};
 use manip_planning::{
     InverseMethod, PlannerState, PseudoInverseGains, PseudoInverseOptions, PseudoInversePlanner,
-    QpOptions,
+    QpOptions, TaskResolver,
 };
 
 const GAINS: PseudoInverseGains = PseudoInverseGains::THESIS_REFERENCE;
@@ -34,27 +34,31 @@ fn limited_8link() -> PlanarChain {
 }
 
 fn planar8(c: &mut Criterion) {
+    let arm = limited_8link();
     let mut planner = PseudoInversePlanner::new(
-        limited_8link(),
+        &arm,
         GAINS,
-        PseudoInverseOptions::default(),
+        PseudoInverseOptions {
+            resolver: TaskResolver::Qp(QpOptions::default()),
+            ..PseudoInverseOptions::default()
+        },
         0.01,
     )
-    .unwrap()
-    .with_qp(QpOptions::default())
     .unwrap();
     let goal = Vec2::new(0.545, 0.94);
     let obstacles = [Vec2::new(0.865, 0.692), Vec2::new(0.325, 0.797)];
     let mut state = PlannerState::at_rest(&manip_models::THESIS_8LINK_Q0);
     for _ in 0..200 {
-        planner.step(&mut state, &goal, &obstacles).unwrap();
+        planner
+            .step_among_points(&mut state, &goal, &obstacles)
+            .unwrap();
     }
     let mid = state.clone();
     c.bench_function("planar8/qp_two_levels", |b| {
         b.iter(|| {
             state.clone_from(&mid);
             planner
-                .step(&mut state, black_box(&goal), black_box(&obstacles))
+                .step_among_points(&mut state, black_box(&goal), black_box(&obstacles))
                 .unwrap();
         });
     });
@@ -78,22 +82,26 @@ fn panda(c: &mut Criterion) {
         safety_distance: 0.02,
         ..QpOptions::default()
     };
-    let mut planner = PseudoInversePlanner::new(manip_models::panda(), gains, options, 0.01)
-        .unwrap()
-        .with_qp(qp)
-        .unwrap();
+    let arm = manip_models::panda();
+    let options = PseudoInverseOptions {
+        resolver: TaskResolver::Qp(qp),
+        ..options
+    };
+    let mut planner = PseudoInversePlanner::new(&arm, gains, options, 0.01).unwrap();
     let ball = [SpatialObstacle::ball(Vec3::new(0.55, 0.0, 0.3), 0.08).unwrap()];
     let goal = Vec3::new(0.45, -0.25, 0.35);
     let mut state = PlannerState::at_rest(&[0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.8]);
     for _ in 0..100 {
-        planner.step(&mut state, &goal, &ball, &[0.04; 7]).unwrap();
+        planner
+            .step_among_solids(&mut state, &goal, &ball, &[0.04; 7])
+            .unwrap();
     }
     let mid = state.clone();
     c.bench_function("panda/qp_two_levels", |b| {
         b.iter(|| {
             state.clone_from(&mid);
             planner
-                .step(&mut state, black_box(&goal), black_box(&ball), &[0.04; 7])
+                .step_among_solids(&mut state, black_box(&goal), black_box(&ball), &[0.04; 7])
                 .unwrap();
         });
     });

@@ -26,18 +26,16 @@ use support::saved_state::SavedState;
 const GAINS: SteepestDescentGains = SteepestDescentGains::THESIS_REFERENCE;
 
 fn planar8(c: &mut Criterion) {
-    let mut planner = SteepestDescentPlanner::new(
-        manip_models::thesis_8link(),
-        GAINS,
-        SteepestDescentOptions::default(),
-        0.01,
-    )
-    .unwrap();
+    let arm = manip_models::thesis_8link();
+    let mut planner =
+        SteepestDescentPlanner::new(&arm, GAINS, SteepestDescentOptions::default(), 0.01).unwrap();
     let mut state = PlannerState::at_rest(&manip_models::THESIS_8LINK_Q0);
     let goal = Vec2::new(0.545, 0.94);
     let obstacles = [Vec2::new(0.865, 0.692), Vec2::new(0.325, 0.797)];
     for _ in 0..150 {
-        planner.step(&mut state, &goal, &obstacles).unwrap();
+        planner
+            .step_among_points(&mut state, &goal, &obstacles)
+            .unwrap();
     }
     let saved = SavedState::<8>::of(&state);
     c.bench_function("planar8/thesis_step", |b| {
@@ -45,7 +43,7 @@ fn planar8(c: &mut Criterion) {
             saved.restore(&mut state);
             black_box(
                 planner
-                    .step(&mut state, black_box(&goal), black_box(&obstacles))
+                    .step_among_points(&mut state, black_box(&goal), black_box(&obstacles))
                     .unwrap()
                     .goal_distance,
             )
@@ -54,13 +52,9 @@ fn planar8(c: &mut Criterion) {
 }
 
 fn panda(c: &mut Criterion) {
-    let mut planner = SteepestDescentPlanner::new(
-        manip_models::panda(),
-        GAINS,
-        SteepestDescentOptions::default(),
-        0.01,
-    )
-    .unwrap();
+    let arm = manip_models::panda();
+    let mut planner =
+        SteepestDescentPlanner::new(&arm, GAINS, SteepestDescentOptions::default(), 0.01).unwrap();
     let mut state = PlannerState::at_rest(&[0.1, -0.4, 0.3, -2.0, 0.2, 1.6, 0.7]);
     let saved = SavedState::<7>::of(&state);
     let goal = Vec3::new(0.45, 0.1, 0.4);
@@ -71,7 +65,7 @@ fn panda(c: &mut Criterion) {
             saved.restore(&mut state);
             black_box(
                 planner
-                    .step(&mut state, black_box(&goal), &ball, &radii)
+                    .step_among_solids(&mut state, black_box(&goal), &ball, &radii)
                     .unwrap()
                     .goal_distance,
             )

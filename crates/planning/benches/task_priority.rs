@@ -20,7 +20,7 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use manip_kinematics::{
-    ArmModel, Pose3, ProximityWorkspace, SpatialObstacle, Vec2, Vec3,
+    ArmModel, PlanarChain, Pose3, ProximityWorkspace, SpatialObstacle, Vec2, Vec3,
     compute_spatial_link_clearances,
 };
 use manip_planning::{
@@ -33,45 +33,43 @@ use support::saved_state::SavedState;
 
 const GAINS: PseudoInverseGains = PseudoInverseGains::THESIS_REFERENCE;
 
-fn mid_run(preset: Preset) -> (PseudoInversePlanner, PlannerState) {
-    let mut planner = PseudoInversePlanner::new(
-        manip_models::thesis_8link(),
-        GAINS,
-        PseudoInverseOptions::preset(preset),
-        0.01,
-    )
-    .unwrap();
+fn mid_run(arm: &PlanarChain, preset: Preset) -> (PseudoInversePlanner<'_>, PlannerState) {
+    let mut planner =
+        PseudoInversePlanner::new(arm, GAINS, PseudoInverseOptions::preset(preset), 0.01).unwrap();
     let mut state = PlannerState::at_rest(&manip_models::THESIS_8LINK_Q0);
     let goal = Vec2::new(0.545, 0.94);
     let obstacles = [Vec2::new(0.865, 0.692), Vec2::new(0.325, 0.797)];
     for _ in 0..150 {
-        planner.step(&mut state, &goal, &obstacles).unwrap();
+        planner
+            .step_among_points(&mut state, &goal, &obstacles)
+            .unwrap();
     }
     (planner, state)
 }
 
 fn planar8(c: &mut Criterion) {
+    let arm = manip_models::thesis_8link();
     let goal = Vec2::new(0.545, 0.94);
     let obstacles = [Vec2::new(0.865, 0.692), Vec2::new(0.325, 0.797)];
     for (id, preset) in [
         ("planar8/thesis_step_corrected", Preset::Corrected),
         ("planar8/thesis_step_code", Preset::ThesisCode),
     ] {
-        let (mut planner, mut state) = mid_run(preset);
+        let (mut planner, mut state) = mid_run(&arm, preset);
         let saved = SavedState::<8>::of(&state);
         c.bench_function(id, |b| {
             b.iter(|| {
                 saved.restore(&mut state);
                 black_box(
                     planner
-                        .step(&mut state, black_box(&goal), black_box(&obstacles))
+                        .step_among_points(&mut state, black_box(&goal), black_box(&obstacles))
                         .unwrap()
                         .goal_distance,
                 )
             });
         });
     }
-    let (planner, _) = mid_run(Preset::Corrected);
+    let (planner, _) = mid_run(&arm, Preset::Corrected);
     let tasks = [planner.task(0).clone(), planner.task(1).clone()];
     let settings = TaskPrioritySettings {
         null_update: NullSpaceUpdate::Eq,

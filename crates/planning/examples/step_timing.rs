@@ -77,10 +77,10 @@ fn pseudo_inverse<const N: usize>(
     let goal = Vec2::new(0.545, 0.94);
     let options = PseudoInverseOptions::preset(preset);
     let mut planner =
-        PseudoInversePlanner::new(arm.clone(), PI_GAINS, options, 0.01).expect("valid planner");
+        PseudoInversePlanner::new(arm, PI_GAINS, options, 0.01).expect("valid planner");
     time_from_mid_run(q, |state| {
         planner
-            .step(state, black_box(&goal), black_box(obstacles))
+            .step_among_points(state, black_box(&goal), black_box(obstacles))
             .expect("a finite step")
             .goal_distance
     })
@@ -90,10 +90,10 @@ fn steepest_descent<const N: usize>(arm: &PlanarChain, q: &[f64; N], obstacles: 
     let goal = Vec2::new(0.545, 0.94);
     let options = SteepestDescentOptions::default();
     let mut planner =
-        SteepestDescentPlanner::new(arm.clone(), SD_GAINS, options, 0.01).expect("valid planner");
+        SteepestDescentPlanner::new(arm, SD_GAINS, options, 0.01).expect("valid planner");
     time_from_mid_run(q, |state| {
         planner
-            .step(state, black_box(&goal), black_box(obstacles))
+            .step_among_points(state, black_box(&goal), black_box(obstacles))
             .expect("a finite step")
             .goal_distance
     })

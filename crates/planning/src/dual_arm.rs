@@ -4,7 +4,10 @@
 use manip_kinematics::{ArmModel, PlanarChain, PlanarWorkspace, Vec2};
 
 use crate::error::PlanningError;
-use crate::{PlannerState, PseudoInversePlanner, PseudoInverseReport};
+use crate::planner::check_arm_count;
+use crate::{
+    Environment, Planner, PlannerState, PseudoInversePlanner, PseudoInverseReport, StepReport,
+};
 
 /// Number of obstacle points [`arm_as_obstacle_points`] writes for an arm of
 /// `links` links.
@@ -47,24 +50,28 @@ pub fn arm_as_obstacle_points(
 /// Two pseudo-inverse planners stepped together. Each step both arms use the
 /// other arm's configuration from the start of the step (a Jacobi update),
 /// placed in front of their own obstacle points.
+///
+/// Through the [`Planner`] trait, arm `k` takes its goal and its own
+/// obstacles from `environments[k]`.
 #[derive(Debug, Clone)]
-pub struct DualArmPlanner {
-    planners: [PseudoInversePlanner; 2],
+pub struct DualArmPlanner<'a> {
+    planners: [PseudoInversePlanner<'a>; 2],
     points_per_link: usize,
     other_ws: [PlanarWorkspace; 2],
     obstacles: [Vec<Vec2>; 2],
+    reports: [StepReport; 2],
 }
 
-impl DualArmPlanner {
+impl<'a> DualArmPlanner<'a> {
     /// Two planners; `points_per_link` points of each arm are obstacles for
     /// the other.
     ///
     /// # Errors
     /// `points_per_link == 0`.
     pub fn new(
-        planners: [PseudoInversePlanner; 2],
+        planners: [PseudoInversePlanner<'a>; 2],
         points_per_link: usize,
-    ) -> Result<DualArmPlanner, PlanningError> {
+    ) -> Result<DualArmPlanner<'a>, PlanningError> {
         if points_per_link == 0 {
             return Err(PlanningError::InvalidSetting {
                 name: "points_per_link",
@@ -91,11 +98,12 @@ impl DualArmPlanner {
             points_per_link,
             other_ws,
             obstacles,
+            reports: [StepReport::NONE; 2],
         })
     }
 
     /// The two planners.
-    pub fn planners(&self) -> &[PseudoInversePlanner; 2] {
+    pub fn planners(&self) -> &[PseudoInversePlanner<'a>; 2] {
         &self.planners
     }
 
@@ -104,8 +112,8 @@ impl DualArmPlanner {
     /// obstacle counts stop growing.
     ///
     /// # Errors
-    /// As [`PseudoInversePlanner::step`].
-    pub fn step(
+    /// As [`PseudoInversePlanner::step_among_points`].
+    pub fn step_among_points(
         &mut self,
         states: &mut [PlannerState; 2],
         goals: [&Vec2; 2],
@@ -124,8 +132,48 @@ impl DualArmPlanner {
             points.extend_from_slice(extra_obstacles[i]);
         }
         let [s0, s1] = states;
-        let r0 = *self.planners[0].step(s0, goals[0], &self.obstacles[0])?;
-        let r1 = *self.planners[1].step(s1, goals[1], &self.obstacles[1])?;
+        let r0 = *self.planners[0].step_among_points(s0, goals[0], &self.obstacles[0])?;
+        let r1 = *self.planners[1].step_among_points(s1, goals[1], &self.obstacles[1])?;
+        self.reports = [
+            self.planners[0].common_report(),
+            self.planners[1].common_report(),
+        ];
         Ok([r0, r1])
+    }
+}
+
+impl Planner<2> for DualArmPlanner<'_> {
+    fn arm_count(&self) -> usize {
+        2
+    }
+
+    fn dof(&self, arm: usize) -> usize {
+        self.planners[arm].arm().dof()
+    }
+
+    /// The first arm's time step (a scenario gives both arms the same).
+    fn dt(&self) -> f64 {
+        self.planners[0].dt()
+    }
+
+    fn step(
+        &mut self,
+        environments: &[Environment<2>],
+        states: &mut [PlannerState],
+    ) -> Result<&[StepReport], PlanningError> {
+        check_arm_count(2, environments, states)?;
+        let pair: &mut [PlannerState; 2] =
+            states.try_into().expect("two states were checked above");
+        let goals = [environments[0].goal(), environments[1].goal()];
+        self.step_among_points(
+            pair,
+            [&goals[0], &goals[1]],
+            [environments[0].obstacles(), environments[1].obstacles()],
+        )?;
+        Ok(&self.reports)
+    }
+
+    fn reports(&self) -> &[StepReport] {
+        &self.reports
     }
 }

@@ -27,16 +27,30 @@ impl<const D: usize> LinearMotion<D> {
     }
 }
 
-/// The goal and the obstacle points a planner sees, with their positions at
-/// the current time kept in preallocated buffers.
+/// What a planner sees at one time: the goal and the obstacles, with their
+/// positions at the current time kept in preallocated buffers.
 ///
-/// Positions follow OutsideCondition (linear motion, evaluated at `t = n·dt`
-/// before step `n`), or any user motion through
+/// An obstacle is a point (radius 0) or a ball around a moving centre.
+/// Planar planners see the centres as the thesis' obstacle points; spatial
+/// planners see balls. Positions follow OutsideCondition (linear motion,
+/// evaluated at `t = n·dt` before step `n`), or any user motion through
 /// [`Environment::update_with`].
+///
+/// # Examples
+/// ```
+/// use manip_kinematics::Vec2;
+/// use manip_planning::{Environment, LinearMotion};
+/// let goal = LinearMotion::fixed(Vec2::new(0.5, 0.9));
+/// let obstacle = LinearMotion { position: Vec2::new(0.8, 0.7), velocity: Vec2::new(-0.1, 0.0) };
+/// let mut env = Environment::new(goal, vec![obstacle]);
+/// env.update(2.0);
+/// assert_eq!(env.obstacles()[0], Vec2::new(0.8 - 0.2, 0.7));
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct Environment<const D: usize> {
     goal_motion: LinearMotion<D>,
     obstacle_motions: Vec<LinearMotion<D>>,
+    radii: Vec<f64>,
     time: f64,
     goal: VecD<D>,
     obstacles: Vec<VecD<D>>,
@@ -45,20 +59,43 @@ pub struct Environment<const D: usize> {
 impl<const D: usize> Environment<D> {
     /// An environment with a goal and obstacle points, evaluated at `t = 0`.
     pub fn new(goal: LinearMotion<D>, obstacles: Vec<LinearMotion<D>>) -> Environment<D> {
+        let radii = vec![0.0; obstacles.len()];
+        Environment::from_parts(goal, obstacles, radii)
+    }
+
+    /// An environment with a goal and balls: `(motion of the centre, radius
+    /// in m)` each, evaluated at `t = 0`.
+    ///
+    /// # Errors
+    /// [`crate::PlanningError::InvalidSetting`] for a radius that is
+    /// negative or not finite.
+    pub fn with_balls(
+        goal: LinearMotion<D>,
+        balls: Vec<(LinearMotion<D>, f64)>,
+    ) -> Result<Environment<D>, crate::PlanningError> {
+        let (motions, radii): (Vec<_>, Vec<_>) = balls.into_iter().unzip();
+        for r in &radii {
+            crate::error::check_non_negative("obstacle radius", *r)?;
+        }
+        Ok(Environment::from_parts(goal, motions, radii))
+    }
+
+    fn from_parts(
+        goal: LinearMotion<D>,
+        obstacles: Vec<LinearMotion<D>>,
+        radii: Vec<f64>,
+    ) -> Environment<D> {
         let positions = obstacles.iter().map(|o| o.position).collect();
-        Environment {
+        let mut env = Environment {
             goal: goal.position,
             time: 0.0,
             goal_motion: goal,
             obstacle_motions: obstacles,
+            radii,
             obstacles: positions,
-        }
-        .evaluated()
-    }
-
-    fn evaluated(mut self) -> Environment<D> {
-        self.update(0.0);
-        self
+        };
+        env.update(0.0);
+        env
     }
 
     /// Moves everything to time `t` along its linear motion.
@@ -91,9 +128,14 @@ impl<const D: usize> Environment<D> {
         self.goal
     }
 
-    /// The obstacle points now (m), in order.
+    /// The obstacle points (ball centres) now (m), in order.
     pub fn obstacles(&self) -> &[VecD<D>] {
         &self.obstacles
+    }
+
+    /// The obstacles' radii (m), in order; 0 for a point.
+    pub fn radii(&self) -> &[f64] {
+        &self.radii
     }
 
     /// Overwrites the obstacle points (for example with another arm's
@@ -110,7 +152,8 @@ impl<const D: usize> Environment<D> {
         &self.goal_motion
     }
 
-    /// The obstacles' motions.
+    /// The obstacles' motions (their velocities feed the QP's velocity
+    /// dampers).
     pub fn obstacle_motions(&self) -> &[LinearMotion<D>] {
         &self.obstacle_motions
     }

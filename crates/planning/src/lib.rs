@@ -12,15 +12,18 @@ mod gram_levels;
 mod joint_tasks;
 mod limits;
 mod planar_descent;
+mod planner;
 mod planner_state;
 mod point_position_task;
 mod profiles;
 mod pseudo_inverse;
+mod pseudo_inverse_options;
 mod pseudo_inverse_planner;
 #[cfg(feature = "qp")]
 mod qp;
 #[cfg(feature = "qp")]
 mod qp_planner;
+mod spatial_scene;
 mod steepest_descent;
 mod steepest_descent_planner;
 mod task;
@@ -36,6 +39,7 @@ pub use error::PlanningError;
 pub use frame_task::FrameTask;
 pub use joint_tasks::{JointCenteringTask, PostureTask};
 pub use limits::{CollisionDampers, JointLimitRates, LimitKind, LimitRows, RateIntegration};
+pub use planner::{Planner, StepReport};
 pub use planner_state::PlannerState;
 pub use point_position_task::PointPositionTask;
 pub use profiles::{
@@ -45,10 +49,10 @@ pub use profiles::{
 pub use pseudo_inverse::{
     DEFAULT_RANK_TOLERANCES, InverseMethod, InverseReport, InverseScratch, pseudo_inverse,
 };
-pub use pseudo_inverse_planner::{
-    EndEffectorObstacleModel, Preset, PseudoInverseGains, PseudoInverseOptions,
-    PseudoInversePlanner, PseudoInverseReport,
+pub use pseudo_inverse_options::{
+    EndEffectorObstacleModel, Preset, PseudoInverseGains, PseudoInverseOptions, TaskResolver,
 };
+pub use pseudo_inverse_planner::{PseudoInversePlanner, PseudoInverseReport};
 #[cfg(feature = "qp")]
 pub use qp::{QpLevelReport, QpReport, QpResolver, QpSettings};
 #[cfg(feature = "qp")]

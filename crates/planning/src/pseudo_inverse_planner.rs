@@ -15,126 +15,13 @@ use manip_kinematics::{
     distance_to_points, distance_to_polyline, distance_to_solids,
 };
 
-use crate::error::{PlanningError, check_finite, check_non_negative, check_positive};
-use crate::profiles::{EndEffectorAvoidLaw, GoalLaw};
+use crate::error::{PlanningError, check_finite, check_positive};
+use crate::planner::check_arm_count;
 use crate::{
-    AvoidanceTask, EndEffectorAvoidance, EndEffectorTask, InverseMethod, NullSpaceUpdate,
-    PlannerState, Task, TaskPriority, TaskPrioritySettings, TaskRows,
+    AvoidanceTask, EndEffectorAvoidance, EndEffectorObstacleModel, EndEffectorTask, Environment,
+    Planner, PlannerState, PseudoInverseGains, PseudoInverseOptions, StepReport, Task,
+    TaskPriority, TaskPrioritySettings, TaskResolver, TaskRows,
 };
-
-/// How the end effector sees the obstacle points (Q-D4).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum EndEffectorObstacleModel {
-    /// The nearest isolated point.
-    #[default]
-    Points,
-    /// The polyline joining the points in order (the listing).
-    Polyline,
-}
-
-/// The two option presets of THESIS-NOTES.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Preset {
-    /// Reproduces the listing.
-    ThesisCode,
-    /// Fixes what contradicts the thesis' own equations (recommended).
-    #[default]
-    Corrected,
-}
-
-/// Options of the pseudo-inverse planner (THESIS-NOTES §4).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PseudoInverseOptions {
-    /// Q-P2.
-    pub null_update: NullSpaceUpdate,
-    /// Q-D4.
-    pub ee_obstacle_model: EndEffectorObstacleModel,
-    /// Q-P7.
-    pub goal_law: GoalLaw,
-    /// Q-P8.
-    pub ee_avoid_law: EndEffectorAvoidLaw,
-    /// Q-P3.
-    pub inverse: InverseMethod,
-}
-
-impl PseudoInverseOptions {
-    /// The options of a preset.
-    pub fn preset(preset: Preset) -> PseudoInverseOptions {
-        let (null_update, ee_obstacle_model) = match preset {
-            Preset::ThesisCode => (NullSpaceUpdate::Code, EndEffectorObstacleModel::Polyline),
-            Preset::Corrected => (NullSpaceUpdate::Eq, EndEffectorObstacleModel::Points),
-        };
-        PseudoInverseOptions {
-            null_update,
-            ee_obstacle_model,
-            goal_law: GoalLaw::Sqrt,
-            ee_avoid_law: EndEffectorAvoidLaw::Profile,
-            inverse: InverseMethod::THESIS,
-        }
-    }
-}
-
-impl Default for PseudoInverseOptions {
-    fn default() -> Self {
-        PseudoInverseOptions::preset(Preset::Corrected)
-    }
-}
-
-/// Gains and thresholds of the pseudo-inverse planner (no defaults, Q-G1).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PseudoInverseGains {
-    /// Goal gain (m^0.5/s for the sqrt law, 1/s for the linear one).
-    pub k1: f64,
-    /// End-effector avoidance gain (m/s; m³/s for the inverse-square law).
-    pub k2: f64,
-    /// Full speed of the nearest link's avoidance (m/s).
-    pub k3: f64,
-    /// Full speed of the second-nearest link's avoidance (m/s).
-    pub k4: f64,
-    /// Full-speed distance (m).
-    pub dta: f64,
-    /// Influence distance (m), `> dta`.
-    pub dug: f64,
-    /// Sphere of influence (m): accepted and unused, as in the listing (Q-P8).
-    pub dsoi: f64,
-}
-
-impl PseudoInverseGains {
-    /// The values of the thesis' 8-link reference scenario (THESIS-NOTES
-    /// §11, the values of the reference cases): `k1 = 0.3 m^0.5/s`,
-    /// `k2 = k3 = k4 = 0.2 m/s`, `dta = 0.08 m`, `dug = 0.25 m`,
-    /// `dsoi = 0.4 m`. Not a default: the thesis gives no gains (Q-G1).
-    pub const THESIS_REFERENCE: PseudoInverseGains = PseudoInverseGains {
-        k1: 0.3,
-        k2: 0.2,
-        k3: 0.2,
-        k4: 0.2,
-        dta: 0.08,
-        dug: 0.25,
-        dsoi: 0.4,
-    };
-
-    /// Checks the values.
-    ///
-    /// # Errors
-    /// [`PlanningError::InvalidSetting`] naming the bad value.
-    pub fn validate(&self) -> Result<(), PlanningError> {
-        check_non_negative("k1", self.k1)?;
-        check_non_negative("k2", self.k2)?;
-        check_non_negative("k3", self.k3)?;
-        check_non_negative("k4", self.k4)?;
-        check_non_negative("dta", self.dta)?;
-        check_positive("dug", self.dug)?;
-        if self.dug <= self.dta {
-            return Err(PlanningError::InvalidSetting {
-                name: "dug",
-                value: self.dug,
-                reason: "the influence distance dug must exceed dta",
-            });
-        }
-        check_non_negative("dsoi", self.dsoi)
-    }
-}
 
 /// What a step found, at the advanced configuration.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -157,19 +44,27 @@ pub struct PseudoInverseReport<const D: usize = 2> {
     pub tip: VecD<D>,
 }
 
-/// The thesis' three-task pseudo-inverse planner for a planar arm.
+/// The thesis' three-task pseudo-inverse planner, for planar arms among
+/// obstacle points and spatial arms among solid obstacles.
+///
+/// The planner borrows its arm and keeps every buffer a step needs, made
+/// once in [`PseudoInversePlanner::new`]: stepping allocates nothing. Its
+/// tasks are resolved by the pseudo-inverse recursion or, with
+/// [`TaskResolver::Qp`] in the options, by one QP per level under the arm's
+/// limits.
 ///
 /// # Examples
 /// ```
 /// use manip_kinematics::Vec2;
 /// use manip_planning::{PlannerState, PseudoInverseGains, PseudoInverseOptions, PseudoInversePlanner};
+/// let arm = manip_models::thesis_8link();
 /// let gains = PseudoInverseGains::THESIS_REFERENCE;
-/// let mut planner = PseudoInversePlanner::new(manip_models::thesis_8link(), gains, PseudoInverseOptions::default(), 0.01)?;
+/// let mut planner = PseudoInversePlanner::new(&arm, gains, PseudoInverseOptions::default(), 0.01)?;
 /// let mut state = PlannerState::at_rest(&manip_models::THESIS_8LINK_Q0);
 /// let goal = Vec2::new(0.545, 0.94);
 /// let obstacles = [Vec2::new(0.865, 0.692), Vec2::new(0.325, 0.797)];
 /// for _ in 0..600 {
-///     planner.step(&mut state, &goal, &obstacles)?;
+///     planner.step_among_points(&mut state, &goal, &obstacles)?;
 /// }
 /// assert!(planner.report().goal_distance < 1e-4);
 /// # Ok::<(), manip_planning::PlanningError>(())
@@ -177,9 +72,11 @@ pub struct PseudoInverseReport<const D: usize = 2> {
 ///
 /// The same planner runs spatial arms ([`PseudoInversePlanner<SpatialChain, 3>`]):
 /// links are capsules, obstacles solids, every task has three position rows.
+/// Through the [`Planner`] trait it takes the goal and obstacles from an
+/// [`Environment`].
 #[derive(Debug, Clone)]
-pub struct PseudoInversePlanner<A: ArmModel<D> = PlanarChain, const D: usize = 2> {
-    arm: A,
+pub struct PseudoInversePlanner<'a, A: ArmModel<D> = PlanarChain, const D: usize = 2> {
+    arm: &'a A,
     gains: PseudoInverseGains,
     options: PseudoInverseOptions,
     dt: f64,
@@ -189,21 +86,29 @@ pub struct PseudoInversePlanner<A: ArmModel<D> = PlanarChain, const D: usize = 2
     tasks: [TaskRows; 3],
     ee: PointClearance<D>,
     report: PseudoInverseReport<D>,
+    /// The spatial links' capsule radii (m).
+    link_radii: Vec<f64>,
+    /// The environment's balls as solids (spatial arms).
+    solids: Vec<SpatialObstacle>,
+    step_report: [StepReport; 1],
     #[cfg(feature = "qp")]
     qp: Option<Box<crate::qp_planner::QpBackend>>,
 }
 
-impl<A: ArmModel<D>, const D: usize> PseudoInversePlanner<A, D> {
-    /// A planner for `arm` with time step `dt` (s).
+impl<'a, A: ArmModel<D>, const D: usize> PseudoInversePlanner<'a, A, D> {
+    /// A planner for `arm` with time step `dt` (s). Spatial links start as
+    /// segments (capsules of radius 0); see
+    /// [`PseudoInversePlanner::with_link_radii`].
     ///
     /// # Errors
-    /// Invalid gains, options or time step.
+    /// Invalid gains, options or time step; with the QP resolver, clarabel
+    /// refusing the problem structure.
     pub fn new(
-        arm: A,
+        arm: &'a A,
         gains: PseudoInverseGains,
         options: PseudoInverseOptions,
         dt: f64,
-    ) -> Result<PseudoInversePlanner<A, D>, PlanningError> {
+    ) -> Result<PseudoInversePlanner<'a, A, D>, PlanningError> {
         gains.validate()?;
         check_positive("dt", dt)?;
         let n = arm.dof();
@@ -215,6 +120,16 @@ impl<A: ArmModel<D>, const D: usize> PseudoInversePlanner<A, D> {
             ..TaskPrioritySettings::default()
         };
         let solver = TaskPriority::new(n, &[D, D, D], settings)?;
+        #[cfg(feature = "qp")]
+        let qp = match &options.resolver {
+            TaskResolver::PseudoInverse => None,
+            TaskResolver::Qp(qp) => Some(Box::new(crate::qp_planner::QpBackend::new(
+                qp.clone(),
+                D,
+                n,
+                arm.link_count(),
+            )?)),
+        };
         Ok(PseudoInversePlanner {
             ws: arm.new_workspace(),
             proximity: ProximityWorkspace::new(arm.link_count()),
@@ -223,14 +138,17 @@ impl<A: ArmModel<D>, const D: usize> PseudoInversePlanner<A, D> {
                 TaskRows::new(D, n),
                 TaskRows::new(D, n),
             ],
+            link_radii: vec![0.0; arm.link_count()],
+            solids: Vec::new(),
             arm,
             gains,
             options,
             dt,
             solver,
             ee: PointClearance::none(),
+            step_report: [StepReport::NONE],
             #[cfg(feature = "qp")]
-            qp: None,
+            qp,
             report: PseudoInverseReport {
                 goal_distance: f64::NAN,
                 clearance: f64::INFINITY,
@@ -242,31 +160,6 @@ impl<A: ArmModel<D>, const D: usize> PseudoInversePlanner<A, D> {
                 tip: VecD::<D>::zeros(),
             },
         })
-    }
-
-    /// The same planner with its tasks resolved by the QP resolver (the
-    /// scenario method `qp`): the levels of `options` (end-effector task,
-    /// avoidance tasks) in priority order, under the arm's joint position
-    /// and velocity limits and velocity dampers at every link's closest
-    /// point. The determinants of the report are then 0.
-    ///
-    /// # Errors
-    /// Invalid options; clarabel refusing the problem structure.
-    #[cfg(feature = "qp")]
-    pub fn with_qp(
-        mut self,
-        options: crate::QpOptions,
-    ) -> Result<PseudoInversePlanner<A, D>, PlanningError> {
-        let backend =
-            crate::qp_planner::QpBackend::new(options, D, self.arm.dof(), self.arm.link_count())?;
-        self.qp = Some(Box::new(backend));
-        Ok(self)
-    }
-
-    /// The QP options, when the planner resolves by QP.
-    #[cfg(feature = "qp")]
-    pub fn qp_options(&self) -> Option<&crate::QpOptions> {
-        self.qp.as_ref().map(|b| b.options())
     }
 
     /// The QP resolver's report of the last step (which limit rows had to
@@ -283,7 +176,9 @@ impl<A: ArmModel<D>, const D: usize> PseudoInversePlanner<A, D> {
     }
 
     /// Obstacle velocities (m/s, `D` values per obstacle in order) for the
-    /// QP's velocity dampers; zero when never set. Only the QP uses them.
+    /// QP's velocity dampers, for the steps that take obstacles directly
+    /// (`step_among_*`; a [`Planner::step`] takes them from the
+    /// environment's motions); zero when never set. Only the QP uses them.
     #[cfg(feature = "qp")]
     pub fn set_obstacle_velocities(&mut self, velocities: &[f64]) {
         if let Some(b) = self.qp.as_mut() {
@@ -291,9 +186,21 @@ impl<A: ArmModel<D>, const D: usize> PseudoInversePlanner<A, D> {
         }
     }
 
+    /// Copies the obstacle velocities of `env` into the QP's dampers.
+    #[cfg(feature = "qp")]
+    fn take_obstacle_velocities(&mut self, env: &Environment<D>) {
+        if let Some(b) = self.qp.as_mut() {
+            b.set_obstacle_motions(env.obstacle_motions());
+        }
+    }
+
+    #[cfg(not(feature = "qp"))]
+    #[allow(clippy::unused_self)]
+    fn take_obstacle_velocities(&mut self, _env: &Environment<D>) {}
+
     /// The arm.
-    pub fn arm(&self) -> &A {
-        &self.arm
+    pub fn arm(&self) -> &'a A {
+        self.arm
     }
 
     /// The gains.
@@ -311,8 +218,31 @@ impl<A: ArmModel<D>, const D: usize> PseudoInversePlanner<A, D> {
         self.dt
     }
 
-    /// With a QP backend: resolves the first `count` tasks under the limits,
-    /// sets the new rate and returns `true`; without one, `false`.
+    /// The spatial links' capsule radii (m), one per link.
+    pub fn link_radii(&self) -> &[f64] {
+        &self.link_radii
+    }
+
+    /// With links modelled as capsules of `radii` (m, one per link) in the
+    /// steps that take an [`Environment`].
+    ///
+    /// # Errors
+    /// A list of the wrong length, or a radius that is negative or not
+    /// finite.
+    pub fn with_link_radii(
+        mut self,
+        radii: &[f64],
+    ) -> Result<PseudoInversePlanner<'a, A, D>, PlanningError> {
+        crate::error::check_length("link_radii", radii, self.arm.link_count())?;
+        for r in radii {
+            crate::error::check_non_negative("link radius", *r)?;
+        }
+        self.link_radii.copy_from_slice(radii);
+        Ok(self)
+    }
+
+    /// With a QP resolution: resolves the first `count` tasks under the
+    /// limits, sets the new rate and returns `true`; otherwise `false`.
     #[cfg(feature = "qp")]
     fn resolve_by_qp(
         &mut self,
@@ -324,7 +254,7 @@ impl<A: ArmModel<D>, const D: usize> PseudoInversePlanner<A, D> {
             return Ok(false);
         };
         let qdot = backend.solve(
-            &self.arm,
+            self.arm,
             &self.ws,
             &state.q,
             &state.dq,
@@ -338,7 +268,7 @@ impl<A: ArmModel<D>, const D: usize> PseudoInversePlanner<A, D> {
         Ok(true)
     }
 
-    /// Without the `qp` feature there is no QP backend.
+    /// Without the `qp` feature there is no QP resolution.
     #[cfg(not(feature = "qp"))]
     #[allow(clippy::unused_self, clippy::unnecessary_wraps)]
     fn resolve_by_qp(
@@ -373,7 +303,7 @@ impl<A: ArmModel<D>, const D: usize> PseudoInversePlanner<A, D> {
                 law: self.options.ee_avoid_law,
             }),
         };
-        end_effector.write(&self.arm, &self.ws, &state.q, &mut self.tasks[0]);
+        end_effector.write(self.arm, &self.ws, &state.q, &mut self.tasks[0]);
         // Q-P10: no obstacles, no avoidance tasks; one link, no second one.
         let mut count = 1;
         if have_obstacles {
@@ -385,7 +315,7 @@ impl<A: ArmModel<D>, const D: usize> PseudoInversePlanner<A, D> {
                         dta: g.dta,
                         dug: g.dug,
                     };
-                    task.write(&self.arm, &self.ws, &state.q, &mut self.tasks[count]);
+                    task.write(self.arm, &self.ws, &state.q, &mut self.tasks[count]);
                     count += 1;
                 }
             }
@@ -450,16 +380,36 @@ impl<A: ArmModel<D>, const D: usize> PseudoInversePlanner<A, D> {
     pub fn solver(&self) -> &TaskPriority {
         &self.solver
     }
+
+    /// The last step's report in the form every planner gives
+    /// ([`Planner::reports`]).
+    pub(crate) fn common_report(&self) -> StepReport {
+        let r = &self.report;
+        StepReport {
+            goal_distance: r.goal_distance,
+            clearance: r.clearance,
+            end_effector_clearance: r.ee_clearance,
+            nearest_link: r.nearest_link,
+            determinants: matches!(self.options.resolver, TaskResolver::PseudoInverse)
+                .then_some(r.dets),
+        }
+    }
+
+    /// Stores and returns [`PseudoInversePlanner::common_report`].
+    fn set_step_report(&mut self) -> &[StepReport] {
+        self.step_report[0] = self.common_report();
+        &self.step_report
+    }
 }
 
-impl PseudoInversePlanner<PlanarChain, 2> {
+impl PseudoInversePlanner<'_, PlanarChain, 2> {
     /// One planner step: advances `state` (Q-P9) towards `goal` among the
     /// obstacle points (positions at this step's time, Q-E1).
     ///
     /// # Errors
     /// A state of the wrong length or with non-finite entries, a non-finite
     /// goal or obstacle, or a non-finite rate produced by the step.
-    pub fn step(
+    pub fn step_among_points(
         &mut self,
         state: &mut PlannerState,
         goal: &Vec2,
@@ -472,7 +422,7 @@ impl PseudoInversePlanner<PlanarChain, 2> {
         }
         state.advance(self.dt);
         self.arm.update(&mut self.ws, &state.q)?;
-        compute_link_clearances_to_points(&self.arm, &self.ws, obstacles, &mut self.proximity);
+        compute_link_clearances_to_points(self.arm, &self.ws, obstacles, &mut self.proximity);
         let tip = self.arm.tip_position(&self.ws);
         self.ee = match self.options.ee_obstacle_model {
             EndEffectorObstacleModel::Points => distance_to_points(&tip, obstacles),
@@ -482,7 +432,7 @@ impl PseudoInversePlanner<PlanarChain, 2> {
     }
 }
 
-impl PseudoInversePlanner<SpatialChain, 3> {
+impl PseudoInversePlanner<'_, SpatialChain, 3> {
     /// One step of a spatial arm towards `goal` among solid obstacles (poses
     /// at this step's time), its links modelled as capsules of `link_radii`
     /// (m). The end effector's clearance is its distance to the nearest solid
@@ -490,7 +440,7 @@ impl PseudoInversePlanner<SpatialChain, 3> {
     ///
     /// # Errors
     /// As the planar step; a radii list of the wrong length.
-    pub fn step(
+    pub fn step_among_solids(
         &mut self,
         state: &mut PlannerState,
         goal: &Vec3,
@@ -503,7 +453,7 @@ impl PseudoInversePlanner<SpatialChain, 3> {
         state.advance(self.dt);
         self.arm.update(&mut self.ws, &state.q)?;
         compute_spatial_link_clearances(
-            &self.arm,
+            self.arm,
             &self.ws,
             link_radii,
             obstacles,
@@ -512,5 +462,75 @@ impl PseudoInversePlanner<SpatialChain, 3> {
         let tip = self.arm.tip_position(&self.ws);
         self.ee = distance_to_solids(&tip, obstacles);
         self.resolve(state, goal, !obstacles.is_empty())
+    }
+}
+
+impl Planner<2> for PseudoInversePlanner<'_, PlanarChain, 2> {
+    fn arm_count(&self) -> usize {
+        1
+    }
+
+    fn dof(&self, arm: usize) -> usize {
+        assert!(arm == 0, "arm {arm} of a single-arm planner");
+        self.arm.dof()
+    }
+
+    fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    fn step(
+        &mut self,
+        environments: &[Environment<2>],
+        states: &mut [PlannerState],
+    ) -> Result<&[StepReport], PlanningError> {
+        check_arm_count(1, environments, states)?;
+        let env = &environments[0];
+        self.take_obstacle_velocities(env);
+        self.step_among_points(&mut states[0], &env.goal(), env.obstacles())?;
+        Ok(self.set_step_report())
+    }
+
+    fn reports(&self) -> &[StepReport] {
+        &self.step_report
+    }
+}
+
+impl Planner<3> for PseudoInversePlanner<'_, SpatialChain, 3> {
+    fn arm_count(&self) -> usize {
+        1
+    }
+
+    fn dof(&self, arm: usize) -> usize {
+        assert!(arm == 0, "arm {arm} of a single-arm planner");
+        self.arm.dof()
+    }
+
+    fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    fn step(
+        &mut self,
+        environments: &[Environment<3>],
+        states: &mut [PlannerState],
+    ) -> Result<&[StepReport], PlanningError> {
+        check_arm_count(1, environments, states)?;
+        let env = &environments[0];
+        self.take_obstacle_velocities(env);
+        let mut solids = std::mem::take(&mut self.solids);
+        let radii = std::mem::take(&mut self.link_radii);
+        let result = crate::spatial_scene::balls_of(env, &mut solids).and_then(|()| {
+            self.step_among_solids(&mut states[0], &env.goal(), &solids, &radii)
+                .map(|_| ())
+        });
+        self.solids = solids;
+        self.link_radii = radii;
+        result?;
+        Ok(self.set_step_report())
+    }
+
+    fn reports(&self) -> &[StepReport] {
+        &self.step_report
     }
 }

@@ -156,10 +156,6 @@ impl QpBackend {
         })
     }
 
-    pub(crate) fn options(&self) -> &QpOptions {
-        &self.options
-    }
-
     pub(crate) fn report(&self) -> &QpReport {
         self.resolver.report()
     }
@@ -172,6 +168,18 @@ impl QpBackend {
     pub(crate) fn set_obstacle_velocities(&mut self, velocities: &[f64]) {
         self.obstacle_velocities.clear();
         self.obstacle_velocities.extend_from_slice(velocities);
+    }
+
+    /// Obstacle velocities from the obstacles' motions, in order.
+    pub(crate) fn set_obstacle_motions<const D: usize>(
+        &mut self,
+        motions: &[crate::LinearMotion<D>],
+    ) {
+        self.obstacle_velocities.clear();
+        for m in motions {
+            self.obstacle_velocities
+                .extend_from_slice(m.velocity.as_slice());
+        }
     }
 
     /// Resolves `tasks` (the planner's end-effector task and `count − 1`

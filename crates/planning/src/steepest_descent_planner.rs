@@ -11,14 +11,18 @@
 
 use manip_kinematics::{
     ArmModel, PlanarChain, PointForce, ProximityWorkspace, SpatialChain, SpatialObstacle, Vec2,
-    Vec3, compute_spatial_link_clearances, fill_link_clearances_to_points,
+    Vec3, compute_spatial_link_clearances, distance_to_points, distance_to_solids,
+    fill_link_clearances_to_points,
 };
 
 use crate::error::{PlanningError, check_finite, check_positive};
 use crate::planar_descent::planar_steepest_descent_rate;
+use crate::planner::check_arm_count;
 use crate::profiles::tustin_lowpass;
 use crate::steepest_descent::{ObstacleTerms, ScheduledGoal, scheduled_rate};
-use crate::{PlannerState, SteepestDescentGains, SteepestDescentOptions};
+use crate::{
+    Environment, Planner, PlannerState, SteepestDescentGains, SteepestDescentOptions, StepReport,
+};
 
 /// What a step found, at the advanced configuration.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -37,23 +41,27 @@ pub struct SteepestDescentReport {
 
 /// The steepest-descent planner for an arm of dimension `D`.
 ///
+/// The planner borrows its arm and keeps every buffer a step needs, made
+/// once in [`SteepestDescentPlanner::new`]: stepping allocates nothing.
+///
 /// # Examples
 /// ```
 /// use manip_kinematics::Vec2;
 /// use manip_planning::{PlannerState, SteepestDescentGains, SteepestDescentOptions, SteepestDescentPlanner};
+/// let arm = manip_models::thesis_8link();
 /// let gains = SteepestDescentGains::THESIS_REFERENCE;
-/// let mut planner = SteepestDescentPlanner::new(manip_models::thesis_8link(), gains, SteepestDescentOptions::default(), 0.01)?;
+/// let mut planner = SteepestDescentPlanner::new(&arm, gains, SteepestDescentOptions::default(), 0.01)?;
 /// let mut state = PlannerState::at_rest(&manip_models::THESIS_8LINK_Q0);
 /// let (goal, obstacles) = (Vec2::new(0.545, 0.94), [Vec2::new(0.865, 0.692), Vec2::new(0.325, 0.797)]);
 /// for _ in 0..600 {
-///     planner.step(&mut state, &goal, &obstacles)?;
+///     planner.step_among_points(&mut state, &goal, &obstacles)?;
 /// }
 /// assert!(planner.report().goal_distance < 5e-3);
 /// # Ok::<(), manip_planning::PlanningError>(())
 /// ```
 #[derive(Debug, Clone)]
-pub struct SteepestDescentPlanner<A: ArmModel<D>, const D: usize> {
-    arm: A,
+pub struct SteepestDescentPlanner<'a, A: ArmModel<D>, const D: usize> {
+    arm: &'a A,
     gains: SteepestDescentGains,
     options: SteepestDescentOptions,
     dt: f64,
@@ -65,19 +73,26 @@ pub struct SteepestDescentPlanner<A: ArmModel<D>, const D: usize> {
     /// force and moment.
     loads: Vec<(Vec2, f64)>,
     report: SteepestDescentReport,
+    /// The spatial links' capsule radii (m).
+    link_radii: Vec<f64>,
+    /// The environment's balls as solids (spatial arms).
+    solids: Vec<SpatialObstacle>,
+    step_report: [StepReport; 1],
 }
 
-impl<A: ArmModel<D>, const D: usize> SteepestDescentPlanner<A, D> {
-    /// A planner for `arm` with time step `dt` (s).
+impl<'a, A: ArmModel<D>, const D: usize> SteepestDescentPlanner<'a, A, D> {
+    /// A planner for `arm` with time step `dt` (s). Spatial links start as
+    /// segments (capsules of radius 0); see
+    /// [`SteepestDescentPlanner::with_link_radii`].
     ///
     /// # Errors
     /// Invalid gains or time step.
     pub fn new(
-        arm: A,
+        arm: &'a A,
         gains: SteepestDescentGains,
         options: SteepestDescentOptions,
         dt: f64,
-    ) -> Result<SteepestDescentPlanner<A, D>, PlanningError> {
+    ) -> Result<SteepestDescentPlanner<'a, A, D>, PlanningError> {
         gains.validate()?;
         check_positive("dt", dt)?;
         let n = arm.dof();
@@ -87,6 +102,9 @@ impl<A: ArmModel<D>, const D: usize> SteepestDescentPlanner<A, D> {
             raw: vec![0.0; n],
             forces: Vec::with_capacity(arm.link_count() + 1),
             loads: vec![(Vec2::zeros(), 0.0); arm.link_count()],
+            link_radii: vec![0.0; arm.link_count()],
+            solids: Vec::new(),
+            step_report: [StepReport::NONE],
             arm,
             gains,
             options,
@@ -102,8 +120,45 @@ impl<A: ArmModel<D>, const D: usize> SteepestDescentPlanner<A, D> {
     }
 
     /// The arm.
-    pub fn arm(&self) -> &A {
-        &self.arm
+    pub fn arm(&self) -> &'a A {
+        self.arm
+    }
+
+    /// The spatial links' capsule radii (m), one per link.
+    pub fn link_radii(&self) -> &[f64] {
+        &self.link_radii
+    }
+
+    /// With links modelled as capsules of `radii` (m, one per link) in the
+    /// steps that take an [`Environment`].
+    ///
+    /// # Errors
+    /// A list of the wrong length, or a radius that is negative or not
+    /// finite.
+    pub fn with_link_radii(
+        mut self,
+        radii: &[f64],
+    ) -> Result<SteepestDescentPlanner<'a, A, D>, PlanningError> {
+        crate::error::check_length("link_radii", radii, self.arm.link_count())?;
+        for r in radii {
+            crate::error::check_non_negative("link radius", *r)?;
+        }
+        self.link_radii.copy_from_slice(radii);
+        Ok(self)
+    }
+
+    /// The common report of the last step, with the end effector's
+    /// clearance `end_effector_clearance` (m).
+    fn set_step_report(&mut self, end_effector_clearance: f64) -> &[StepReport] {
+        let r = &self.report;
+        self.step_report[0] = StepReport {
+            goal_distance: r.goal_distance,
+            clearance: r.clearance,
+            end_effector_clearance,
+            nearest_link: r.nearest_link,
+            determinants: None,
+        };
+        &self.step_report
     }
 
     /// The gains.
@@ -203,14 +258,14 @@ fn filter_and_set_rate(
     }
 }
 
-impl SteepestDescentPlanner<PlanarChain, 2> {
+impl SteepestDescentPlanner<'_, PlanarChain, 2> {
     /// One step towards `goal` among obstacle points (positions at this
     /// step's time).
     ///
     /// # Errors
     /// A state of the wrong length or with non-finite entries, a non-finite
     /// goal or obstacle, or a non-finite rate.
-    pub fn step(
+    pub fn step_among_points(
         &mut self,
         state: &mut PlannerState,
         goal: &Vec2,
@@ -221,7 +276,7 @@ impl SteepestDescentPlanner<PlanarChain, 2> {
             check_finite("obstacle", p.as_slice())?;
         }
         self.begin(state)?;
-        fill_link_clearances_to_points(&self.arm, &self.ws, obstacles, &mut self.proximity);
+        fill_link_clearances_to_points(self.arm, &self.ws, obstacles, &mut self.proximity);
         // The link order: before the rate where the rate needs the nearest
         // link, otherwise after it (only the report reads it), where it does
         // not hold up the sweep.
@@ -230,7 +285,7 @@ impl SteepestDescentPlanner<PlanarChain, 2> {
             self.proximity.sort_links();
         }
         let goal = planar_steepest_descent_rate(
-            &self.arm,
+            self.arm,
             &self.ws,
             goal,
             &self.proximity,
@@ -247,13 +302,13 @@ impl SteepestDescentPlanner<PlanarChain, 2> {
     }
 }
 
-impl SteepestDescentPlanner<SpatialChain, 3> {
+impl SteepestDescentPlanner<'_, SpatialChain, 3> {
     /// One step of a spatial arm towards `goal` among solid obstacles, its
     /// links modelled as capsules of `link_radii` (m).
     ///
     /// # Errors
     /// As the planar step; a radii list of the wrong length.
-    pub fn step(
+    pub fn step_among_solids(
         &mut self,
         state: &mut PlannerState,
         goal: &Vec3,
@@ -264,14 +319,14 @@ impl SteepestDescentPlanner<SpatialChain, 3> {
         crate::error::check_length("link_radii", link_radii, self.arm.link_count())?;
         self.begin(state)?;
         compute_spatial_link_clearances(
-            &self.arm,
+            self.arm,
             &self.ws,
             link_radii,
             obstacles,
             &mut self.proximity,
         );
         let goal = scheduled_rate(
-            &self.arm,
+            self.arm,
             &self.ws,
             goal,
             &self.proximity,
@@ -282,5 +337,77 @@ impl SteepestDescentPlanner<SpatialChain, 3> {
         );
         self.finish(state, goal, !obstacles.is_empty())?;
         Ok(&self.report)
+    }
+}
+
+impl Planner<2> for SteepestDescentPlanner<'_, PlanarChain, 2> {
+    fn arm_count(&self) -> usize {
+        1
+    }
+
+    fn dof(&self, arm: usize) -> usize {
+        assert!(arm == 0, "arm {arm} of a single-arm planner");
+        self.arm.dof()
+    }
+
+    fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    fn step(
+        &mut self,
+        environments: &[Environment<2>],
+        states: &mut [PlannerState],
+    ) -> Result<&[StepReport], PlanningError> {
+        check_arm_count(1, environments, states)?;
+        let env = &environments[0];
+        self.step_among_points(&mut states[0], &env.goal(), env.obstacles())?;
+        let tip = self.arm.tip_position(&self.ws);
+        let ee = distance_to_points(&tip, env.obstacles()).distance;
+        Ok(self.set_step_report(ee))
+    }
+
+    fn reports(&self) -> &[StepReport] {
+        &self.step_report
+    }
+}
+
+impl Planner<3> for SteepestDescentPlanner<'_, SpatialChain, 3> {
+    fn arm_count(&self) -> usize {
+        1
+    }
+
+    fn dof(&self, arm: usize) -> usize {
+        assert!(arm == 0, "arm {arm} of a single-arm planner");
+        self.arm.dof()
+    }
+
+    fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    fn step(
+        &mut self,
+        environments: &[Environment<3>],
+        states: &mut [PlannerState],
+    ) -> Result<&[StepReport], PlanningError> {
+        check_arm_count(1, environments, states)?;
+        let env = &environments[0];
+        let mut solids = std::mem::take(&mut self.solids);
+        let radii = std::mem::take(&mut self.link_radii);
+        let result = crate::spatial_scene::balls_of(env, &mut solids).and_then(|()| {
+            self.step_among_solids(&mut states[0], &env.goal(), &solids, &radii)
+                .map(|_| ())
+        });
+        let tip = self.arm.tip_position(&self.ws);
+        let ee = distance_to_solids(&tip, &solids).distance;
+        self.solids = solids;
+        self.link_radii = radii;
+        result?;
+        Ok(self.set_step_report(ee))
+    }
+
+    fn reports(&self) -> &[StepReport] {
+        &self.step_report
     }
 }

@@ -39,13 +39,14 @@ fn planner_steps_do_not_allocate() {
                 inverse,
                 ..PseudoInverseOptions::preset(preset)
             };
-            let mut planner =
-                PseudoInversePlanner::new(manip_models::thesis_8link(), GAINS, options, 0.01)
-                    .unwrap();
+            let arm = manip_models::thesis_8link();
+            let mut planner = PseudoInversePlanner::new(&arm, GAINS, options, 0.01).unwrap();
             let mut state = PlannerState::at_rest(&manip_models::THESIS_8LINK_Q0);
             let before = allocations();
             for _ in 0..300 {
-                planner.step(&mut state, &goal, &obstacles).unwrap();
+                planner
+                    .step_among_points(&mut state, &goal, &obstacles)
+                    .unwrap();
             }
             assert_eq!(
                 allocations() - before,
@@ -58,18 +59,14 @@ fn planner_steps_do_not_allocate() {
 
 #[test]
 fn dual_arm_steps_do_not_allocate_after_the_first() {
-    let left = PseudoInversePlanner::new(
-        manip_models::thesis_8link(),
-        GAINS,
-        PseudoInverseOptions::default(),
-        0.01,
-    )
-    .unwrap();
+    let left_arm = manip_models::thesis_8link();
+    let left =
+        PseudoInversePlanner::new(&left_arm, GAINS, PseudoInverseOptions::default(), 0.01).unwrap();
     let right_arm =
         manip_kinematics::PlanarChain::new(&[0.3; 4], Vec2::new(1.5, 0.3), Default::default())
             .unwrap();
-    let right =
-        PseudoInversePlanner::new(right_arm, GAINS, PseudoInverseOptions::default(), 0.01).unwrap();
+    let right = PseudoInversePlanner::new(&right_arm, GAINS, PseudoInverseOptions::default(), 0.01)
+        .unwrap();
     let mut dual = DualArmPlanner::new([left, right], 2).unwrap();
     let mut states = [
         PlannerState::at_rest(&manip_models::THESIS_8LINK_Q0),
@@ -77,11 +74,11 @@ fn dual_arm_steps_do_not_allocate_after_the_first() {
     ];
     let goals = [Vec2::new(0.545, 0.94), Vec2::new(1.0, 0.9)];
     let extra = [Vec2::new(0.865, 0.692)];
-    dual.step(&mut states, [&goals[0], &goals[1]], [&extra, &[]])
+    dual.step_among_points(&mut states, [&goals[0], &goals[1]], [&extra, &[]])
         .unwrap();
     let before = allocations();
     for _ in 0..100 {
-        dual.step(&mut states, [&goals[0], &goals[1]], [&extra, &[]])
+        dual.step_among_points(&mut states, [&goals[0], &goals[1]], [&extra, &[]])
             .unwrap();
     }
     assert_eq!(allocations() - before, 0);
@@ -156,8 +153,9 @@ fn steepest_descent_steps_do_not_allocate() {
     let goal = Vec2::new(0.545, 0.94);
     let obstacles = [Vec2::new(0.865, 0.692), Vec2::new(0.325, 0.797)];
     for variant in [Fig213Variant::V1, Fig213Variant::V3, Fig213Variant::V6] {
+        let arm = manip_models::thesis_8link();
         let mut planner = SteepestDescentPlanner::new(
-            manip_models::thesis_8link(),
+            &arm,
             gains,
             SteepestDescentOptions::variant(variant),
             0.01,
@@ -166,23 +164,22 @@ fn steepest_descent_steps_do_not_allocate() {
         let mut state = PlannerState::at_rest(&manip_models::THESIS_8LINK_Q0);
         let before = allocations();
         for _ in 0..300 {
-            planner.step(&mut state, &goal, &obstacles).unwrap();
+            planner
+                .step_among_points(&mut state, &goal, &obstacles)
+                .unwrap();
         }
         assert_eq!(allocations() - before, 0, "{variant:?}");
     }
-    let mut spatial = SteepestDescentPlanner::new(
-        manip_models::panda(),
-        gains,
-        SteepestDescentOptions::default(),
-        0.01,
-    )
-    .unwrap();
+    let spatial_arm = manip_models::panda();
+    let mut spatial =
+        SteepestDescentPlanner::new(&spatial_arm, gains, SteepestDescentOptions::default(), 0.01)
+            .unwrap();
     let mut state = PlannerState::at_rest(&[0.1, -0.4, 0.3, -2.0, 0.2, 1.6, 0.7]);
     let ball = [SpatialObstacle::ball(Vec3::new(0.3, -0.2, 1.2), 0.08).unwrap()];
     let before = allocations();
     for _ in 0..100 {
         spatial
-            .step(&mut state, &Vec3::new(0.45, 0.1, 0.4), &ball, &[0.05; 7])
+            .step_among_solids(&mut state, &Vec3::new(0.45, 0.1, 0.4), &ball, &[0.05; 7])
             .unwrap();
     }
     assert_eq!(allocations() - before, 0, "spatial");
@@ -202,19 +199,19 @@ fn spatial_pseudo_inverse_steps_do_not_allocate() {
         dug: 0.2,
         ..GAINS
     };
-    let mut planner =
-        PseudoInversePlanner::new(manip_models::panda(), gains, options, 0.01).unwrap();
+    let arm = manip_models::panda();
+    let mut planner = PseudoInversePlanner::new(&arm, gains, options, 0.01).unwrap();
     let ball = SpatialObstacle::ball(Vec3::new(0.55, 0.0, 0.3), 0.08).unwrap();
     let radii = [0.04; 7];
     let goal = Vec3::new(0.45, -0.25, 0.35);
     let mut state = PlannerState::at_rest(&[0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.8]);
     planner
-        .step(&mut state, &goal, std::slice::from_ref(&ball), &radii)
+        .step_among_solids(&mut state, &goal, std::slice::from_ref(&ball), &radii)
         .unwrap();
     let before = allocations();
     for _ in 0..200 {
         planner
-            .step(&mut state, &goal, std::slice::from_ref(&ball), &radii)
+            .step_among_solids(&mut state, &goal, std::slice::from_ref(&ball), &radii)
             .unwrap();
     }
     assert_eq!(allocations() - before, 0);
@@ -229,25 +226,31 @@ fn spatial_pseudo_inverse_steps_do_not_allocate() {
 #[cfg(feature = "qp")]
 #[test]
 fn qp_steps_allocate_a_bounded_amount() {
-    use manip_planning::QpOptions;
+    use manip_planning::{QpOptions, TaskResolver};
+    let arm = manip_models::thesis_8link();
     let mut planner = PseudoInversePlanner::new(
-        manip_models::thesis_8link(),
+        &arm,
         GAINS,
-        PseudoInverseOptions::default(),
+        PseudoInverseOptions {
+            resolver: TaskResolver::Qp(QpOptions::default()),
+            ..PseudoInverseOptions::default()
+        },
         0.01,
     )
-    .unwrap()
-    .with_qp(QpOptions::default())
     .unwrap();
     let goal = Vec2::new(0.545, 0.94);
     let obstacles = [Vec2::new(0.865, 0.692), Vec2::new(0.325, 0.797)];
     let mut state = PlannerState::at_rest(&manip_models::THESIS_8LINK_Q0);
     for _ in 0..10 {
-        planner.step(&mut state, &goal, &obstacles).unwrap();
+        planner
+            .step_among_points(&mut state, &goal, &obstacles)
+            .unwrap();
     }
     let before = allocations();
     for _ in 0..100 {
-        planner.step(&mut state, &goal, &obstacles).unwrap();
+        planner
+            .step_among_points(&mut state, &goal, &obstacles)
+            .unwrap();
     }
     let per_step = (allocations() - before) as f64 / 100.0;
     eprintln!("QP planner step: {per_step} allocations");

@@ -172,7 +172,7 @@ proptest! {
         obstacle in (-0.6..0.6f64, 0.2..0.9f64),
     ) {
         use manip_kinematics::{AngleConvention, JointLimits, PlanarChain, Vec2};
-        use manip_planning::{PlannerState, PseudoInverseGains, PseudoInverseOptions, PseudoInversePlanner, QpOptions};
+        use manip_planning::{PlannerState, PseudoInverseGains, PseudoInverseOptions, PseudoInversePlanner, QpOptions, TaskResolver};
         let n = lengths.len();
         let q0: Vec<f64> = start[..n].to_vec();
         let limits: Vec<JointLimits> = q0
@@ -185,14 +185,12 @@ proptest! {
             .unwrap();
         let gains = PseudoInverseGains { k1: 0.3, k2: 0.2, k3: 0.2, k4: 0.2, dta: 0.05, dug: 0.2, dsoi: 0.4 };
         let qp = QpOptions { damping: 1e-4, ..QpOptions::default() };
-        let mut planner = PseudoInversePlanner::new(arm, gains, PseudoInverseOptions::default(), 0.01)
-            .unwrap()
-            .with_qp(qp)
-            .unwrap();
+        let options = PseudoInverseOptions { resolver: TaskResolver::Qp(qp), ..PseudoInverseOptions::default() };
+        let mut planner = PseudoInversePlanner::new(&arm, gains, options, 0.01).unwrap();
         let mut state = PlannerState::at_rest(&q0);
         let (goal, obstacles) = (Vec2::new(goal.0, goal.1), [Vec2::new(obstacle.0, obstacle.1)]);
         for _ in 0..80 {
-            planner.step(&mut state, &goal, &obstacles).unwrap();
+            planner.step_among_points(&mut state, &goal, &obstacles).unwrap();
             for i in 0..n {
                 prop_assert!(state.q[i] <= limits[i].upper + 1e-6 && state.q[i] >= limits[i].lower - 1e-6,
                     "joint {i}: {} outside [{}, {}]", state.q[i], limits[i].lower, limits[i].upper);

@@ -18,7 +18,7 @@ fn replay(file: &str) {
     .unwrap();
     let dt = num(&s["dt_s"]);
     let mut planner = PseudoInversePlanner::new(
-        arm,
+        &arm,
         pi_gains(&run["params"]),
         pi_options(&run["options"]),
         dt,
@@ -55,7 +55,7 @@ fn replay(file: &str) {
         env.update(t);
         assert_close(file, "t", t, num(&records["t_env_s"][n]), (1e-12, 0.0));
         let r = *planner
-            .step(&mut state, &env.goal(), env.obstacles())
+            .step_among_points(&mut state, &env.goal(), env.obstacles())
             .unwrap();
         min_clearance = min_clearance.min(r.clearance);
         check("qd", n, &state.q, "qd_rad");

@@ -110,7 +110,7 @@ fn pi_step_cases() {
         .unwrap();
         let dt = i["dt_s"].as_f64().unwrap();
         let mut planner = PseudoInversePlanner::new(
-            arm,
+            &arm,
             pi_gains(&i["params"]),
             pi_options(&case["options"]),
             dt,
@@ -139,7 +139,7 @@ fn pi_step_cases() {
             }
         }
         let report = *planner
-            .step(&mut state, &vec2(&i["goal_m"]), &obstacles)
+            .step_among_points(&mut state, &vec2(&i["goal_m"]), &obstacles)
             .unwrap();
         check_field(case, "qd_rad", &state.q);
         check_field(case, "dqd_rad_per_s", &state.dq);

@@ -21,7 +21,7 @@ fn sd_step_cases() {
         )
         .unwrap();
         let mut planner = SteepestDescentPlanner::new(
-            arm,
+            &arm,
             sd_gains(&i["params"]),
             sd_options(&case["options"]),
             num(&i["dt_s"]),
@@ -32,7 +32,7 @@ fn sd_step_cases() {
         state.raw_rate = flat(&i["dqd1_prev_raw_rad_per_s"]);
         state.ddq = flat(&i["ddqd_prev_rad_per_s2"]);
         let report = *planner
-            .step(
+            .step_among_points(
                 &mut state,
                 &vec2(&i["goal_m"]),
                 &points(&i["obstacle_points_m"]),
@@ -79,7 +79,7 @@ fn sd_run_8link() {
     .unwrap();
     let dt = num(&s["dt_s"]);
     let mut planner = SteepestDescentPlanner::new(
-        arm,
+        &arm,
         sd_gains(&run["params"]),
         sd_options(&run["options"]),
         dt,
@@ -109,7 +109,7 @@ fn sd_run_8link() {
     for n in 0..steps {
         env.update(n as f64 * dt);
         let r = *planner
-            .step(&mut state, &env.goal(), env.obstacles())
+            .step_among_points(&mut state, &env.goal(), env.obstacles())
             .unwrap();
         min_clearance = min_clearance.min(r.clearance);
         check(n, &state.q, "qd_rad");

@@ -35,8 +35,8 @@ fn run(inverse: InverseMethod) -> Outcome {
         inverse,
         ..PseudoInverseOptions::preset(Preset::Corrected)
     };
-    let mut planner =
-        PseudoInversePlanner::new(manip_models::thesis_8link(), gains, options, 0.01).unwrap();
+    let arm = manip_models::thesis_8link();
+    let mut planner = PseudoInversePlanner::new(&arm, gains, options, 0.01).unwrap();
     let mut state = PlannerState::at_rest(&Q0);
     let goal = Vec2::new(0.545, 0.94);
     let obstacles = [Vec2::new(0.865, 0.692), Vec2::new(0.325, 0.797)];
@@ -46,7 +46,9 @@ fn run(inverse: InverseMethod) -> Outcome {
         final_goal_distance: f64::NAN,
     };
     for _ in 0..600 {
-        let report = *planner.step(&mut state, &goal, &obstacles).unwrap();
+        let report = *planner
+            .step_among_points(&mut state, &goal, &obstacles)
+            .unwrap();
         if report.active[1] {
             outcome.min_active_det2 = outcome.min_active_det2.min(report.dets[1]);
         }

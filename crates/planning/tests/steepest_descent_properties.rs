@@ -131,13 +131,10 @@ proptest! {
 /// Sign changes of every joint rate over the last `window` steps of a run of
 /// a Fig. 2.13 variant on the reference scenario, and the final goal distance.
 fn chatter(variant: Fig213Variant, window: usize) -> (usize, f64) {
-    let mut planner = SteepestDescentPlanner::new(
-        manip_models::thesis_8link(),
-        GAINS,
-        SteepestDescentOptions::variant(variant),
-        0.01,
-    )
-    .unwrap();
+    let arm = manip_models::thesis_8link();
+    let mut planner =
+        SteepestDescentPlanner::new(&arm, GAINS, SteepestDescentOptions::variant(variant), 0.01)
+            .unwrap();
     let mut state = PlannerState::at_rest(&manip_models::THESIS_8LINK_Q0);
     let (goal, obstacles) = (
         Vec2::new(0.545, 0.94),
@@ -147,7 +144,9 @@ fn chatter(variant: Fig213Variant, window: usize) -> (usize, f64) {
     let mut previous = vec![0.0f64; 8];
     let mut changes = 0;
     for n in 0..steps {
-        planner.step(&mut state, &goal, &obstacles).unwrap();
+        planner
+            .step_among_points(&mut state, &goal, &obstacles)
+            .unwrap();
         if n >= steps - window {
             changes += state
                 .dq

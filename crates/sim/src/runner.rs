@@ -2,10 +2,11 @@
 
 use std::time::Instant;
 
-use manip_kinematics::{
-    ArmModel, SpatialObstacle, Vec2, Vec3, distance_to_points, distance_to_solids,
+use manip_kinematics::{ArmModel, SpatialChain};
+use manip_planning::{
+    DualArmPlanner, Environment, Planner, PlannerState, PseudoInversePlanner,
+    SteepestDescentPlanner, StepReport, TaskResolver,
 };
-use manip_planning::{DualArmPlanner, PseudoInversePlanner, SteepestDescentPlanner};
 
 use crate::error::ScenarioError;
 use crate::scenario::{ArmSetup, PlannerChoice, Scenario, ScenarioArm, limit_violation};
@@ -132,7 +133,10 @@ struct Recorder<'a> {
 
 impl<'a> Recorder<'a> {
     fn new(setup: &ArmSetup, progress: &'a Progress<'a>) -> Recorder<'a> {
-        let dets = matches!(setup.planner, PlannerChoice::PseudoInverse(..));
+        let dets = matches!(
+            &setup.planner,
+            PlannerChoice::PseudoInverse(_, options) if options.resolver == TaskResolver::PseudoInverse
+        );
         Recorder {
             progress,
             dets,
@@ -145,18 +149,7 @@ impl<'a> Recorder<'a> {
         }
     }
 
-    #[allow(clippy::too_many_arguments)]
-    fn record(
-        &mut self,
-        arm: &ScenarioArm,
-        t: f64,
-        state: &manip_planning::PlannerState,
-        goal_distance: f64,
-        clearance: f64,
-        ee_clearance: f64,
-        nearest: Option<usize>,
-        dets: Option<[f64; 3]>,
-    ) {
+    fn record(&mut self, arm: &ScenarioArm, t: f64, state: &PlannerState, report: &StepReport) {
         self.progress.advance(1);
         let v = &mut self.trajectory.values;
         v.push(t);
@@ -164,39 +157,19 @@ impl<'a> Recorder<'a> {
         v.extend_from_slice(&state.dq);
         v.extend_from_slice(&state.ddq);
         v.extend_from_slice(&[
-            goal_distance,
-            clearance,
-            ee_clearance,
-            nearest.map_or(-1.0, |l| l as f64),
+            report.goal_distance,
+            report.clearance,
+            report.end_effector_clearance,
+            report.nearest_link.map_or(-1.0, |l| l as f64),
         ]);
-        if let (true, Some(d)) = (self.dets, dets) {
+        if let (true, Some(d)) = (self.dets, report.determinants) {
             v.extend_from_slice(&d);
         }
-        self.min_goal = self.min_goal.min(goal_distance);
-        self.min_clearance = self.min_clearance.min(clearance);
+        self.min_goal = self.min_goal.min(report.goal_distance);
+        self.min_clearance = self.min_clearance.min(report.clearance);
         self.max_rate = state.dq.iter().fold(self.max_rate, |m, x| m.max(x.abs()));
         self.max_violation = self.max_violation.max(limit_violation(arm, &state.q));
-        self.last_goal = goal_distance;
-    }
-
-    /// One step of the task-priority planner (pseudo-inverse or QP).
-    fn record_task_priority<const D: usize>(
-        &mut self,
-        arm: &ScenarioArm,
-        t: f64,
-        state: &manip_planning::PlannerState,
-        r: &manip_planning::PseudoInverseReport<D>,
-    ) {
-        self.record(
-            arm,
-            t,
-            state,
-            r.goal_distance,
-            r.clearance,
-            r.ee_clearance,
-            r.nearest_link,
-            Some(r.dets),
-        );
+        self.last_goal = report.goal_distance;
     }
 
     fn finish(self, name: &str, steps: usize, seconds: f64) -> ArmRun {
@@ -302,63 +275,57 @@ pub fn run_with_progress(
     })
 }
 
-/// The spatial obstacles of a scenario: balls of their radii at `t = 0`.
-fn balls(points: &[crate::MovingPoint]) -> Result<Vec<SpatialObstacle>, ScenarioError> {
-    points
+/// What arm `setup` sees: its goal and obstacles (points, or balls for a
+/// spatial arm), moving linearly.
+fn environment<const D: usize>(setup: &ArmSetup) -> Result<Environment<D>, ScenarioError> {
+    let balls = setup
+        .obstacles
         .iter()
-        .map(|o| SpatialObstacle::ball(o.at::<3>(0.0), o.radius))
-        .collect::<Result<_, _>>()
+        .map(|o| (o.motion::<D>(), o.radius))
+        .collect();
+    Environment::with_balls(setup.goal.motion::<D>(), balls)
         .map_err(|e| ScenarioError::invalid("obstacles", e.to_string()))
 }
 
-/// Moves the balls to their centres at time `t` (step `step`).
-fn move_balls(
-    solids: &mut [SpatialObstacle],
-    points: &[crate::MovingPoint],
-    t: f64,
-    step: usize,
-) -> Result<(), ScenarioError> {
-    for (s, m) in solids.iter_mut().zip(points) {
-        let c: Vec3 = m.at::<3>(t);
-        s.set_pose(&manip_kinematics::Pose3::from_parts(
-            c.into(),
-            Default::default(),
-        ))
-        .map_err(|e| ScenarioError::Run {
-            step,
-            message: e.to_string(),
-        })?;
-    }
-    Ok(())
+/// The capsule radii of a spatial arm's links.
+fn link_radii(arm: &SpatialChain, radius: f64) -> Vec<f64> {
+    vec![radius; arm.link_count()]
 }
 
-/// Planar positions of moving points at time `t`, into a preallocated buffer.
-fn positions_at(points: &[crate::MovingPoint], t: f64, out: &mut [Vec2]) {
-    for (o, m) in out.iter_mut().zip(points) {
-        *o = m.at::<2>(t);
-    }
-}
-
-/// The task-priority planner of a set-up: resolved by pseudo-inverse, or by
-/// QP with the obstacles' velocities for its dampers.
-fn task_planner<A: ArmModel<D>, const D: usize>(
-    arm: A,
-    gains: manip_planning::PseudoInverseGains,
-    options: manip_planning::PseudoInverseOptions,
-    setup: &ArmSetup,
-) -> Result<PseudoInversePlanner<A, D>, ScenarioError> {
-    let planner = PseudoInversePlanner::new(arm, gains, options, setup.dt).map_err(run_error(0))?;
-    let PlannerChoice::Qp(_, _, qp) = &setup.planner else {
-        return Ok(planner);
-    };
-    let mut planner = planner.with_qp(qp.clone()).map_err(run_error(0))?;
-    let velocities: Vec<f64> = setup
-        .obstacles
+/// Steps `planner` through the scenario's time and records every arm: the
+/// one loop every run goes through.
+fn drive<const D: usize>(
+    name: &str,
+    planner: &mut dyn Planner<D>,
+    setups: &[&ArmSetup],
+    progress: &Progress<'_>,
+) -> Result<Vec<ArmRun>, ScenarioError> {
+    let start = Instant::now();
+    let mut environments = setups
         .iter()
-        .flat_map(|o| (0..D).map(|c| o.velocity.get(c).copied().unwrap_or(0.0)))
-        .collect();
-    planner.set_obstacle_velocities(&velocities);
-    Ok(planner)
+        .map(|s| environment::<D>(s))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut states: Vec<PlannerState> = setups.iter().map(|s| s.initial.clone()).collect();
+    let mut recorders: Vec<Recorder<'_>> =
+        setups.iter().map(|s| Recorder::new(s, progress)).collect();
+    let (dt, steps) = (setups[0].dt, setups[0].steps);
+    for n in 0..steps {
+        let t = n as f64 * dt;
+        for env in &mut environments {
+            env.update(t);
+        }
+        let reports = planner
+            .step(&environments, &mut states)
+            .map_err(run_error(n))?;
+        for (k, report) in reports.iter().enumerate() {
+            recorders[k].record(&setups[k].arm, t, &states[k], report);
+        }
+    }
+    let seconds = start.elapsed().as_secs_f64();
+    Ok(recorders
+        .into_iter()
+        .map(|r| r.finish(name, steps, seconds))
+        .collect())
 }
 
 fn run_single(
@@ -366,97 +333,36 @@ fn run_single(
     setup: &ArmSetup,
     progress: &Progress<'_>,
 ) -> Result<ArmRun, ScenarioError> {
-    let start = Instant::now();
-    let mut recorder = Recorder::new(setup, progress);
-    let mut state = setup.initial.clone();
     let dt = setup.dt;
-    match (&setup.arm, &setup.planner) {
-        (
-            ScenarioArm::Planar(arm),
-            PlannerChoice::PseudoInverse(gains, options) | PlannerChoice::Qp(gains, options, _),
-        ) => {
-            let mut planner = task_planner(arm.clone(), *gains, *options, setup)?;
-            let mut obstacles = vec![Vec2::zeros(); setup.obstacles.len()];
-            for n in 0..setup.steps {
-                let t = n as f64 * dt;
-                positions_at(&setup.obstacles, t, &mut obstacles);
-                let r = *planner
-                    .step(&mut state, &setup.goal.at::<2>(t), &obstacles)
-                    .map_err(run_error(n))?;
-                recorder.record_task_priority(&setup.arm, t, &state, &r);
-            }
+    let setups = [setup];
+    let mut runs = match (&setup.arm, &setup.planner) {
+        (ScenarioArm::Planar(arm), PlannerChoice::PseudoInverse(gains, options)) => {
+            let mut planner = PseudoInversePlanner::new(arm, *gains, options.clone(), dt)
+                .map_err(run_error(0))?;
+            drive::<2>(name, &mut planner, &setups, progress)?
         }
         (ScenarioArm::Planar(arm), PlannerChoice::SteepestDescent(gains, options)) => {
-            let mut planner = SteepestDescentPlanner::new(arm.clone(), *gains, *options, dt)
+            let mut planner =
+                SteepestDescentPlanner::new(arm, *gains, *options, dt).map_err(run_error(0))?;
+            drive::<2>(name, &mut planner, &setups, progress)?
+        }
+        (ScenarioArm::Spatial(arm, radius), PlannerChoice::PseudoInverse(gains, options)) => {
+            let mut planner = PseudoInversePlanner::new(arm, *gains, options.clone(), dt)
+                .and_then(|p| p.with_link_radii(&link_radii(arm, *radius)))
                 .map_err(run_error(0))?;
-            let mut obstacles = vec![Vec2::zeros(); setup.obstacles.len()];
-            for n in 0..setup.steps {
-                let t = n as f64 * dt;
-                positions_at(&setup.obstacles, t, &mut obstacles);
-                let r = *planner
-                    .step(&mut state, &setup.goal.at::<2>(t), &obstacles)
-                    .map_err(run_error(n))?;
-                let tip = arm.tip_position(planner.workspace());
-                let ee = distance_to_points(&tip, &obstacles).distance;
-                recorder.record(
-                    &setup.arm,
-                    t,
-                    &state,
-                    r.goal_distance,
-                    r.clearance,
-                    ee,
-                    r.nearest_link,
-                    None,
-                );
-            }
+            drive::<3>(name, &mut planner, &setups, progress)?
         }
         (ScenarioArm::Spatial(arm, radius), PlannerChoice::SteepestDescent(gains, options)) => {
-            let mut planner = SteepestDescentPlanner::new(arm.clone(), *gains, *options, dt)
+            let mut planner = SteepestDescentPlanner::new(arm, *gains, *options, dt)
+                .and_then(|p| p.with_link_radii(&link_radii(arm, *radius)))
                 .map_err(run_error(0))?;
-            let radii = vec![*radius; arm.link_count()];
-            let mut solids = balls(&setup.obstacles)?;
-            for n in 0..setup.steps {
-                let t = n as f64 * dt;
-                move_balls(&mut solids, &setup.obstacles, t, n)?;
-                let r = *planner
-                    .step(&mut state, &setup.goal.at::<3>(t), &solids, &radii)
-                    .map_err(run_error(n))?;
-                let tip = arm.tip_position(planner.workspace());
-                let ee = distance_to_solids(&tip, &solids).distance;
-                recorder.record(
-                    &setup.arm,
-                    t,
-                    &state,
-                    r.goal_distance,
-                    r.clearance,
-                    ee,
-                    r.nearest_link,
-                    None,
-                );
-            }
+            drive::<3>(name, &mut planner, &setups, progress)?
         }
-        (
-            ScenarioArm::Spatial(arm, radius),
-            PlannerChoice::PseudoInverse(gains, options) | PlannerChoice::Qp(gains, options, _),
-        ) => {
-            let mut planner = task_planner(arm.clone(), *gains, *options, setup)?;
-            let radii = vec![*radius; arm.link_count()];
-            let mut solids = balls(&setup.obstacles)?;
-            for n in 0..setup.steps {
-                let t = n as f64 * dt;
-                move_balls(&mut solids, &setup.obstacles, t, n)?;
-                let r = *planner
-                    .step(&mut state, &setup.goal.at::<3>(t), &solids, &radii)
-                    .map_err(run_error(n))?;
-                recorder.record_task_priority(&setup.arm, t, &state, &r);
-            }
-        }
-    }
-    Ok(recorder.finish(name, setup.steps, start.elapsed().as_secs_f64()))
+    };
+    Ok(runs.remove(0))
 }
 
 fn run_dual(scenario: &Scenario, progress: &Progress<'_>) -> Result<Vec<ArmRun>, ScenarioError> {
-    let start = Instant::now();
     let mut planners = Vec::new();
     for setup in &scenario.arms {
         let (ScenarioArm::Planar(arm), PlannerChoice::PseudoInverse(gains, options)) =
@@ -468,57 +374,14 @@ fn run_dual(scenario: &Scenario, progress: &Progress<'_>) -> Result<Vec<ArmRun>,
             });
         };
         planners.push(
-            PseudoInversePlanner::new(arm.clone(), *gains, *options, setup.dt)
+            PseudoInversePlanner::new(arm, *gains, options.clone(), setup.dt)
                 .map_err(run_error(0))?,
         );
     }
-    let right = planners.pop().expect("two planners");
-    let left = planners.pop().expect("two planners");
-    let mut dual =
-        DualArmPlanner::new([left, right], scenario.points_per_link).map_err(run_error(0))?;
-    let mut states = [
-        scenario.arms[0].initial.clone(),
-        scenario.arms[1].initial.clone(),
-    ];
-    let mut recorders = [
-        Recorder::new(&scenario.arms[0], progress),
-        Recorder::new(&scenario.arms[1], progress),
-    ];
-    let mut extra = [
-        vec![Vec2::zeros(); scenario.arms[0].obstacles.len()],
-        vec![Vec2::zeros(); scenario.arms[1].obstacles.len()],
-    ];
-    let (dt, steps) = (scenario.arms[0].dt, scenario.arms[0].steps);
-    for n in 0..steps {
-        let t = n as f64 * dt;
-        for (k, setup) in scenario.arms.iter().enumerate() {
-            positions_at(&setup.obstacles, t, &mut extra[k]);
-        }
-        let goals = [
-            scenario.arms[0].goal.at::<2>(t),
-            scenario.arms[1].goal.at::<2>(t),
-        ];
-        let reports = dual
-            .step(&mut states, [&goals[0], &goals[1]], [&extra[0], &extra[1]])
-            .map_err(run_error(n))?;
-        for k in 0..2 {
-            let r = &reports[k];
-            recorders[k].record(
-                &scenario.arms[k].arm,
-                t,
-                &states[k],
-                r.goal_distance,
-                r.clearance,
-                r.ee_clearance,
-                r.nearest_link,
-                Some(r.dets),
-            );
-        }
-    }
-    let seconds = start.elapsed().as_secs_f64();
-    let [a, b] = recorders;
-    Ok(vec![
-        a.finish(&scenario.name, steps, seconds),
-        b.finish(&scenario.name, steps, seconds),
-    ])
+    let pair: [PseudoInversePlanner<'_>; 2] = planners
+        .try_into()
+        .map_err(|_| ScenarioError::invalid("arms", "a dual-arm scenario has exactly 2 arms"))?;
+    let mut dual = DualArmPlanner::new(pair, scenario.points_per_link).map_err(run_error(0))?;
+    let setups: Vec<&ArmSetup> = scenario.arms.iter().collect();
+    drive::<2>(&scenario.name, &mut dual, &setups, progress)
 }

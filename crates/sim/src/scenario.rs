@@ -4,13 +4,13 @@ use std::path::Path;
 
 use manip_kinematics::{
     AngleConvention, ArmModel, DhConvention, DhRow, JointLimits, PlanarChain, Pose3, SpatialChain,
-    UrdfChain, UrdfOptions, Vec2, Vec3, VecD,
+    UrdfChain, UrdfOptions, Vec2, VecD,
 };
 use manip_planning::{
     EndEffectorAvoidLaw, EndEffectorObstacleModel, Fig213Variant, GoalLaw, InverseMethod,
     LinearMotion, NullSpaceUpdate, ObstaclePotential, ObstacleTerms, PlannerState, Preset,
     PseudoInverseGains, PseudoInverseOptions, QpLevel, QpOptions, SteepestDescentGains,
-    SteepestDescentOptions,
+    SteepestDescentOptions, TaskResolver,
 };
 
 use crate::error::{ScenarioError, parse_error};
@@ -56,12 +56,11 @@ impl ScenarioArm {
 /// Which planner, with its settings.
 #[derive(Debug, Clone, PartialEq)]
 pub enum PlannerChoice {
-    /// The task-priority planner.
+    /// The task-priority planner, its tasks resolved by pseudo-inverse or,
+    /// for the method `qp`, by QP under limits (the options' `resolver`).
     PseudoInverse(PseudoInverseGains, PseudoInverseOptions),
     /// The steepest-descent planner.
     SteepestDescent(SteepestDescentGains, SteepestDescentOptions),
-    /// The task-priority planner's tasks resolved by QP under limits.
-    Qp(PseudoInverseGains, PseudoInverseOptions, QpOptions),
 }
 
 /// A moving point in 2 or 3 dimensions, with an optional ball radius.
@@ -76,25 +75,21 @@ pub struct MovingPoint {
 }
 
 impl MovingPoint {
-    /// As a planar motion.
-    pub fn planar(&self) -> LinearMotion<2> {
+    /// As a motion in `D` dimensions.
+    ///
+    /// # Panics
+    /// If the point has fewer than `D` coordinates (a validated scenario
+    /// gives each point the dimension of its arm).
+    pub fn motion<const D: usize>(&self) -> LinearMotion<D> {
         LinearMotion {
-            position: Vec2::new(self.position[0], self.position[1]),
-            velocity: Vec2::new(self.velocity[0], self.velocity[1]),
-        }
-    }
-
-    /// As a spatial motion.
-    pub fn spatial(&self) -> LinearMotion<3> {
-        LinearMotion {
-            position: Vec3::new(self.position[0], self.position[1], self.position[2]),
-            velocity: Vec3::new(self.velocity[0], self.velocity[1], self.velocity[2]),
+            position: VecD::<D>::from_fn(|i, _| self.position[i]),
+            velocity: VecD::<D>::from_fn(|i, _| self.velocity[i]),
         }
     }
 
     /// The position at `t` as a vector of dimension `D`.
     pub fn at<const D: usize>(&self, t: f64) -> VecD<D> {
-        VecD::<D>::from_fn(|i, _| self.position[i] + self.velocity[i] * t)
+        self.motion::<D>().at(t)
     }
 }
 
@@ -214,9 +209,11 @@ impl Scenario {
                     Some(&e.planner),
                     base_dir,
                 )?;
-                if !matches!(setup.planner, PlannerChoice::PseudoInverse(..))
-                    || !matches!(setup.arm, ScenarioArm::Planar(_))
-                {
+                let pseudo_inverse = matches!(
+                    &setup.planner,
+                    PlannerChoice::PseudoInverse(_, o) if o.resolver == TaskResolver::PseudoInverse
+                );
+                if !pseudo_inverse || !matches!(setup.arm, ScenarioArm::Planar(_)) {
                     return Err(ScenarioError::Unsupported {
                         key: format!("{prefix}.planner.method"),
                         message: "dual-arm scenarios run two planar pseudo-inverse planners".into(),
@@ -690,7 +687,7 @@ fn build_planner(pk: &str, spec: &PlannerSpec) -> Result<PlannerChoice, Scenario
         }
         MethodSpec::Qp => {
             other_table("steepest_descent", spec.steepest_descent.is_some())?;
-            let (gains, options) = pseudo_inverse_settings(pk, spec, preset)?;
+            let (gains, mut options) = pseudo_inverse_settings(pk, spec, preset)?;
             // Every key of [planner.qp] has a written default; no table takes them all.
             let empty = crate::scenario_file::QpSpec::default();
             let q = spec.qp.as_ref().unwrap_or(&empty);
@@ -715,7 +712,8 @@ fn build_planner(pk: &str, spec: &PlannerSpec) -> Result<PlannerChoice, Scenario
             };
             qp.validate()
                 .map_err(|e| ScenarioError::invalid(format!("{pk}.qp"), e.to_string()))?;
-            Ok(PlannerChoice::Qp(gains, options, qp))
+            options.resolver = TaskResolver::Qp(qp);
+            Ok(PlannerChoice::PseudoInverse(gains, options))
         }
     }
 }

@@ -4,7 +4,7 @@
 use manip_kinematics::Vec2;
 use manip_planning::{
     EndEffectorAvoidLaw, EndEffectorObstacleModel, GoalLaw, InverseMethod, NullSpaceUpdate,
-    PseudoInverseGains, PseudoInverseOptions,
+    PseudoInverseGains, PseudoInverseOptions, TaskResolver,
 };
 use manip_testdata::{flat, num};
 use serde_json::Value;
@@ -51,6 +51,7 @@ pub fn pi_options(o: &Value) -> PseudoInverseOptions {
             },
             other => panic!("{other}"),
         },
+        resolver: TaskResolver::PseudoInverse,
     }
 }
 
