@@ -45,7 +45,7 @@ fn finite(name: &'static str, value: f64) -> Result<(), ControlError> {
     }
 }
 
-fn vector(name: &'static str, v: &[f64], n: usize) -> Result<(), ControlError> {
+pub(crate) fn check_vector(name: &'static str, v: &[f64], n: usize) -> Result<(), ControlError> {
     if v.len() != n {
         return Err(ControlError::WrongLength {
             name,
@@ -67,8 +67,8 @@ pub(crate) fn check_gains(law: &ControlLaw, n: usize) -> Result<(), ControlError
                     reason: "must be > 0",
                 });
             }
-            vector("k", k, n)?;
-            vector("phi", phi, n)
+            check_vector("k", k, n)?;
+            check_vector("phi", phi, n)
         }
         ControlLaw::ComputedTorque { kp, kd, ki, .. } => {
             finite("kp", *kp)?;

@@ -29,6 +29,7 @@ mod closed_loop;
 mod controller;
 mod error;
 mod ms_rand;
+mod sampled_trajectory;
 mod trajectory;
 mod uncertainty;
 
@@ -40,5 +41,6 @@ pub use controller::{
 };
 pub use error::ControlError;
 pub use ms_rand::MsRand;
+pub use sampled_trajectory::SampledTrajectory;
 pub use trajectory::Quintic;
 pub use uncertainty::{ActuatorUncertainty, NoiseMode};

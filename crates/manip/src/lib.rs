@@ -80,7 +80,7 @@
 //! ```
 //! # use manip::kinematics::Vec2;
 //! # use manip::planning::{InverseMethod, PlannerState, PseudoInverseGains, PseudoInverseOptions, PseudoInversePlanner};
-//! use manip::control::{run_tracking_with, ActuatorUncertainty, ControlLaw, Controller, ControllerModel, NoiseMode, TrackingSettings};
+//! use manip::control::{run_tracking_with, ActuatorUncertainty, ControlLaw, Controller, ControllerModel, NoiseMode, SampledTrajectory, TrackingSettings};
 //! use manip::dynamics::{Integrator, Plant};
 //! # let gains = PseudoInverseGains { k1: 0.3, k2: 0.2, k3: 0.2, k4: 0.2, dta: 0.05, dug: 0.15, dsoi: 0.4 };
 //! # let options = PseudoInverseOptions { inverse: InverseMethod::Adaptive { max_damping: 0.05, threshold: 0.05 }, ..PseudoInverseOptions::default() };
@@ -88,25 +88,15 @@
 //! # let mut planner = PseudoInversePlanner::new(&arm, gains, options, 0.01)?;
 //! # let mut state = PlannerState::at_rest(&[0.3, 0.9, 1.5, 2.0]);
 //! # let (goal, obstacle) = (Vec2::new(0.1, 0.55), [Vec2::new(0.25, 0.45)]);
-//! // Record the plan at the planner's 10 ms period.
-//! let mut plan = vec![state.clone()];
+//! // Record the plan at the planner's 10 ms period; the controller runs at
+//! // 1 ms and reads it interpolated between samples (what `desired = "plan"` does).
+//! let mut plan = SampledTrajectory::new(4, 0.01)?;
+//! plan.push(&state.q, &state.dq, &state.ddq)?;
 //! for _ in 0..400 {
 //!     planner.step_among_points(&mut state, &goal, &obstacle)?;
-//!     plan.push(state.clone());
+//!     plan.push(&state.q, &state.dq, &state.ddq)?;
 //! }
-//! // The controller runs at 1 ms between planner samples: interpolate q and q̇
-//! // linearly, hold the interval's q̈ (what `desired = "plan"` does).
-//! let desired = |t: f64, q: &mut [f64], dq: &mut [f64], ddq: &mut [f64]| {
-//!     let x = t / 0.01;
-//!     let k = (x as usize).min(plan.len() - 2);
-//!     let f = (x - k as f64).min(1.0);
-//!     let (a, b) = (&plan[k], &plan[k + 1]);
-//!     for i in 0..4 {
-//!         q[i] = a.q[i] + f * (b.q[i] - a.q[i]);
-//!         dq[i] = a.dq[i] + f * (b.dq[i] - a.dq[i]);
-//!         ddq[i] = b.ddq[i];
-//!     }
-//! };
+//! let desired = |t: f64, q: &mut [f64], dq: &mut [f64], ddq: &mut [f64]| plan.sample(t, q, dq, ddq);
 //! let model = manip::models::thesis_4link_dynamics();
 //! let law = ControlLaw::Sliding {
 //!     lambda: 10.0, k: vec![1.0, 0.8, 0.4, 0.1], phi: vec![0.05; 4], adaptive_phi: false,
@@ -116,8 +106,8 @@
 //! let mut noise = ActuatorUncertainty::new(0.3, NoiseMode::Uniform, 1);
 //! let settings = TrackingSettings { plant: Plant::Exact, integrator: Integrator::Nystrom, dt: 1e-3, steps: 4000 };
 //! let (record, summary) = run_tracking_with(&model, &mut controller, &mut noise, &desired, None, None, &settings)?;
-//! // 5 mm·rad at worst, when the plan starts from rest with a jump in q̇.
-//! assert!(summary.max_tracking_error < 0.01, "{}", summary.max_tracking_error);
+//! // 3.5 mm·rad at worst, when the plan starts from rest with a jump in q̇.
+//! assert!(summary.max_tracking_error < 0.004, "{}", summary.max_tracking_error);
 //! # let _ = record;
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```

@@ -18,21 +18,18 @@
 mod bundled;
 mod error;
 mod output;
-mod report;
-mod runner;
+mod run;
 mod scenario;
-mod scenario_file;
-mod svg_plot;
-mod tracking;
 
 pub use bundled::{BUNDLED, BundledScenario, bundled};
 pub use error::ScenarioError;
-pub use output::{summary_json, tracking_csv, trajectory_csv, write_run};
-pub use report::{Figure, ReportEntry, figures, html_report, write_figures};
-pub use runner::{
+pub use output::{
+    Chart, Figure, ReportEntry, Series, figures, html_report, line_chart, summary_json,
+    tracking_csv, trajectory_csv, write_figures, write_run,
+};
+pub use run::{
     ArmRun, RunOutput, Summary, TrackingRun, Trajectory, run, run_with_progress, total_steps,
 };
+pub use scenario::file::ScenarioFile;
+pub use scenario::tracking::{DesiredChoice, TrackingSetup};
 pub use scenario::{ArmSetup, MovingPoint, PlannerChoice, Scenario, ScenarioArm};
-pub use scenario_file::ScenarioFile;
-pub use svg_plot::{Chart, Series, line_chart};
-pub use tracking::{DesiredChoice, TrackingSetup};

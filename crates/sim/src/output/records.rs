@@ -5,7 +5,7 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use crate::error::ScenarioError;
-use crate::runner::{RunOutput, Trajectory};
+use crate::run::{RunOutput, Trajectory};
 
 /// A number as text that parses back to the same `f64` (`inf`, `-inf`, `NaN`
 /// for the non-finite values).

@@ -3,17 +3,53 @@
 //! the scenario's planner).
 
 use manip_control::{
-    ActuatorUncertainty, ControlLaw, Controller, ControllerModel, NoiseMode, Quintic,
-    TrackingRecord, TrackingSettings, TrackingSummary,
+    ControlLaw, Controller, ControllerModel, NoiseMode, Quintic, TrackingSettings,
 };
 use manip_dynamics::{GearedPlanarModel, Integrator, Plant};
 
-use crate::error::ScenarioError;
-use crate::scenario::ArmSetup;
-use crate::scenario_file::{
+use super::file::{
     ControllerModelSpec, ControllerSpec, DesiredSpec, IntegratorSpec, ModelSpec, NoiseModeSpec,
     PlantSpec, TrackingSpec,
 };
+use crate::error::ScenarioError;
+
+impl From<ControllerModelSpec> for ControllerModel {
+    fn from(spec: ControllerModelSpec) -> ControllerModel {
+        match spec {
+            ControllerModelSpec::Listing => ControllerModel::Listing,
+            ControllerModelSpec::Effective => ControllerModel::Effective,
+        }
+    }
+}
+
+impl From<PlantSpec> for Plant {
+    fn from(spec: PlantSpec) -> Plant {
+        match spec {
+            PlantSpec::Exact => Plant::Exact,
+            PlantSpec::Code => Plant::Code,
+        }
+    }
+}
+
+impl From<IntegratorSpec> for Integrator {
+    fn from(spec: IntegratorSpec) -> Integrator {
+        match spec {
+            IntegratorSpec::Code => Integrator::Code,
+            IntegratorSpec::Nystrom => Integrator::Nystrom,
+            IntegratorSpec::Rk4 => Integrator::Rk4,
+        }
+    }
+}
+
+impl From<NoiseModeSpec> for NoiseMode {
+    fn from(spec: NoiseModeSpec) -> NoiseMode {
+        match spec {
+            NoiseModeSpec::Code => NoiseMode::Code,
+            NoiseModeSpec::Uniform => NoiseMode::Uniform,
+            NoiseModeSpec::Gain => NoiseMode::Gain,
+        }
+    }
+}
 
 /// The desired trajectory of a tracking run.
 #[derive(Debug, Clone, PartialEq)]
@@ -49,7 +85,7 @@ pub struct TrackingSetup {
     pub dq0: Option<Vec<f64>>,
 }
 
-fn bad(key: &str, message: impl Into<String>) -> ScenarioError {
+pub(crate) fn bad(key: &str, message: impl Into<String>) -> ScenarioError {
     ScenarioError::Invalid {
         key: format!("tracking.{key}"),
         message: message.into(),
@@ -84,9 +120,11 @@ fn number(key: &str, v: Option<f64>, what: &str) -> Result<f64, ScenarioError> {
     }
 }
 
+/// Validates `[tracking]`; `planned_dof` is the coordinate count of the
+/// scenario's planned arm, if it has one (for `desired = "plan"`).
 pub(crate) fn build_tracking(
     spec: &TrackingSpec,
-    planned: Option<&ArmSetup>,
+    planned_dof: Option<usize>,
 ) -> Result<TrackingSetup, ScenarioError> {
     let model = match &spec.model {
         ModelSpec::Named(name) if name == "thesis-4link" => manip_models::thesis_4link_dynamics(),
@@ -118,13 +156,10 @@ pub(crate) fn build_tracking(
     if spec.steps == 0 {
         return Err(bad("steps", "must be at least 1"));
     }
-    let controller_model = match spec
-        .controller_model
-        .unwrap_or(ControllerModelSpec::Listing)
-    {
-        ControllerModelSpec::Listing => ControllerModel::Listing,
-        ControllerModelSpec::Effective => ControllerModel::Effective,
-    };
+    let controller_model = ControllerModel::from(
+        spec.controller_model
+            .unwrap_or(ControllerModelSpec::Listing),
+    );
     let lambda = match spec.lambda {
         Some(l) if !(l.is_finite() && l > 0.0) => {
             return Err(bad("lambda", format!("{l} must be finite and > 0")));
@@ -182,18 +217,17 @@ pub(crate) fn build_tracking(
     Controller::new(law.clone(), n, lambda).map_err(|e| bad("controller", e.to_string()))?;
     let desired = match &spec.desired {
         DesiredSpec::Plan(word) if word == "plan" => {
-            let Some(arm) = planned else {
+            let Some(planned_dof) = planned_dof else {
                 return Err(bad(
                     "desired",
                     "\"plan\" needs a planner: give [arm], [initial], [goal] and [planner], or a quintic",
                 ));
             };
-            if arm.arm.dof() != n {
+            if planned_dof != n {
                 return Err(bad(
                     "desired",
                     format!(
-                        "the planned arm has {} coordinates, the tracking model {n}",
-                        arm.arm.dof()
+                        "the planned arm has {planned_dof} coordinates, the tracking model {n}"
                     ),
                 ));
             }
@@ -222,15 +256,8 @@ pub(crate) fn build_tracking(
     }
     Ok(TrackingSetup {
         settings: TrackingSettings {
-            plant: match spec.plant.unwrap_or(PlantSpec::Exact) {
-                PlantSpec::Exact => Plant::Exact,
-                PlantSpec::Code => Plant::Code,
-            },
-            integrator: match spec.integrator.unwrap_or(IntegratorSpec::Nystrom) {
-                IntegratorSpec::Code => Integrator::Code,
-                IntegratorSpec::Nystrom => Integrator::Nystrom,
-                IntegratorSpec::Rk4 => Integrator::Rk4,
-            },
+            plant: spec.plant.unwrap_or(PlantSpec::Exact).into(),
+            integrator: spec.integrator.unwrap_or(IntegratorSpec::Nystrom).into(),
             dt: spec.dt,
             steps: spec.steps,
         },
@@ -238,94 +265,10 @@ pub(crate) fn build_tracking(
         law,
         lambda,
         noise,
-        noise_mode: match spec.noise_mode.unwrap_or(NoiseModeSpec::Code) {
-            NoiseModeSpec::Code => NoiseMode::Code,
-            NoiseModeSpec::Uniform => NoiseMode::Uniform,
-            NoiseModeSpec::Gain => NoiseMode::Gain,
-        },
+        noise_mode: spec.noise_mode.unwrap_or(NoiseModeSpec::Code).into(),
         seed: spec.seed.unwrap_or(1),
         desired,
         q0: spec.q0.as_ref().map(|v| vector("q0", v, n)).transpose()?,
         dq0: spec.dq0.as_ref().map(|v| vector("dq0", v, n)).transpose()?,
-    })
-}
-
-/// Runs the tracking part; `plan` is the planner's trajectory for
-/// `desired = "plan"` (row-major q, dq, ddq per planner step, and its dt).
-pub(crate) fn run_tracking(
-    setup: &TrackingSetup,
-    plan: Option<(&crate::Trajectory, f64)>,
-) -> Result<(TrackingRecord, TrackingSummary), ScenarioError> {
-    let n = setup.model.dof();
-    let mut controller = Controller::new(setup.law.clone(), n, setup.lambda)
-        .map_err(|e| bad("controller", e.to_string()))?;
-    let mut uncertainty = ActuatorUncertainty::new(setup.noise, setup.noise_mode, setup.seed);
-    let quintic = match &setup.desired {
-        DesiredChoice::Quintic(q) => q.clone(),
-        DesiredChoice::Plan => {
-            let (trajectory, dt) = plan.ok_or_else(|| bad("desired", "no plan to track"))?;
-            return run_plan(setup, &mut controller, &mut uncertainty, trajectory, dt);
-        }
-    };
-    let (mut q0, mut dq0, mut ddq0) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    quintic.sample(0.0, &mut q0, &mut dq0, &mut ddq0);
-    let q0 = setup.q0.clone().unwrap_or(q0);
-    let dq0 = setup.dq0.clone().unwrap_or(dq0);
-    manip_control::run_tracking(
-        &setup.model,
-        &mut controller,
-        &mut uncertainty,
-        &quintic,
-        &q0,
-        &dq0,
-        &setup.settings,
-    )
-    .map_err(|e| ScenarioError::Run {
-        step: 0,
-        message: e.to_string(),
-    })
-}
-
-/// Tracks the plan: the planner's `q, q̇, q̈` interpolated linearly in time
-/// (record `k` is the plan at `t = k·dt_plan`), held at its last `q` with
-/// zero rates after its end.
-fn run_plan(
-    setup: &TrackingSetup,
-    controller: &mut Controller,
-    uncertainty: &mut ActuatorUncertainty,
-    plan: &crate::Trajectory,
-    plan_dt: f64,
-) -> Result<(TrackingRecord, TrackingSummary), ScenarioError> {
-    let n = setup.model.dof();
-    let rows = plan.rows();
-    let sample = |t: f64, q: &mut [f64], dq: &mut [f64], ddq: &mut [f64]| {
-        let x = t / plan_dt;
-        let k = (x.floor().max(0.0) as usize).min(rows - 1);
-        if k + 1 >= rows {
-            q.copy_from_slice(&plan.row(rows - 1)[1..=n]);
-            dq.fill(0.0);
-            ddq.fill(0.0);
-            return;
-        }
-        let w = x - k as f64;
-        let (a, b) = (plan.row(k), plan.row(k + 1));
-        for i in 0..n {
-            q[i] = a[1 + i] + w * (b[1 + i] - a[1 + i]);
-            dq[i] = a[1 + n + i] + w * (b[1 + n + i] - a[1 + n + i]);
-            ddq[i] = a[1 + 2 * n + i] + w * (b[1 + 2 * n + i] - a[1 + 2 * n + i]);
-        }
-    };
-    manip_control::run_tracking_with(
-        &setup.model,
-        controller,
-        uncertainty,
-        &sample,
-        setup.q0.as_deref(),
-        setup.dq0.as_deref(),
-        &setup.settings,
-    )
-    .map_err(|e| ScenarioError::Run {
-        step: 0,
-        message: e.to_string(),
     })
 }

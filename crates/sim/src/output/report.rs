@@ -5,9 +5,9 @@ use std::path::Path;
 
 use manip_kinematics::{ArmModel, Vec2};
 
+use super::svg_plot::{Chart, Series, line_chart};
 use crate::error::ScenarioError;
 use crate::scenario::{Scenario, ScenarioArm};
-use crate::svg_plot::{Chart, Series, line_chart};
 use crate::{RunOutput, Trajectory};
 
 /// One figure: a file name and its SVG text.

@@ -1,0 +1,211 @@
+//! `[arm]`: the arm model of a scenario, with its limits.
+
+use std::path::Path;
+
+use manip_kinematics::{
+    AngleConvention, ArmModel, DhConvention, DhRow, JointLimits, PlanarChain, Pose3, SpatialChain,
+    UrdfChain, UrdfOptions, Vec2,
+};
+
+use super::file::{AnglesSpec, ArmSpec};
+use super::{ScenarioArm, finite, key, vector};
+use crate::error::ScenarioError;
+
+impl From<AnglesSpec> for AngleConvention {
+    fn from(spec: AnglesSpec) -> AngleConvention {
+        match spec {
+            AnglesSpec::Absolute => AngleConvention::Absolute,
+            AnglesSpec::Relative => AngleConvention::Relative,
+        }
+    }
+}
+
+fn limits_of(
+    prefix: &str,
+    spec: &ArmSpec,
+    n: usize,
+    base: &[JointLimits],
+) -> Result<Vec<JointLimits>, ScenarioError> {
+    let mut limits = base.to_vec();
+    if let Some(p) = &spec.position_limits {
+        if p.len() != n {
+            return Err(ScenarioError::invalid(
+                key(prefix, "arm.position_limits"),
+                format!("expected {n} [lower, upper] pairs, got {}", p.len()),
+            ));
+        }
+        for (i, [lo, hi]) in p.iter().enumerate() {
+            if lo.is_nan() || hi.is_nan() || lo > hi {
+                return Err(ScenarioError::invalid(
+                    key(prefix, &format!("arm.position_limits[{i}]")),
+                    format!("[{lo}, {hi}] is not a range"),
+                ));
+            }
+            limits[i].lower = *lo;
+            limits[i].upper = *hi;
+        }
+    }
+    if let Some(v) = &spec.velocity_limits {
+        let v = vector(
+            &key(prefix, "arm.velocity_limits"),
+            v,
+            n,
+            "one per coordinate",
+        )?;
+        for (i, value) in v.iter().enumerate() {
+            if *value <= 0.0 {
+                return Err(ScenarioError::invalid(
+                    key(prefix, &format!("arm.velocity_limits[{i}]")),
+                    "must be > 0",
+                ));
+            }
+            limits[i].velocity = *value;
+        }
+    }
+    Ok(limits)
+}
+
+pub(super) fn build_model(
+    prefix: &str,
+    spec: &ArmSpec,
+    base_dir: &Path,
+) -> Result<ScenarioArm, ScenarioError> {
+    let kk = |k: &str| key(prefix, k);
+    let planar_only = |name: &str, present: bool| -> Result<(), ScenarioError> {
+        if present {
+            Err(ScenarioError::invalid(
+                kk(&format!("arm.{name}")),
+                format!("only for kind = \"planar\", not \"{}\"", spec.kind),
+            ))
+        } else {
+            Ok(())
+        }
+    };
+    let radius = spec.link_radius.unwrap_or(0.0);
+    if !(radius.is_finite() && radius >= 0.0) {
+        return Err(ScenarioError::invalid(
+            kk("arm.link_radius"),
+            "must be finite and >= 0",
+        ));
+    }
+    let kinematics_error = |k: &str, e: manip_kinematics::KinematicsError| {
+        ScenarioError::invalid(kk(k), e.to_string())
+    };
+    match spec.kind.as_str() {
+        "planar" => {
+            let lengths = spec.link_lengths.as_ref().ok_or_else(|| {
+                ScenarioError::invalid(kk("arm.link_lengths"), "required for a planar arm")
+            })?;
+            finite(&kk("arm.link_lengths"), lengths)?;
+            let base = match &spec.base {
+                Some(b) => vector(&kk("arm.base"), b, 2, "x, y")?,
+                None => vec![0.0, 0.0],
+            };
+            let angles = AngleConvention::from(spec.angles.unwrap_or(AnglesSpec::Absolute));
+            let arm = PlanarChain::new(lengths, Vec2::new(base[0], base[1]), angles)
+                .map_err(|e| kinematics_error("arm.link_lengths", e))?;
+            let limits = limits_of(prefix, spec, arm.dof(), arm.joint_limits())?;
+            let arm = arm
+                .with_limits(&limits)
+                .map_err(|e| kinematics_error("arm", e))?;
+            Ok(ScenarioArm::Planar(arm))
+        }
+        "urdf" => {
+            planar_only("link_lengths", spec.link_lengths.is_some())?;
+            planar_only("angles", spec.angles.is_some())?;
+            let file = spec.urdf.as_ref().ok_or_else(|| {
+                ScenarioError::invalid(kk("arm.urdf"), "required for kind = \"urdf\"")
+            })?;
+            let options = UrdfOptions {
+                base_link: spec.base_link.clone(),
+                tip_link: spec.tip_link.clone(),
+                locked_positions: Vec::new(),
+            };
+            let loaded = UrdfChain::from_urdf_file(&base_dir.join(file), &options)
+                .map_err(|e| kinematics_error("arm.urdf", e))?;
+            spatial_with_limits(prefix, spec, loaded.chain, radius)
+        }
+        "dh" => {
+            planar_only("link_lengths", spec.link_lengths.is_some())?;
+            let rows = spec.dh.as_ref().ok_or_else(|| {
+                ScenarioError::invalid(
+                    kk("arm.dh"),
+                    "required for kind = \"dh\": rows [a, alpha, d, theta_offset]",
+                )
+            })?;
+            let convention = match spec.dh_convention.as_deref().unwrap_or("standard") {
+                "standard" => DhConvention::Standard,
+                "modified" => DhConvention::Modified,
+                other => {
+                    return Err(ScenarioError::invalid(
+                        kk("arm.dh_convention"),
+                        format!("unknown convention `{other}`; valid: standard, modified"),
+                    ));
+                }
+            };
+            let rows: Vec<DhRow> = rows
+                .iter()
+                .enumerate()
+                .map(|(i, [a, alpha, d, theta])| {
+                    DhRow::revolute(&format!("joint{i}"), *a, *alpha, *d, *theta)
+                })
+                .collect();
+            let chain =
+                SpatialChain::from_dh(convention, &rows, Pose3::identity(), Pose3::identity())
+                    .map_err(|e| kinematics_error("arm.dh", e))?;
+            spatial_with_limits(prefix, spec, chain, radius)
+        }
+        name => match manip_models::load(name) {
+            Ok(manip_models::BundledArm::Planar(arm)) => {
+                let arm = match &spec.base {
+                    Some(b) => {
+                        let b = vector(&kk("arm.base"), b, 2, "x, y")?;
+                        PlanarChain::new(
+                            arm.link_lengths(),
+                            Vec2::new(b[0], b[1]),
+                            arm.angle_convention(),
+                        )
+                        .map_err(|e| kinematics_error("arm.base", e))?
+                    }
+                    None => arm,
+                };
+                let limits = limits_of(prefix, spec, arm.dof(), arm.joint_limits())?;
+                Ok(ScenarioArm::Planar(
+                    arm.with_limits(&limits)
+                        .map_err(|e| kinematics_error("arm", e))?,
+                ))
+            }
+            Ok(manip_models::BundledArm::Spatial(chain)) => {
+                spatial_with_limits(prefix, spec, chain, radius)
+            }
+            Err(_) => Err(ScenarioError::invalid(
+                kk("arm.kind"),
+                format!(
+                    "unknown arm kind `{name}`; valid: planar, urdf, dh, or a bundled model ({})",
+                    manip_models::MODELS.map(|m| m.name).join(", ")
+                ),
+            )),
+        },
+    }
+}
+
+fn spatial_with_limits(
+    prefix: &str,
+    spec: &ArmSpec,
+    chain: SpatialChain,
+    radius: f64,
+) -> Result<ScenarioArm, ScenarioError> {
+    if spec.position_limits.is_some() || spec.velocity_limits.is_some() {
+        let limits = limits_of(prefix, spec, chain.dof(), chain.joint_limits())?;
+        let joints = chain
+            .joints()
+            .iter()
+            .zip(&limits)
+            .map(|(j, l)| j.clone().with_limits(*l))
+            .collect();
+        let chain = SpatialChain::new(joints, *chain.world_from_base(), *chain.last_from_tip())
+            .map_err(|e| ScenarioError::invalid(key(prefix, "arm"), e.to_string()))?;
+        return Ok(ScenarioArm::Spatial(chain, radius));
+    }
+    Ok(ScenarioArm::Spatial(chain, radius))
+}

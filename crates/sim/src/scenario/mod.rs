@@ -1,0 +1,426 @@
+//! A validated scenario, ready to run.
+
+use std::path::Path;
+
+use manip_kinematics::{ArmModel, JointLimits, PlanarChain, SpatialChain, VecD};
+use manip_planning::{
+    LinearMotion, PlannerState, PseudoInverseGains, PseudoInverseOptions, SteepestDescentGains,
+    SteepestDescentOptions, TaskResolver,
+};
+
+mod arm;
+pub mod file;
+mod planner;
+pub mod tracking;
+
+use crate::error::{ScenarioError, parse_error};
+use arm::build_model;
+use file::{ArmSpec, InitialSpec, ObstacleSpec, PlannerSpec, PointMotionSpec, ScenarioFile};
+use planner::build_planner;
+use tracking::{TrackingSetup, build_tracking};
+
+/// The arm of a scenario.
+#[derive(Debug, Clone)]
+pub enum ScenarioArm {
+    /// A planar chain.
+    Planar(PlanarChain),
+    /// A spatial chain with the capsule radius of its links (m).
+    Spatial(SpatialChain, f64),
+}
+
+impl ScenarioArm {
+    /// Number of coordinates.
+    pub fn dof(&self) -> usize {
+        match self {
+            ScenarioArm::Planar(a) => a.dof(),
+            ScenarioArm::Spatial(a, _) => a.dof(),
+        }
+    }
+
+    fn limits(&self) -> &[JointLimits] {
+        match self {
+            ScenarioArm::Planar(a) => a.joint_limits(),
+            ScenarioArm::Spatial(a, _) => a.joint_limits(),
+        }
+    }
+
+    /// The largest excursion of `q` beyond the position limits (rad), 0
+    /// inside them.
+    pub fn limit_violation(&self, q: &[f64]) -> f64 {
+        self.limits()
+            .iter()
+            .zip(q)
+            .map(|(l, &v)| l.position_violation(v))
+            .fold(0.0, f64::max)
+    }
+
+    fn space(&self) -> usize {
+        match self {
+            ScenarioArm::Planar(_) => 2,
+            ScenarioArm::Spatial(..) => 3,
+        }
+    }
+}
+
+/// Which planner, with its settings.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PlannerChoice {
+    /// The task-priority planner, its tasks resolved by pseudo-inverse or,
+    /// for the method `qp`, by QP under limits (the options' `resolver`).
+    PseudoInverse(PseudoInverseGains, PseudoInverseOptions),
+    /// The steepest-descent planner.
+    SteepestDescent(SteepestDescentGains, SteepestDescentOptions),
+}
+
+/// A moving point in 2 or 3 dimensions, with an optional ball radius.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MovingPoint {
+    /// Position at t = 0 (m).
+    pub position: Vec<f64>,
+    /// Velocity (m/s).
+    pub velocity: Vec<f64>,
+    /// Radius (m), 0 for a point.
+    pub radius: f64,
+}
+
+impl MovingPoint {
+    /// As a motion in `D` dimensions.
+    ///
+    /// # Panics
+    /// If the point has fewer than `D` coordinates (a validated scenario
+    /// gives each point the dimension of its arm).
+    pub fn motion<const D: usize>(&self) -> LinearMotion<D> {
+        LinearMotion {
+            position: VecD::<D>::from_fn(|i, _| self.position[i]),
+            velocity: VecD::<D>::from_fn(|i, _| self.velocity[i]),
+        }
+    }
+
+    /// The position at `t` as a vector of dimension `D`.
+    pub fn at<const D: usize>(&self, t: f64) -> VecD<D> {
+        self.motion::<D>().at(t)
+    }
+}
+
+/// One arm with everything its planner needs.
+#[derive(Debug, Clone)]
+pub struct ArmSetup {
+    /// The arm.
+    pub arm: ScenarioArm,
+    /// Its start.
+    pub initial: PlannerState,
+    /// Its goal.
+    pub goal: MovingPoint,
+    /// Its obstacles, in order.
+    pub obstacles: Vec<MovingPoint>,
+    /// Its planner.
+    pub planner: PlannerChoice,
+    /// Time step (s).
+    pub dt: f64,
+    /// Number of steps.
+    pub steps: usize,
+}
+
+/// A validated scenario.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// Its name.
+    pub name: String,
+    /// Its description.
+    pub description: String,
+    /// One arm, or two for the dual-arm set-up.
+    pub arms: Vec<ArmSetup>,
+    /// Dual arm: points per link each arm sees of the other.
+    pub points_per_link: usize,
+    /// Tracking control, if the scenario has a `[tracking]` table.
+    pub tracking: Option<TrackingSetup>,
+}
+
+impl Scenario {
+    /// Parses and validates scenario text; `base_dir` resolves relative
+    /// paths (URDF files).
+    ///
+    /// # Errors
+    /// [`ScenarioError::Parse`] with line, column and key for text that does
+    /// not match the format; [`ScenarioError::Invalid`] naming the key of a
+    /// bad value; [`ScenarioError::Unsupported`] for tracking and QP, which
+    /// this version cannot run.
+    pub fn from_toml(text: &str, base_dir: &Path) -> Result<Scenario, ScenarioError> {
+        let file: ScenarioFile = toml::from_str(text).map_err(|e| parse_error(text, &e))?;
+        Scenario::from_file(&file, base_dir)
+    }
+
+    /// Reads and validates a scenario file.
+    ///
+    /// # Errors
+    /// As [`Scenario::from_toml`], and [`ScenarioError::Io`] when the file
+    /// cannot be read (exit code 2: bad input).
+    pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
+        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Invalid {
+            key: path.display().to_string(),
+            message: format!("cannot read the scenario: {e}"),
+        })?;
+        let base = path.parent().unwrap_or(Path::new("."));
+        Scenario::from_toml(&text, base)
+    }
+
+    fn from_file(file: &ScenarioFile, base_dir: &Path) -> Result<Scenario, ScenarioError> {
+        let tracking_only = file.tracking.is_some() && file.arm.is_none() && file.arms.is_none();
+        let arms = if tracking_only {
+            for (key, present) in [
+                ("initial", file.initial.is_some()),
+                ("goal", file.goal.is_some()),
+                ("planner", file.planner.is_some()),
+            ] {
+                if present {
+                    return Err(ScenarioError::invalid(
+                        key,
+                        "a tracking-only scenario has no [arm]; give [arm] too, or remove this table",
+                    ));
+                }
+            }
+            Vec::new()
+        } else if let Some(entries) = &file.arms {
+            for key in ["arm", "initial", "goal", "planner"] {
+                let present = match key {
+                    "arm" => file.arm.is_some(),
+                    "initial" => file.initial.is_some(),
+                    "goal" => file.goal.is_some(),
+                    _ => file.planner.is_some(),
+                };
+                if present {
+                    return Err(ScenarioError::invalid(
+                        key,
+                        "a dual-arm scenario gives this inside each [[arms]] entry",
+                    ));
+                }
+            }
+            if entries.len() != 2 {
+                return Err(ScenarioError::invalid(
+                    "arms",
+                    format!(
+                        "a dual-arm scenario has exactly 2 arms, got {}",
+                        entries.len()
+                    ),
+                ));
+            }
+            let mut arms = Vec::new();
+            for (i, e) in entries.iter().enumerate() {
+                let prefix = format!("arms[{i}]");
+                let mut obstacles = file.obstacles.clone();
+                obstacles.extend(e.obstacles.iter().cloned());
+                let setup = build_arm(
+                    &prefix,
+                    &e.arm,
+                    Some(&e.initial),
+                    Some(&e.goal),
+                    &obstacles,
+                    Some(&e.planner),
+                    base_dir,
+                )?;
+                let pseudo_inverse = matches!(
+                    &setup.planner,
+                    PlannerChoice::PseudoInverse(_, o) if o.resolver == TaskResolver::PseudoInverse
+                );
+                if !pseudo_inverse || !matches!(setup.arm, ScenarioArm::Planar(_)) {
+                    return Err(ScenarioError::Unsupported {
+                        key: format!("{prefix}.planner.method"),
+                        message: "dual-arm scenarios run two planar pseudo-inverse planners".into(),
+                    });
+                }
+                arms.push(setup);
+            }
+            if arms[0].dt != arms[1].dt || arms[0].steps != arms[1].steps {
+                return Err(ScenarioError::invalid(
+                    "arms",
+                    "both arms need the same planner.dt and planner.steps",
+                ));
+            }
+            arms
+        } else {
+            let arm = file.arm.as_ref().ok_or_else(|| {
+                ScenarioError::invalid("arm", "missing [arm] table (or [[arms]] for two arms)")
+            })?;
+            vec![build_arm(
+                "",
+                arm,
+                file.initial.as_ref(),
+                file.goal.as_ref(),
+                &file.obstacles,
+                file.planner.as_ref(),
+                base_dir,
+            )?]
+        };
+        let points_per_link = file.points_per_link.unwrap_or(1);
+        if points_per_link == 0 {
+            return Err(ScenarioError::invalid(
+                "points_per_link",
+                "must be at least 1",
+            ));
+        }
+        let tracking = match &file.tracking {
+            Some(spec) => Some(build_tracking(spec, arms.first().map(|a| a.arm.dof()))?),
+            None => None,
+        };
+        Ok(Scenario {
+            name: file.name.clone(),
+            description: file.description.clone(),
+            arms,
+            points_per_link,
+            tracking,
+        })
+    }
+}
+
+pub(super) fn key(prefix: &str, k: &str) -> String {
+    if prefix.is_empty() {
+        k.to_owned()
+    } else {
+        format!("{prefix}.{k}")
+    }
+}
+
+pub(super) fn finite(k: &str, values: &[f64]) -> Result<(), ScenarioError> {
+    match values.iter().position(|v| !v.is_finite()) {
+        Some(i) => Err(ScenarioError::invalid(
+            format!("{k}[{i}]"),
+            format!("{} is not a finite number", values[i]),
+        )),
+        None => Ok(()),
+    }
+}
+
+pub(super) fn vector(
+    k: &str,
+    values: &[f64],
+    expected: usize,
+    what: &str,
+) -> Result<Vec<f64>, ScenarioError> {
+    if values.len() != expected {
+        return Err(ScenarioError::invalid(
+            k,
+            format!("expected {expected} values ({what}), got {}", values.len()),
+        ));
+    }
+    finite(k, values)?;
+    Ok(values.to_vec())
+}
+
+fn build_arm(
+    prefix: &str,
+    spec: &ArmSpec,
+    initial: Option<&InitialSpec>,
+    goal: Option<&PointMotionSpec>,
+    obstacles: &[ObstacleSpec],
+    planner: Option<&PlannerSpec>,
+    base_dir: &Path,
+) -> Result<ArmSetup, ScenarioError> {
+    let arm = build_model(prefix, spec, base_dir)?;
+    let n = arm.dof();
+    let dim = arm.space();
+    let initial = initial
+        .ok_or_else(|| ScenarioError::invalid(key(prefix, "initial"), "missing [initial] table"))?;
+    let q = vector(
+        &key(prefix, "initial.q"),
+        &initial.q,
+        n,
+        "one per coordinate of the arm",
+    )?;
+    let optional = |k: &str, v: &Option<Vec<f64>>| -> Result<Vec<f64>, ScenarioError> {
+        match v {
+            Some(v) => vector(&key(prefix, k), v, n, "one per coordinate of the arm"),
+            None => Ok(vec![0.0; n]),
+        }
+    };
+    let state = PlannerState {
+        q,
+        dq: optional("initial.dq", &initial.dq)?,
+        ddq: optional("initial.ddq", &initial.ddq)?,
+        raw_rate: optional("initial.raw_rate", &initial.raw_rate)?,
+    };
+    let goal =
+        goal.ok_or_else(|| ScenarioError::invalid(key(prefix, "goal"), "missing [goal] table"))?;
+    let goal = moving_point(
+        &key(prefix, "goal"),
+        &goal.position,
+        goal.velocity.as_deref(),
+        None,
+        dim,
+    )?;
+    let obstacles = obstacles
+        .iter()
+        .enumerate()
+        .map(|(i, o)| {
+            moving_point(
+                &key(prefix, &format!("obstacles[{i}]")),
+                &o.position,
+                o.velocity.as_deref(),
+                o.radius,
+                dim,
+            )
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    if dim == 2 && obstacles.iter().any(|o| o.radius != 0.0) {
+        return Err(ScenarioError::Unsupported {
+            key: key(prefix, "obstacles.radius"),
+            message: "planar obstacles are points (THESIS-NOTES Q-D5); inflate dta/dug instead"
+                .into(),
+        });
+    }
+    let planner = planner
+        .ok_or_else(|| ScenarioError::invalid(key(prefix, "planner"), "missing [planner] table"))?;
+    let pk = key(prefix, "planner");
+    if !(planner.dt.is_finite() && planner.dt > 0.0) {
+        return Err(ScenarioError::invalid(
+            format!("{pk}.dt"),
+            format!("{} must be a finite time step > 0", planner.dt),
+        ));
+    }
+    if planner.steps == 0 {
+        return Err(ScenarioError::invalid(
+            format!("{pk}.steps"),
+            "must be at least 1",
+        ));
+    }
+    let choice = build_planner(&pk, planner)?;
+    Ok(ArmSetup {
+        arm,
+        initial: state,
+        goal,
+        obstacles,
+        planner: choice,
+        dt: planner.dt,
+        steps: planner.steps,
+    })
+}
+
+fn moving_point(
+    k: &str,
+    position: &[f64],
+    velocity: Option<&[f64]>,
+    radius: Option<f64>,
+    dim: usize,
+) -> Result<MovingPoint, ScenarioError> {
+    let position = vector(
+        &format!("{k}.position"),
+        position,
+        dim,
+        "one per space dimension",
+    )?;
+    let velocity = match velocity {
+        Some(v) => vector(&format!("{k}.velocity"), v, dim, "one per space dimension")?,
+        None => vec![0.0; dim],
+    };
+    let radius = radius.unwrap_or(0.0);
+    if !(radius.is_finite() && radius >= 0.0) {
+        return Err(ScenarioError::invalid(
+            format!("{k}.radius"),
+            format!("{radius} must be finite and >= 0"),
+        ));
+    }
+    Ok(MovingPoint {
+        position,
+        velocity,
+        radius,
+    })
+}
