@@ -8,7 +8,6 @@ mod end_effector_task;
 mod environment;
 mod error;
 mod frame_task;
-mod gram_levels;
 mod joint_tasks;
 mod limits;
 mod planar_descent;
