@@ -246,8 +246,8 @@ impl Controller {
             self.s[i] = (dq[i] - desired.dq[i]) + lambda * (q[i] - desired.q[i]);
         }
         let matrix = |m: ControllerModel| match m {
-            ControllerModel::Listing => &ws.m,
-            ControllerModel::Effective => &ws.h_eff,
+            ControllerModel::Listing => ws.inertia(),
+            ControllerModel::Effective => ws.effective_inertia(),
         };
         match &self.law {
             ControlLaw::Sliding {
@@ -272,7 +272,7 @@ impl Controller {
                 for i in 0..n {
                     let inertia: f64 = (0..n).map(|j| mm[i * n + j] * self.reference[j]).sum();
                     let coriolis: f64 = (0..n)
-                        .map(|j| ws.ch[i * n + j] * self.reference_rate[j])
+                        .map(|j| ws.coriolis_matrix()[i * n + j] * self.reference_rate[j])
                         .sum();
                     self.generalised[i] = inertia + coriolis + self.robust[i];
                 }
@@ -294,7 +294,7 @@ impl Controller {
                 for i in 0..n {
                     let inertia: f64 = (0..n).map(|j| mm[i * n + j] * self.reference[j]).sum();
                     // h = Ch q̇ with the measured rate (Q-C3).
-                    self.generalised[i] = inertia + ws.h[i];
+                    self.generalised[i] = inertia + ws.coriolis_forces()[i];
                 }
             }
             ControlLaw::Pid {

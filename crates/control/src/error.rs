@@ -18,6 +18,16 @@ pub enum ControlError {
         /// What is allowed.
         reason: &'static str,
     },
+    /// A value was NaN or infinite where a finite number is required.
+    #[error("{what}[{index}] is not finite ({value})")]
+    NotFinite {
+        /// Which input.
+        what: &'static str,
+        /// Where (0 for a single value).
+        index: usize,
+        /// The value.
+        value: f64,
+    },
     /// A gain vector of the wrong length.
     #[error("{name}: expected {expected} values, got {got}")]
     WrongLength {
@@ -34,14 +44,14 @@ pub enum ControlError {
 }
 
 fn finite(name: &'static str, value: f64) -> Result<(), ControlError> {
+    finite_at(name, 0, value)
+}
+
+fn finite_at(what: &'static str, index: usize, value: f64) -> Result<(), ControlError> {
     if value.is_finite() {
         Ok(())
     } else {
-        Err(ControlError::InvalidSetting {
-            name,
-            value,
-            reason: "must be finite",
-        })
+        Err(ControlError::NotFinite { what, index, value })
     }
 }
 
@@ -53,7 +63,9 @@ pub(crate) fn check_vector(name: &'static str, v: &[f64], n: usize) -> Result<()
             got: v.len(),
         });
     }
-    v.iter().try_for_each(|x| finite(name, *x))
+    v.iter()
+        .enumerate()
+        .try_for_each(|(i, x)| finite_at(name, i, *x))
 }
 
 pub(crate) fn check_gains(law: &ControlLaw, n: usize) -> Result<(), ControlError> {

@@ -55,7 +55,7 @@ impl SampledTrajectory {
     ///
     /// # Errors
     /// [`ControlError::WrongLength`] for a slice that does not have `dof`
-    /// entries, [`ControlError::InvalidSetting`] for a non-finite entry.
+    /// entries, [`ControlError::NotFinite`] for a non-finite entry.
     pub fn push(&mut self, q: &[f64], dq: &[f64], ddq: &[f64]) -> Result<(), ControlError> {
         for (name, v) in [("q", q), ("dq", dq), ("ddq", ddq)] {
             crate::error::check_vector(name, v, self.dof)?;
@@ -174,7 +174,11 @@ mod tests {
         );
         assert!(matches!(
             plan.push(&[0.0; 2], &[f64::NAN, 0.0], &[0.0; 2]),
-            Err(ControlError::InvalidSetting { name: "dq", .. })
+            Err(ControlError::NotFinite {
+                what: "dq",
+                index: 0,
+                ..
+            })
         ));
         assert!(plan.is_empty(), "a refused sample is not kept");
     }

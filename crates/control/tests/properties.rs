@@ -38,9 +38,9 @@ proptest! {
         prop_assume!(s.iter().all(|v| v.abs() > 1e-3));
         model.acceleration(&mut ws, Plant::Exact, &q, &dq, &u, &[0.0; 4]).unwrap();
         let n = 4;
-        let s_dot: Vec<f64> = (0..n).map(|i| ws.acceleration[i] - (ddqd[i] - 10.0 * (dq[i] - dqd[i]))).collect();
+        let s_dot: Vec<f64> = (0..n).map(|i| ws.acceleration()[i] - (ddqd[i] - 10.0 * (dq[i] - dqd[i]))).collect();
         let quad = |m: &[f64], a: &[f64], b: &[f64]| (0..n).map(|i| a[i] * (0..n).map(|j| m[i * n + j] * b[j]).sum::<f64>()).sum::<f64>();
-        let v_dot = 2.0 * quad(&ws.h_eff, &s, &s_dot) + quad(&ws.dm, &s, &s);
+        let v_dot = 2.0 * quad(ws.effective_inertia(), &s, &s_dot) + quad(ws.inertia_rate(), &s, &s);
         let expected = -2.0 * (0..n).map(|i| k[i] * s[i].abs()).sum::<f64>();
         prop_assert!(v_dot < 0.0);
         prop_assert!((v_dot - expected).abs() < 1e-8 * (1.0 + expected.abs()), "{v_dot} vs {expected}");

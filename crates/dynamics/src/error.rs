@@ -16,6 +16,16 @@ pub enum DynamicsError {
         /// The given length.
         got: usize,
     },
+    /// A value was NaN or infinite where a finite number is required.
+    #[error("{what}[{index}] is not finite ({value})")]
+    NotFinite {
+        /// Which input.
+        what: &'static str,
+        /// Where.
+        index: usize,
+        /// The value.
+        value: f64,
+    },
     /// A parameter outside its valid range.
     #[error("{what}[{index}] = {value} is invalid: {reason}")]
     InvalidParameter {
@@ -57,11 +67,10 @@ pub(crate) fn check(
         });
     }
     match values.iter().position(|v| !v.is_finite()) {
-        Some(index) => Err(DynamicsError::InvalidParameter {
+        Some(index) => Err(DynamicsError::NotFinite {
             what,
             index,
             value: values[index],
-            reason: "must be finite",
         }),
         None => Ok(()),
     }

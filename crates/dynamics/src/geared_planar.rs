@@ -47,26 +47,70 @@ pub struct GearedPlanarModel {
 #[derive(Debug, Clone)]
 pub struct GearedPlanarWorkspace {
     /// The listing's inertia matrix `M = P0 cos + M0` (not symmetric, Q-Y2).
-    pub m: Vec<f64>,
+    m: Vec<f64>,
     /// `Ch_ij = P0_ij sin(λ_i − λ_j) λ̇_j` (the Coriolis matrix, Q-Y1).
-    pub ch: Vec<f64>,
+    ch: Vec<f64>,
     /// `dM_ij = −P0_ij sin(λ_i − λ_j)(λ̇_i − λ̇_j)` = `Ḣ`.
-    pub dm: Vec<f64>,
+    dm: Vec<f64>,
     /// `h = Ch λ̇` (A.33).
-    pub h: Vec<f64>,
+    h: Vec<f64>,
     /// The true inertia `H_eff = M + D diag(n) M1` (symmetric).
-    pub h_eff: Vec<f64>,
+    h_eff: Vec<f64>,
     /// Joint torques `g` of the last code-plant evaluation.
-    pub joint_torques: Vec<f64>,
+    joint_torques: Vec<f64>,
     /// Generalised forces of the last plant evaluation.
-    pub generalised_forces: Vec<f64>,
+    generalised_forces: Vec<f64>,
     /// Accelerations of the last plant evaluation.
-    pub acceleration: Vec<f64>,
+    acceleration: Vec<f64>,
     lu: Vec<f64>,
     rk: Vec<f64>,
     trig: Vec<f64>,
     /// The angles `trig` holds the sines and cosines of (NaN: none yet).
     trig_q: Vec<f64>,
+}
+
+impl GearedPlanarWorkspace {
+    /// The listing's inertia matrix `M = P0 cos + M0` (row-major n × n; not
+    /// symmetric, Q-Y2) at the last update.
+    pub fn inertia(&self) -> &[f64] {
+        &self.m
+    }
+
+    /// The Coriolis matrix `Ch_ij = P0_ij sin(λ_i − λ_j) λ̇_j` (row-major,
+    /// Q-Y1).
+    pub fn coriolis_matrix(&self) -> &[f64] {
+        &self.ch
+    }
+
+    /// `Ḣ`: `dM_ij = −P0_ij sin(λ_i − λ_j)(λ̇_i − λ̇_j)` (row-major).
+    pub fn inertia_rate(&self) -> &[f64] {
+        &self.dm
+    }
+
+    /// The Coriolis and centrifugal forces `h = Ch λ̇` (A.33).
+    pub fn coriolis_forces(&self) -> &[f64] {
+        &self.h
+    }
+
+    /// The true inertia `H_eff = M + D diag(n) M1` (row-major, symmetric).
+    pub fn effective_inertia(&self) -> &[f64] {
+        &self.h_eff
+    }
+
+    /// The joint torques `g` of the last code-plant evaluation (N·m).
+    pub fn joint_torques(&self) -> &[f64] {
+        &self.joint_torques
+    }
+
+    /// The generalised forces of the last plant evaluation.
+    pub fn generalised_forces(&self) -> &[f64] {
+        &self.generalised_forces
+    }
+
+    /// The accelerations of the last plant evaluation (rad/s²).
+    pub fn acceleration(&self) -> &[f64] {
+        &self.acceleration
+    }
 }
 
 impl GearedPlanarModel {
@@ -257,27 +301,32 @@ impl GearedPlanarModel {
     }
 
     /// `mq` (Getmq), kg·m².
+    #[doc(hidden)] // the listing's raw array, read by the reference tests
     pub fn mq(&self) -> &[f64] {
         &self.mq
     }
 
     /// `M0` (GetM0), row-major.
+    #[doc(hidden)] // the listing's raw array, read by the reference tests
     pub fn m0(&self) -> &[f64] {
         &self.m0
     }
 
     /// `M1` (GetM1), row-major.
+    #[doc(hidden)] // the listing's raw array, read by the reference tests
     pub fn m1(&self) -> &[f64] {
         &self.m1
     }
 
     /// `P0` (GetP0), row-major.
+    #[doc(hidden)] // the listing's raw array, read by the reference tests
     pub fn p0(&self) -> &[f64] {
         &self.p0
     }
 
     /// `UT = diag(1/n) D⁻¹` (GetTransMatrix), row-major: motor torques from
     /// generalised forces, `u = UT Q`.
+    #[doc(hidden)] // the listing's raw array, read by the reference tests
     pub fn ut(&self) -> &[f64] {
         &self.ut
     }

@@ -114,7 +114,7 @@ fn bad_parameters_are_typed_errors() {
     let mut ws = m.new_workspace();
     assert!(matches!(
         m.update(&mut ws, &[0.0, f64::NAN, 0.0, 0.0], &[0.0; 4]),
-        Err(DynamicsError::InvalidParameter {
+        Err(DynamicsError::NotFinite {
             what: "q",
             index: 1,
             ..

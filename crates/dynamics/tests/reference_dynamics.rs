@@ -49,11 +49,11 @@ fn dynamics_parameter_cases() {
         let mut ws = m.new_workspace();
         m.update(&mut ws, &flat(&i["q_rad"]), &flat(&i["dq_rad_per_s"]))
             .unwrap();
-        check_field(case, "M_kg_m2", &ws.m);
-        check_field(case, "Ch", &ws.ch);
-        check_field(case, "dM", &ws.dm);
-        check_field(case, "h_Nm", &ws.h);
-        check_field(case, "H_eff_kg_m2", &ws.h_eff);
+        check_field(case, "M_kg_m2", ws.inertia());
+        check_field(case, "Ch", ws.coriolis_matrix());
+        check_field(case, "dM", ws.inertia_rate());
+        check_field(case, "h_Nm", ws.coriolis_forces());
+        check_field(case, "H_eff_kg_m2", ws.effective_inertia());
     }
 }
 
@@ -73,25 +73,25 @@ fn dyn_cases() {
         );
         m.acceleration(&mut ws, Plant::Code, &q, &dq, &u, &ddqm)
             .unwrap();
-        check_nested(case, "code", "qdd_rad_per_s2", &ws.acceleration);
+        check_nested(case, "code", "qdd_rad_per_s2", ws.acceleration());
         check_nested(
             case,
             "code",
             "k_rad_per_s",
-            &ws.acceleration.iter().map(|a| a * dt).collect::<Vec<_>>(),
+            &ws.acceleration().iter().map(|a| a * dt).collect::<Vec<_>>(),
         );
-        check_nested(case, "code", "g_joint_Nm", &ws.joint_torques);
-        check_nested(case, "code", "tau_generalised_Nm", &ws.generalised_forces);
+        check_nested(case, "code", "g_joint_Nm", ws.joint_torques());
+        check_nested(case, "code", "tau_generalised_Nm", ws.generalised_forces());
         m.acceleration(&mut ws, Plant::Exact, &q, &dq, &u, &ddqm)
             .unwrap();
-        check_nested(case, "exact", "qdd_rad_per_s2", &ws.acceleration);
+        check_nested(case, "exact", "qdd_rad_per_s2", ws.acceleration());
         check_nested(
             case,
             "exact",
             "k_rad_per_s",
-            &ws.acceleration.iter().map(|a| a * dt).collect::<Vec<_>>(),
+            &ws.acceleration().iter().map(|a| a * dt).collect::<Vec<_>>(),
         );
-        check_nested(case, "exact", "Q_generalised_Nm", &ws.generalised_forces);
+        check_nested(case, "exact", "Q_generalised_Nm", ws.generalised_forces());
     }
 }
 
@@ -156,12 +156,15 @@ fn lagrangian_checks() {
         for r in 0..n {
             for c in 0..n {
                 assert!(
-                    (ws.h_eff[r * n + c] - ws.h_eff[c * n + r]).abs() < 1e-15,
+                    (ws.effective_inertia()[r * n + c] - ws.effective_inertia()[c * n + r]).abs()
+                        < 1e-15,
                     "H_eff symmetric"
                 );
             }
-            let cq: f64 = (0..n).map(|c| ws.ch[r * n + c] * dq[c]).sum();
-            assert!((cq - ws.h[r]).abs() < 1e-15, "C q̇ = h");
+            let cq: f64 = (0..n)
+                .map(|c| ws.coriolis_matrix()[r * n + c] * dq[c])
+                .sum();
+            assert!((cq - ws.coriolis_forces()[r]).abs() < 1e-15, "C q̇ = h");
         }
         // dM is Ḣ: compare with a central difference of H_eff along (q̇).
         let h = 1e-6;
@@ -172,16 +175,16 @@ fn lagrangian_checks() {
         m.update(&mut plus, &qp, &dq).unwrap();
         m.update(&mut minus, &qm, &dq).unwrap();
         for k in 0..n * n {
-            let fd = (plus.h_eff[k] - minus.h_eff[k]) / (2.0 * h);
+            let fd = (plus.effective_inertia()[k] - minus.effective_inertia()[k]) / (2.0 * h);
             assert!(
-                (fd - ws.dm[k]).abs() < 1e-8,
+                (fd - ws.inertia_rate()[k]).abs() < 1e-8,
                 "Ḣ entry {k}: {fd} vs {}",
-                ws.dm[k]
+                ws.inertia_rate()[k]
             );
         }
         let asym = (0..n)
             .flat_map(|r| (0..n).map(move |c| (r, c)))
-            .map(|(r, c)| (ws.m[r * n + c] - ws.m[c * n + r]).abs())
+            .map(|(r, c)| (ws.inertia()[r * n + c] - ws.inertia()[c * n + r]).abs())
             .fold(0.0, f64::max);
         let expected = num(&case["expected"]["M_code_asymmetry"]);
         assert!(

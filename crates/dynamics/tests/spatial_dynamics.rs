@@ -317,8 +317,8 @@ fn planar_lagrangian_agrees_with_the_spatial_algorithms() {
     manip_kinematics::absolute_from_relative(&dtheta, &mut dlambda);
     let mut pws = planar.new_workspace();
     planar.update(&mut pws, &lambda, &dlambda).unwrap();
-    let h_abs = DMatrix::from_row_slice(4, 4, &pws.h_eff);
-    let c_abs = DMatrix::from_row_slice(4, 4, &pws.ch);
+    let h_abs = DMatrix::from_row_slice(4, 4, pws.effective_inertia());
+    let c_abs = DMatrix::from_row_slice(4, 4, pws.coriolis_matrix());
     let mut ws = spatial.new_workspace();
     spatial.crba(&mut ws, &theta).unwrap();
     let h = t.transpose() * &h_abs * &t;

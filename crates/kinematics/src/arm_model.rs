@@ -118,7 +118,7 @@ pub trait ArmModel<const D: usize> {
     ///
     /// # Panics
     /// If a force's link is out of range or `out.len() != dof()`.
-    fn generalized_forces(&self, ws: &Self::Workspace, forces: &[PointForce<D>], out: &mut [f64]);
+    fn generalised_forces(&self, ws: &Self::Workspace, forces: &[PointForce<D>], out: &mut [f64]);
 
     /// Position limits, velocity and effort limits per coordinate.
     fn joint_limits(&self) -> &[JointLimits];

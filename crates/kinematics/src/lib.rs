@@ -21,6 +21,8 @@ mod spatial_joint;
 mod spatial_obstacle;
 #[cfg(feature = "urdf")]
 mod urdf_chain;
+#[cfg(feature = "urdf")]
+mod urdf_tree;
 mod validate;
 
 pub use angle_convention::{
@@ -37,19 +39,21 @@ pub use link_clearances::{
     ProximityWorkspace, compute_link_clearances, compute_link_clearances_to_points,
     fill_link_clearances_to_points,
 };
-pub use math::{Mat3, MatrixViewMut, Pose3, Real, UnitVec3, Vec2, Vec3, VecD, perp};
+pub use math::{Mat3, MatrixViewMut, Pose3, Real, UnitVec3, Vec2, Vec3, VecD};
 pub use planar_chain::{PlanarChain, PlanarWorkspace};
 pub use planar_obstacle::PlanarObstacle;
 pub use point_clearance::{PointClearance, distance_to_points, distance_to_polyline};
 pub use segment_projection::{SegmentProjection, project_on_segment};
-pub use sin_cos::{sin_cos, sin_cos_slice};
+#[doc(hidden)] // shared with manip-dynamics (the geared model); not part of the API
+pub use sin_cos::sin_cos;
 pub use spatial_chain::{FrameReference, SpatialChain, SpatialWorkspace};
 pub use spatial_joint::{JointKind, SpatialJoint};
 pub use spatial_obstacle::{
     SpatialObstacle, SpatialShape, compute_spatial_link_clearances, distance_to_solids,
 };
-pub use urdf_chain::{AttachedLink, LockedJoint, UrdfChain, UrdfInertial, UrdfOptions};
 #[cfg(feature = "urdf")]
+pub use urdf_chain::{AttachedLink, LockedJoint, UrdfChain, UrdfInertial, UrdfOptions};
+#[doc(hidden)] // shared with manip-planning (its input checks); not part of the API
 pub use validate::all_finite;
 
 /// Re-exported so users can name the matrix views of the Jacobian methods.

@@ -22,7 +22,7 @@ pub type UnitVec3 = nalgebra::Unit<nalgebra::Vector3<f64>>;
 
 /// `z × v` for a planar vector: the vector rotated by +90°.
 #[inline]
-pub fn perp(v: Vec2) -> Vec2 {
+pub(crate) fn perp(v: Vec2) -> Vec2 {
     Vec2::new(-v.y, v.x)
 }
 

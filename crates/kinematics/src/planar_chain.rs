@@ -1,8 +1,9 @@
 //! Planar serial chains of revolute joints (the thesis arms).
 
+use crate::math::perp;
 use crate::validate::{check_finite, check_vector};
 use crate::{
-    AngleConvention, ArmModel, JointLimits, KinematicsError, MatrixViewMut, PointForce, Vec2, perp,
+    AngleConvention, ArmModel, JointLimits, KinematicsError, MatrixViewMut, PointForce, Vec2,
 };
 
 /// `n` revolute links in the plane, each a segment of fixed length, the first
@@ -156,7 +157,7 @@ impl PlanarChain {
         }
     }
 
-    /// [`ArmModel::generalized_forces`] from the load on each link: `load(j)`
+    /// [`ArmModel::generalised_forces`] from the load on each link: `load(j)`
     /// is the sum of the forces on link `j` and of their moments `p × f`
     /// about the world origin. It is asked for once per link, from the tip
     /// down, so a caller can make each link's load where it is needed
@@ -164,7 +165,7 @@ impl PlanarChain {
     ///
     /// # Panics
     /// If `out` does not have `dof` entries.
-    pub fn generalized_forces_of_loads(
+    pub fn generalised_forces_of_loads(
         &self,
         ws: &PlanarWorkspace,
         out: &mut [f64],
@@ -272,7 +273,7 @@ impl ArmModel<2> for PlanarChain {
         match self.angles {
             AngleConvention::Absolute => {
                 // From q itself; q is copied in the loop of the positions.
-                crate::sin_cos_slice(q, &mut ws.sin, &mut ws.cos);
+                crate::sin_cos::sin_cos_slice(q, &mut ws.sin, &mut ws.cos);
             }
             AngleConvention::Relative => {
                 let mut lambda = 0.0;
@@ -280,7 +281,7 @@ impl ArmModel<2> for PlanarChain {
                     lambda += qi;
                     *a = lambda;
                 }
-                crate::sin_cos_slice(&ws.absolute, &mut ws.sin, &mut ws.cos);
+                crate::sin_cos::sin_cos_slice(&ws.absolute, &mut ws.sin, &mut ws.cos);
             }
         }
         let mut x = self.base;
@@ -366,10 +367,10 @@ impl ArmModel<2> for PlanarChain {
         }
     }
 
-    fn generalized_forces(&self, ws: &PlanarWorkspace, forces: &[PointForce<2>], out: &mut [f64]) {
+    fn generalised_forces(&self, ws: &PlanarWorkspace, forces: &[PointForce<2>], out: &mut [f64]) {
         let cross = |a: Vec2, b: Vec2| a.x * b.y - a.y * b.x;
         let mut on_link = crate::link_forces::LinkForces::new(forces, self.dof());
-        self.generalized_forces_of_loads(ws, out, |j| {
+        self.generalised_forces_of_loads(ws, out, |j| {
             on_link.sum(j, Vec2::zeros(), 0.0, |f| {
                 (f.force, cross(f.point, f.force))
             })

@@ -48,7 +48,7 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 ///
 /// # Panics
 /// If `sin` or `cos` is shorter than `angles`.
-pub fn sin_cos_slice(angles: &[f64], sin: &mut [f64], cos: &mut [f64]) {
+pub(crate) fn sin_cos_slice(angles: &[f64], sin: &mut [f64], cos: &mut [f64]) {
     let n = angles.len();
     let (sin, cos) = (&mut sin[..n], &mut cos[..n]);
     // The fast path for every angle, counting those in its range as it goes

@@ -339,7 +339,7 @@ impl ArmModel<3> for SpatialChain {
         }
     }
 
-    fn generalized_forces(&self, ws: &SpatialWorkspace, forces: &[PointForce<3>], out: &mut [f64]) {
+    fn generalised_forces(&self, ws: &SpatialWorkspace, forces: &[PointForce<3>], out: &mut [f64]) {
         let n = self.joints.len();
         assert_eq!(out.len(), n, "output must have {n} entries");
         // Column j is b_j × (p − o_j) (revolute) or b_j (prismatic) for points on

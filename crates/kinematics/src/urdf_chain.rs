@@ -14,6 +14,7 @@ use std::path::Path;
 
 use nalgebra::{Rotation3, Translation3, Unit};
 
+use crate::urdf_tree::Tree;
 use crate::{
     JointKind, JointLimits, KinematicsError, Mat3, Pose3, SpatialChain, SpatialJoint, Vec3,
 };
@@ -434,104 +435,5 @@ impl TryFrom<&urdf_rs::Robot> for UrdfChain {
     /// The chain from the root to the only leaf, with off-path joints at zero.
     fn try_from(robot: &urdf_rs::Robot) -> Result<UrdfChain, KinematicsError> {
         UrdfChain::from_robot(robot, &UrdfOptions::default())
-    }
-}
-
-/// Parent/child relations of a URDF.
-struct Tree<'a> {
-    link_index: HashMap<&'a str, usize>,
-    parent_joint: Vec<Option<usize>>,
-    children: Vec<Vec<usize>>,
-    robot: &'a urdf_rs::Robot,
-    root: usize,
-}
-
-impl<'a> Tree<'a> {
-    fn new(robot: &'a urdf_rs::Robot) -> Result<Tree<'a>, KinematicsError> {
-        let mut link_index = HashMap::new();
-        for (i, link) in robot.links.iter().enumerate() {
-            if link_index.insert(link.name.as_str(), i).is_some() {
-                return Err(KinematicsError::MalformedTree(format!(
-                    "link `{}` is defined twice",
-                    link.name
-                )));
-            }
-        }
-        let available = || {
-            robot
-                .links
-                .iter()
-                .map(|l| l.name.clone())
-                .collect::<Vec<_>>()
-        };
-        let mut parent_joint = vec![None; robot.links.len()];
-        let mut children = vec![Vec::new(); robot.links.len()];
-        for (j, joint) in robot.joints.iter().enumerate() {
-            let parent = *link_index.get(joint.parent.link.as_str()).ok_or_else(|| {
-                KinematicsError::UnknownLink {
-                    name: joint.parent.link.clone(),
-                    available: available(),
-                }
-            })?;
-            let child = *link_index.get(joint.child.link.as_str()).ok_or_else(|| {
-                KinematicsError::UnknownLink {
-                    name: joint.child.link.clone(),
-                    available: available(),
-                }
-            })?;
-            if parent_joint[child].replace(j).is_some() {
-                return Err(KinematicsError::MalformedTree(format!(
-                    "link `{}` is the child of two joints",
-                    joint.child.link
-                )));
-            }
-            children[parent].push(j);
-        }
-        let roots: Vec<usize> = (0..robot.links.len())
-            .filter(|&l| parent_joint[l].is_none())
-            .collect();
-        if roots.len() != 1 {
-            return Err(KinematicsError::MalformedTree(format!(
-                "expected one root link, found {} ({})",
-                roots.len(),
-                roots
-                    .iter()
-                    .map(|&l| robot.links[l].name.as_str())
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            )));
-        }
-        let tree = Tree {
-            link_index,
-            parent_joint,
-            children,
-            robot,
-            root: roots[0],
-        };
-        // A cycle would leave some link unreachable from the root.
-        for l in 0..robot.links.len() {
-            if !tree.is_below(l, tree.root) {
-                return Err(KinematicsError::MalformedTree(format!(
-                    "link `{}` is on a cycle",
-                    robot.links[l].name
-                )));
-            }
-        }
-        Ok(tree)
-    }
-
-    /// Whether `link` is `ancestor` or below it.
-    fn is_below(&self, link: usize, ancestor: usize) -> bool {
-        let mut l = link;
-        for _ in 0..=self.robot.links.len() {
-            if l == ancestor {
-                return true;
-            }
-            match self.parent_joint[l] {
-                Some(j) => l = self.link_index[self.robot.joints[j].parent.link.as_str()],
-                None => return false,
-            }
-        }
-        false
     }
 }

@@ -208,7 +208,7 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
     #[test]
-    fn generalized_forces_equal_summed_transpose_products(
+    fn generalised_forces_equal_summed_transpose_products(
         (arm, q) in planar_chain_and_q(),
         (spatial, qs) in spatial_chain_and_q(),
         picks in prop::collection::vec((0usize..100, 0.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64), 0..6),
@@ -221,7 +221,7 @@ proptest! {
             manip_kinematics::PointForce { link, point: arm.point_on_link(&ws, link, s), force: Vec2::new(fx, fy) }
         }).collect();
         let mut total = vec![0.0; n];
-        arm.generalized_forces(&ws, &forces, &mut total);
+        arm.generalised_forces(&ws, &forces, &mut total);
         let mut expected = vec![0.0; n];
         let mut one = vec![0.0; n];
         for f in &forces {
@@ -240,7 +240,7 @@ proptest! {
             manip_kinematics::PointForce { link, point: spatial.point_on_link(&sws, link, s), force: Vec3::new(fx, fy, fz) }
         }).collect();
         let mut total = vec![0.0; m];
-        spatial.generalized_forces(&sws, &forces3, &mut total);
+        spatial.generalised_forces(&sws, &forces3, &mut total);
         let mut expected = vec![0.0; m];
         let mut one = vec![0.0; m];
         for f in &forces3 {

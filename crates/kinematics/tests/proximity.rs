@@ -347,13 +347,13 @@ impl ArmModel<2> for WithoutLinkLengths {
         self.0.jacobian_transpose_mul(ws, link, point, f, out);
     }
 
-    fn generalized_forces(
+    fn generalised_forces(
         &self,
         ws: &Self::Workspace,
         forces: &[manip_kinematics::PointForce<2>],
         out: &mut [f64],
     ) {
-        self.0.generalized_forces(ws, forces, out);
+        self.0.generalised_forces(ws, forces, out);
     }
 
     fn joint_limits(&self) -> &[manip_kinematics::JointLimits] {

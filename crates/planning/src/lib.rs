@@ -22,6 +22,7 @@ mod pseudo_inverse_planner;
 mod qp;
 #[cfg(feature = "qp")]
 mod qp_planner;
+mod small_dense;
 mod spatial_scene;
 mod steepest_descent;
 mod steepest_descent_planner;
@@ -41,10 +42,13 @@ pub use limits::{CollisionDampers, JointLimitRates, LimitKind, LimitRows, RateIn
 pub use planner::{Planner, StepReport};
 pub use planner_state::PlannerState;
 pub use point_position_task::PointPositionTask;
+// The thesis' primitives `sat` and `prox`, for the reference tests.
 pub use profiles::{
     EndEffectorAvoidLaw, GoalLaw, avoidance_speed, avoidance_velocity, end_effector_avoidance,
-    goal_velocity, prox, sat, tustin_lowpass,
+    goal_velocity, tustin_lowpass,
 };
+#[doc(hidden)]
+pub use profiles::{prox, sat};
 pub use pseudo_inverse::{
     DEFAULT_RANK_TOLERANCES, InverseMethod, InverseReport, InverseScratch, pseudo_inverse,
 };
@@ -58,7 +62,7 @@ pub use qp::{QpLevelReport, QpReport, QpResolver, QpSettings};
 pub use qp_planner::{QpLevel, QpOptions};
 pub use steepest_descent::{
     Fig213Variant, ObstaclePotential, ObstacleTerms, SteepestDescentGains, SteepestDescentOptions,
-    schedule, steepest_descent_rate,
+    steepest_descent_rate,
 };
 pub use steepest_descent_planner::{SteepestDescentPlanner, SteepestDescentReport};
 pub use task::{Task, TaskRows};

@@ -2,7 +2,7 @@
 //!
 //! [`crate::steepest_descent_rate`] works for any [`manip_kinematics::ArmModel`]:
 //! it lists the point forces (one per usable clearance, one at the tip) and
-//! hands them to `generalized_forces`. For a [`PlanarChain`] one backward
+//! hands them to `generalised_forces`. For a [`PlanarChain`] one backward
 //! sweep over the links sums the obstacle forces with the tip's goal force;
 //! no force list is built.
 //!
@@ -76,7 +76,7 @@ pub(crate) fn planar_steepest_descent_rate(
                 let f = obstacle_force(j, c);
                 *load = (f, cross(c.arm_point, f));
             }
-            arm.generalized_forces_of_loads(ws, raw, |j| {
+            arm.generalised_forces_of_loads(ws, raw, |j| {
                 let (f, moment) = loads[j];
                 if j + 1 == n
                     && let Some(t) = tip_force

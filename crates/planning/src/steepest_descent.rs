@@ -163,7 +163,7 @@ impl ScheduledGoal {
 
 /// The two gains of the schedule at goal distance `deg` (Q-S4): `(sat(deg/d2),
 /// prox(deg, d1, d2))`, or `(1, 1)` without schedule.
-pub fn schedule(deg: f64, gains: &SteepestDescentGains, enabled: bool) -> (f64, f64) {
+pub(crate) fn schedule(deg: f64, gains: &SteepestDescentGains, enabled: bool) -> (f64, f64) {
     if enabled {
         (sat(deg / gains.d2), prox(deg, gains.d1, gains.d2))
     } else {
@@ -232,7 +232,7 @@ pub(crate) fn goal_force<const D: usize>(
 ///
 /// Every term is a `Jᵀ` product of a vector at a point (the goal direction at
 /// the tip, each clearance direction at its witness point), so the whole rate
-/// is one [`ArmModel::generalized_forces`] call: `O(n)`, not one `O(n)`
+/// is one [`ArmModel::generalised_forces`] call: `O(n)`, not one `O(n)`
 /// product per link.
 ///
 /// Zero divisions (Q-S6): at the goal the goal term is 0; a link in contact
@@ -293,7 +293,7 @@ pub(crate) fn scheduled_rate<const D: usize, A: ArmModel<D>>(
         }
     }
     // Pushed last: the forces stay ordered by link (the tip is on the last
-    // one), which lets `generalized_forces` merge instead of scanning.
+    // one), which lets `generalised_forces` merge instead of scanning.
     if let Some(force) = goal_force(offset, deg, goal_gain, gains.k1) {
         forces.push(PointForce {
             link: arm.link_count() - 1,
@@ -301,6 +301,6 @@ pub(crate) fn scheduled_rate<const D: usize, A: ArmModel<D>>(
             force,
         });
     }
-    arm.generalized_forces(ws, forces, raw);
+    arm.generalised_forces(ws, forces, raw);
     scheduled
 }

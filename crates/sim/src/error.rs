@@ -45,14 +45,27 @@ pub enum ScenarioError {
         /// What is missing.
         message: String,
     },
-    /// The run itself failed (a planner error mid-run).
-    #[error("run failed at step {step}: {message}")]
+    /// The run itself failed (a planner or controller error mid-run).
+    #[error("run failed at step {step}: {source}")]
     Run {
         /// The step.
         step: usize,
-        /// The planner's message.
-        message: String,
+        /// What failed.
+        #[source]
+        source: RunFailure,
     },
+}
+
+/// What stopped a run: the error of the planner or of the tracking loop.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum RunFailure {
+    /// A planner step failed.
+    #[error(transparent)]
+    Planning(#[from] manip_planning::PlanningError),
+    /// The tracking loop failed.
+    #[error(transparent)]
+    Control(#[from] manip_control::ControlError),
 }
 
 impl ScenarioError {

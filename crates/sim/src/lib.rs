@@ -22,7 +22,7 @@ mod run;
 mod scenario;
 
 pub use bundled::{BUNDLED, BundledScenario, bundled};
-pub use error::ScenarioError;
+pub use error::{RunFailure, ScenarioError};
 pub use output::{
     Chart, Figure, ReportEntry, Series, figures, html_report, line_chart, summary_json,
     tracking_csv, trajectory_csv, write_figures, write_run,

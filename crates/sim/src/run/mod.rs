@@ -45,7 +45,7 @@ pub struct RunOutput {
 fn run_error(step: usize) -> impl Fn(manip_planning::PlanningError) -> ScenarioError {
     move |e| ScenarioError::Run {
         step,
-        message: e.to_string(),
+        source: e.into(),
     }
 }
 

@@ -39,7 +39,7 @@ pub(crate) fn run_tracking(
     )
     .map_err(|e| ScenarioError::Run {
         step: 0,
-        message: e.to_string(),
+        source: e.into(),
     })
 }
 
@@ -68,6 +68,6 @@ fn run_plan(
     )
     .map_err(|e| ScenarioError::Run {
         step: 0,
-        message: e.to_string(),
+        source: e.into(),
     })
 }
