@@ -46,10 +46,10 @@ enum Command {
         #[arg(long, default_value = "out")]
         out: PathBuf,
     },
-    /// Validate a scenario file without running it.
+    /// Validate a scenario file (or a bundled scenario by name) without running it.
     Check {
-        /// The scenario file.
-        scenario: PathBuf,
+        /// The scenario file, or the name of a bundled scenario.
+        scenario: String,
     },
     /// List the bundled scenarios.
     Scenarios,
@@ -346,8 +346,8 @@ fn kinematics_tour() -> Result<(), Failure> {
     Ok(())
 }
 
-fn check(scenario: &Path) -> Result<(), Failure> {
-    let s = manip_sim::Scenario::load(scenario)?;
+fn check(scenario: &str) -> Result<(), Failure> {
+    let s = load_scenario(scenario)?;
     let arms: Vec<String> = s
         .arms
         .iter()

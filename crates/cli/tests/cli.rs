@@ -306,6 +306,19 @@ fn malformed_scenarios_exit_2_naming_the_key() {
 }
 
 #[test]
+fn check_accepts_every_bundled_name_that_run_accepts() {
+    for name in ["thesis-pi-corrected", "dual-arm", "thesis-track-sliding-60"] {
+        let out = manip(&["check", name]);
+        assert_eq!(out.status.code(), Some(0), "check {name}: {out:?}");
+        let stdout = String::from_utf8(out.stdout).unwrap();
+        assert!(stdout.contains(": ok ("), "{stdout}");
+    }
+    // A name that is neither a file nor a bundled scenario is a missing file.
+    let out = manip(&["check", "no-such-scenario"]);
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
 fn missing_file_is_bad_input() {
     let out = manip(&["check", "/no/such/scenario.toml"]);
     assert_eq!(out.status.code(), Some(2));

@@ -58,6 +58,16 @@ fn planners_reach_or_are_held_off_as_the_notes_say() {
     for v in 1..=6 {
         assert!(summary(&format!("thesis-sd-v{v}")).reached, "variant {v}");
     }
+    // Dual arm: both arms reach (to 9e-6 m) and stay 0.107 m apart.
+    let text = manip_sim::bundled("dual-arm").unwrap().text;
+    let scenario = manip_sim::Scenario::from_toml(text, Path::new(".")).unwrap();
+    for arm in manip_sim::run(&scenario).unwrap().arms {
+        let s = arm.summary;
+        assert!(
+            s.final_goal_distance < 1e-5 && (s.min_clearance - 0.107).abs() < 1e-3,
+            "{s:?}"
+        );
+    }
     let s = summary("panda-sphere-sd");
     assert!(s.reached && s.min_clearance > 0.05, "{s:?}");
     // The pseudo-inverse planner on the same 3D arm: at the goal to 1e-4 m,

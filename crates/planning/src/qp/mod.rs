@@ -78,7 +78,20 @@ pub struct QpReport {
     pub max_relaxation: f64,
 }
 
-/// Strict task priority with inequality constraints (see the module docs).
+/// Strict task priority with inequality constraints, solved level by level
+/// as quadratic programs by clarabel (feature `qp`).
+///
+/// Level `k` minimises `½‖J_k q̇ − ṗ_k‖² + ½ λ‖q̇‖²` subject to every limit
+/// `G q̇ ≤ h` and to `J_j q̇ = J_j q̇*_{k−1}` for the levels `j < k` above it:
+/// what they achieved stays achieved (`q̇*_{k−1}` satisfies the limits, so
+/// the equalities never conflict with them). When the limits themselves
+/// cannot all hold, a least-squares relaxation `min ‖t‖²` over
+/// `G q̇ − t ≤ h, t ≥ 0` first finds the smallest violations; the rows it
+/// relaxes are reported ([`QpReport`]) and the hierarchy runs on `h + t`, so
+/// the resolver returns the least-violating rate instead of failing.
+///
+/// Made once for a stack of levels and limit rows; every solve overwrites
+/// the problems' values in place.
 pub struct QpResolver {
     n: usize,
     level_rows: Vec<usize>,
