@@ -26,8 +26,9 @@ pub enum QpLevel {
 pub struct QpOptions {
     /// The levels, highest priority first (each group at most once).
     pub levels: Vec<QpLevel>,
-    /// Damping `λ` of every level.
-    pub damping: f64,
+    /// The QP resolver's settings (the damping `λ` of every level, the
+    /// solver's tolerance and iterations).
+    pub resolver: QpSettings,
     /// Position limits → rate bounds: the fraction of the distance to a
     /// bound a joint may close in one step, in (0, 1].
     pub limit_gain: f64,
@@ -46,7 +47,7 @@ impl Default for QpOptions {
     fn default() -> QpOptions {
         QpOptions {
             levels: vec![QpLevel::Goal, QpLevel::Avoidance],
-            damping: 1e-6,
+            resolver: QpSettings::default(),
             limit_gain: 0.5,
             influence_distance: 0.25,
             safety_distance: 0.05,
@@ -72,7 +73,7 @@ impl QpOptions {
                 reason: "give \"goal\" and/or \"avoidance\", each at most once",
             });
         }
-        check_positive("damping", self.damping)?;
+        self.resolver.validate()?;
         if !(self.limit_gain > 0.0 && self.limit_gain <= 1.0) {
             return Err(PlanningError::InvalidSetting {
                 name: "limit_gain",
@@ -140,10 +141,7 @@ impl QpBackend {
             })
             .collect();
         let limits = LimitRows::new(n, options.dampers.min(links));
-        let settings = QpSettings {
-            damping: options.damping,
-            ..QpSettings::default()
-        };
+        let settings = options.resolver;
         Ok(QpBackend {
             resolver: QpResolver::new(n, &rows, &limits.kinds, settings)?,
             levels: rows.iter().map(|&m| TaskRows::new(m, n)).collect(),

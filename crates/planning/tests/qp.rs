@@ -172,7 +172,7 @@ proptest! {
         obstacle in (-0.6..0.6f64, 0.2..0.9f64),
     ) {
         use manip_kinematics::{AngleConvention, JointLimits, PlanarChain, Vec2};
-        use manip_planning::{PlannerState, PseudoInverseGains, PseudoInverseOptions, PseudoInversePlanner, QpOptions, TaskResolver};
+        use manip_planning::{PlannerState, PseudoInverseGains, PseudoInverseOptions, PseudoInversePlanner, QpOptions, QpSettings, TaskResolver};
         let n = lengths.len();
         let q0: Vec<f64> = start[..n].to_vec();
         let limits: Vec<JointLimits> = q0
@@ -184,7 +184,7 @@ proptest! {
             .with_limits(&limits)
             .unwrap();
         let gains = PseudoInverseGains { k1: 0.3, k2: 0.2, k3: 0.2, k4: 0.2, dta: 0.05, dug: 0.2, dsoi: 0.4 };
-        let qp = QpOptions { damping: 1e-4, ..QpOptions::default() };
+        let qp = QpOptions { resolver: QpSettings { damping: 1e-4, ..QpSettings::default() }, ..QpOptions::default() };
         let options = PseudoInverseOptions { resolver: TaskResolver::Qp(qp), ..PseudoInverseOptions::default() };
         let mut planner = PseudoInversePlanner::new(&arm, gains, options, 0.01).unwrap();
         let mut state = PlannerState::at_rest(&q0);

@@ -44,6 +44,26 @@ pub struct QpSettings {
     pub minimum_norm: bool,
 }
 
+impl QpSettings {
+    /// Checks the values.
+    ///
+    /// # Errors
+    /// [`PlanningError::InvalidSetting`] for a damping or tolerance that is
+    /// not finite and positive, or no iterations.
+    pub fn validate(&self) -> Result<(), PlanningError> {
+        crate::error::check_positive("damping", self.damping)?;
+        crate::error::check_positive("tolerance", self.tolerance)?;
+        if self.max_iterations == 0 {
+            return Err(PlanningError::InvalidSetting {
+                name: "max_iterations",
+                value: 0.0,
+                reason: "the solver needs at least one iteration",
+            });
+        }
+        Ok(())
+    }
+}
+
 impl Default for QpSettings {
     fn default() -> QpSettings {
         QpSettings {
@@ -161,8 +181,7 @@ impl QpResolver {
                 reason: "need at least one level, each with rows, and at least one coordinate",
             });
         }
-        crate::error::check_positive("damping", settings.damping)?;
-        crate::error::check_positive("tolerance", settings.tolerance)?;
+        settings.validate()?;
         let mut levels = Vec::with_capacity(level_rows.len());
         let mut eq = 0;
         for &m in level_rows {

@@ -3,8 +3,8 @@
 use manip_planning::{
     EndEffectorAvoidLaw, EndEffectorObstacleModel, Fig213Variant, GoalLaw, InverseMethod,
     NullSpaceUpdate, ObstaclePotential, ObstacleTerms, Preset, PseudoInverseGains,
-    PseudoInverseOptions, QpLevel, QpOptions, SteepestDescentGains, SteepestDescentOptions,
-    TaskResolver,
+    PseudoInverseOptions, QpLevel, QpOptions, QpSettings, SteepestDescentGains,
+    SteepestDescentOptions, TaskResolver,
 };
 
 use super::PlannerChoice;
@@ -170,7 +170,10 @@ pub(super) fn build_planner(pk: &str, spec: &PlannerSpec) -> Result<PlannerChoic
                     None => defaults.levels.clone(),
                     Some(levels) => levels.iter().map(|&l| l.into()).collect(),
                 },
-                damping: q.damping.unwrap_or(defaults.damping),
+                resolver: QpSettings {
+                    damping: q.damping.unwrap_or(defaults.resolver.damping),
+                    ..defaults.resolver
+                },
                 limit_gain: q.limit_gain.unwrap_or(defaults.limit_gain),
                 influence_distance: q.influence_distance.unwrap_or(defaults.influence_distance),
                 safety_distance: q.safety_distance.unwrap_or(defaults.safety_distance),
