@@ -40,7 +40,7 @@ enum Command {
     },
     /// Run a scenario file and write trajectory.csv and summary.json.
     Run {
-        /// The scenario (TOML, see SCENARIO-FORMAT.md), or a bundled name.
+        /// The scenario (TOML, see docs/scenario-format.md), or a bundled name.
         scenario: String,
         /// Output folder.
         #[arg(long, default_value = "out")]

@@ -387,7 +387,7 @@ fn bad_tracking_values_exit_2() {
 }
 
 /// `manip demo` through the binary: every bundled scenario writes its
-/// summary.json with the outcome THESIS-NOTES §12 (and our docs) describe,
+/// summary.json with the outcome docs/thesis-notes.md §12 (and our docs) describe,
 /// and the report embeds every figure.
 #[test]
 fn demo_writes_every_scenario_with_its_expected_outcome() {

@@ -20,7 +20,7 @@
 //! let path = Quintic { start: vec![0.3, 0.9, 1.5, 2.0], end: vec![1.1, 0.3, 2.4, 1.3], duration: 2.0 };
 //! let settings = TrackingSettings { plant: Plant::Exact, integrator: Integrator::Nystrom, dt: 1e-3, steps: 3000 };
 //! let (_, summary) = run_tracking(&model, &mut controller, &mut noise, &path, &path.start, &[0.0; 4], &settings)?;
-//! assert!(summary.max_tracking_error < 2.5e-3); // 1.96 mrad (THESIS-NOTES §12 reference run)
+//! assert!(summary.max_tracking_error < 2.5e-3); // 1.96 mrad (docs/thesis-notes.md §12 reference run)
 //! # Ok::<(), ControlError>(())
 //! ```
 #![warn(missing_docs)]

@@ -1,4 +1,4 @@
-//! The Microsoft C run-time `rand()` the thesis ran on (THESIS-NOTES Q-C4).
+//! The Microsoft C run-time `rand()` the thesis ran on (docs/thesis-notes.md Q-C4).
 
 /// `state ← state·214013 + 2531011 (mod 2³²)`, `rand = (state >> 16) & 0x7FFF`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

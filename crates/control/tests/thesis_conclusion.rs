@@ -75,7 +75,7 @@ fn sliding_beats_computed_torque_under_uncertainty() {
     let sliding_0 = max_error(sliding(), 0.0, plant, rk);
     let sliding_60 = max_error(sliding(), 0.6, plant, rk);
     let computed_60 = max_error(computed(ControllerModel::Listing), 0.6, plant, rk);
-    // THESIS-NOTES §12: 1.0e-3 (0 %), 1.5e-3 (60 %) against 0.078 rad for computed torque.
+    // docs/thesis-notes.md §12: 1.0e-3 (0 %), 1.5e-3 (60 %) against 0.078 rad for computed torque.
     assert!(
         computed_60 >= 20.0 * sliding_60,
         "sliding {sliding_60:e} vs computed {computed_60:e}"

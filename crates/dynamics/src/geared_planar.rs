@@ -1,6 +1,6 @@
 //! The thesis' geared planar arm in absolute angles (Appendix A.2, the
 //! tracking listing's GetParameter, DynamicsParameter and dyn), generalised
-//! to `n` links (THESIS-NOTES Q-Y1, Q-Y2, Q-Y3, Q-Y6, Q-Y7).
+//! to `n` links (docs/thesis-notes.md Q-Y1, Q-Y2, Q-Y3, Q-Y6, Q-Y7).
 //!
 //! Link `i` has length `l_i`, mass `m_i`, centre of mass `d_i` from its
 //! joint and inertia `z_i` about its joint; rotor `i` (inertia `za_i`, gear

@@ -1,4 +1,4 @@
-//! Second-order integrators for `q̈ = f(q, q̇)` (THESIS-NOTES Q-R1).
+//! Second-order integrators for `q̈ = f(q, q̇)` (docs/thesis-notes.md Q-R1).
 
 use crate::DynamicsError;
 
@@ -6,7 +6,7 @@ use crate::DynamicsError;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Integrator {
     /// The listing's RungeKutta: `k3` from `k2/8`, and `k4` in the position
-    /// update — first order (THESIS-NOTES Q-R1).
+    /// update — first order (docs/thesis-notes.md Q-R1).
     Code,
     /// Runge–Kutta–Nyström, Abramowitz & Stegun 25.5.20 (fourth order).
     #[default]

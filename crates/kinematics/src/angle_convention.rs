@@ -1,4 +1,4 @@
-//! Absolute link angles λ and relative joint angles θ (THESIS-NOTES Q-K2,
+//! Absolute link angles λ and relative joint angles θ (docs/thesis-notes.md Q-K2,
 //! Q-Y6).
 //!
 //! For a planar chain, `λ_i = Σ_{j≤i} θ_j`: λ is the angle of link `i` from the

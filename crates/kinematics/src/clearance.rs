@@ -5,7 +5,7 @@ use crate::VecD;
 /// The closest approach of one link to a set of obstacles.
 ///
 /// With no obstacle the distance is `+∞`, the fraction 0 and the points and
-/// direction zero (THESIS-NOTES Q-D1).
+/// direction zero (docs/thesis-notes.md Q-D1).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Clearance<const D: usize> {
     /// Distance (m). Negative when a link penetrates a solid obstacle (circle,

@@ -1,6 +1,6 @@
 //! Short names for the geometric types used throughout the crate.
 //!
-//! Everything is `f64` (THESIS-NOTES Q-G6: the thesis code is single precision;
+//! Everything is `f64` (docs/thesis-notes.md Q-G6: the thesis code is single precision;
 //! we are not).
 
 /// The scalar type.

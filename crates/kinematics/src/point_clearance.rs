@@ -1,5 +1,5 @@
 //! Distance from one point (typically the end effector) to obstacle points,
-//! either isolated or joined into a polyline (THESIS-NOTES Q-D4).
+//! either isolated or joined into a polyline (docs/thesis-notes.md Q-D4).
 
 use crate::clearance::unit_or_zero;
 use crate::{Vec2, VecD, project_on_segment};

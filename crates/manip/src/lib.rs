@@ -128,7 +128,7 @@
 //!
 //! ## 5. Or all of it from a scenario file
 //!
-//! The same pieces, described in TOML (`SCENARIO-FORMAT.md`), run by
+//! The same pieces, described in TOML (`docs/scenario-format.md`), run by
 //! [`sim::run`] — which is what `manip run FILE` and `manip demo` do, writing
 //! `trajectory.csv`, `tracking.csv`, `summary.json` and SVG figures.
 //!

@@ -20,7 +20,7 @@ pub struct ModelInfo {
 pub const MODELS: [ModelInfo; 6] = [
     ModelInfo {
         name: "thesis-8link",
-        description: "the thesis' 8-link planar planner arm (THESIS-NOTES §11), absolute angles",
+        description: "the thesis' 8-link planar planner arm (docs/thesis-notes.md §11), absolute angles",
         dof: 8,
         space: "planar",
     },

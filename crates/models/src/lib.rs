@@ -3,7 +3,7 @@
 //!
 //! | name | arm | dof |
 //! |---|---|---|
-//! | `thesis-8link` | the thesis' 8-link planar planner arm (THESIS-NOTES §11), absolute angles | 8 |
+//! | `thesis-8link` | the thesis' 8-link planar planner arm (docs/thesis-notes.md §11), absolute angles | 8 |
 //! | `thesis-4link` | the thesis' 4-link geared planar arm (tracking chapter), absolute angles, with its inertial data | 4 |
 //! | `planar3-urdf` | a 3-link planar arm described in URDF (ships with the crate) | 3 |
 //! | `ur5` | Universal Robots UR5, standard DH | 6 |

@@ -24,7 +24,7 @@ pub struct GearedPlanarArmData {
     pub gear_ratios: Vec<f64>,
 }
 
-/// The listing's data; link lengths from THESIS-NOTES §11.
+/// The listing's data; link lengths from docs/thesis-notes.md §11.
 pub fn thesis_4link_data() -> GearedPlanarArmData {
     GearedPlanarArmData {
         link_lengths: vec![0.25, 0.25, 0.25, 0.15],

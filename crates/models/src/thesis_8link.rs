@@ -2,7 +2,7 @@
 
 use manip_kinematics::{AngleConvention, PlanarChain, Vec2};
 
-/// Link lengths (m) of the reference scenario (THESIS-NOTES §11; the thesis
+/// Link lengths (m) of the reference scenario (docs/thesis-notes.md §11; the thesis
 /// gives none, Q-G1).
 pub const THESIS_8LINK_LENGTHS: [f64; 8] = [0.35, 0.32, 0.30, 0.30, 0.28, 0.28, 0.26, 0.25];
 

@@ -15,7 +15,7 @@ pub enum EndEffectorObstacleModel {
     Polyline,
 }
 
-/// The two option presets of THESIS-NOTES.
+/// The two option presets of docs/thesis-notes.md.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Preset {
     /// Reproduces the listing.
@@ -40,7 +40,7 @@ pub enum TaskResolver {
     Qp(crate::QpOptions),
 }
 
-/// Options of the pseudo-inverse planner (THESIS-NOTES §4).
+/// Options of the pseudo-inverse planner (docs/thesis-notes.md §4).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PseudoInverseOptions {
     /// Q-P2.
@@ -101,7 +101,7 @@ pub struct PseudoInverseGains {
 }
 
 impl PseudoInverseGains {
-    /// The values of the thesis' 8-link reference scenario (THESIS-NOTES
+    /// The values of the thesis' 8-link reference scenario (docs/thesis-notes.md
     /// §11, the values of the reference cases): `k1 = 0.3 m^0.5/s`,
     /// `k2 = k3 = k4 = 0.2 m/s`, `dta = 0.08 m`, `dug = 0.25 m`,
     /// `dsoi = 0.4 m`. Not a default: the thesis gives no gains (Q-G1).

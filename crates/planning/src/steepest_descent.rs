@@ -32,7 +32,7 @@ pub enum ObstaclePotential {
     Inverse,
 }
 
-/// Options of the steepest-descent planner (THESIS-NOTES §5).
+/// Options of the steepest-descent planner (docs/thesis-notes.md §5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct SteepestDescentOptions {
     /// Q-S3.
@@ -105,7 +105,7 @@ pub struct SteepestDescentGains {
 }
 
 impl SteepestDescentGains {
-    /// The values of the thesis' 8-link reference scenario (THESIS-NOTES
+    /// The values of the thesis' 8-link reference scenario (docs/thesis-notes.md
     /// §11, the values of the reference cases): `k1 = 1`, `k2 = 0.02`,
     /// `d1 = 0.05 m`, `d2 = 0.3 m`, `a = 10 rad/s`. Not a default: the thesis
     /// gives no gains (Q-G1).

@@ -3,7 +3,7 @@
 //! adaptive damped inverse keeps the rates bounded and still reaches the goal.
 //!
 //! The start configuration was found by a random search around the reference
-//! start (THESIS-NOTES §12 reports such starts: det(C₂C₂ᵀ) of 1e-9..1e-7 and
+//! start (docs/thesis-notes.md §12 reports such starts: det(C₂C₂ᵀ) of 1e-9..1e-7 and
 //! rates of 100–1000 rad/s).
 
 use manip_kinematics::Vec2;

@@ -1,6 +1,6 @@
 //! Scenario files, the runner and its recordings (`manip run`).
 //!
-//! A scenario (`SCENARIO-FORMAT.md`) names an arm, its start, the goal and
+//! A scenario (`docs/scenario-format.md`) names an arm, its start, the goal and
 //! obstacles, and a planner; [`Scenario::from_toml`] validates it with errors
 //! that name the key, the line and the column; [`run`] steps the planner and
 //! records every step; [`write_run`] writes `trajectory.csv` and

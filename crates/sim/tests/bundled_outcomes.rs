@@ -1,4 +1,4 @@
-//! Every bundled scenario runs and ends as THESIS-NOTES §12 describes.
+//! Every bundled scenario runs and ends as docs/thesis-notes.md §12 describes.
 
 use std::path::Path;
 

@@ -142,7 +142,7 @@ pub fn write_run(dir: &Path, run: &RunOutput) -> Result<(), ScenarioError> {
     write(&dir.join("summary.json"), &(json + "\n"))
 }
 
-/// The CSV text of a tracking record (SCENARIO-FORMAT.md `tracking.csv`).
+/// The CSV text of a tracking record (docs/scenario-format.md `tracking.csv`).
 pub fn tracking_csv(record: &manip_control::TrackingRecord) -> String {
     let n = record.dof;
     let groups: [(&str, &Vec<f64>); 7] = [

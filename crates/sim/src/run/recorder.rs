@@ -6,7 +6,7 @@ use manip_planning::{PlannerState, PseudoInverseOptions, StepReport, TaskResolve
 use super::Trajectory;
 use crate::scenario::{ArmSetup, PlannerChoice, ScenarioArm};
 
-/// The summary of one arm's run (SCENARIO-FORMAT.md `summary.json`).
+/// The summary of one arm's run (docs/scenario-format.md `summary.json`).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Summary {
     /// Scenario name.

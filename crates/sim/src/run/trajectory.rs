@@ -7,7 +7,7 @@ use crate::error::ScenarioError;
 /// The recorded trajectory of one arm: one row per planner step.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trajectory {
-    /// Column names (SCENARIO-FORMAT.md).
+    /// Column names (docs/scenario-format.md).
     pub columns: Vec<String>,
     /// Row-major values; `nearest_link` is −1 without obstacles.
     pub values: Vec<f64>,

@@ -1,4 +1,4 @@
-//! The scenario file schema (`SCENARIO-FORMAT.md`): plain serde structs.
+//! The scenario file schema (`docs/scenario-format.md`): plain serde structs.
 //! Unknown keys are errors; absent optional keys take only the defaults the
 //! format writes down.
 
@@ -181,7 +181,7 @@ pub enum QpLevelSpec {
     Avoidance,
 }
 
-/// `[planner.pseudo_inverse]` (THESIS-NOTES §4).
+/// `[planner.pseudo_inverse]` (docs/thesis-notes.md §4).
 #[derive(Debug, Clone, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct PseudoInverseSpec {
@@ -275,7 +275,7 @@ pub enum PinvSpec {
     Adaptive,
 }
 
-/// `[planner.steepest_descent]` (THESIS-NOTES §5).
+/// `[planner.steepest_descent]` (docs/thesis-notes.md §5).
 #[derive(Debug, Clone, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct SteepestDescentSpec {

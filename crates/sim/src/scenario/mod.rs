@@ -363,8 +363,9 @@ fn build_arm(
     if dim == 2 && obstacles.iter().any(|o| o.radius != 0.0) {
         return Err(ScenarioError::Unsupported {
             key: key(prefix, "obstacles.radius"),
-            message: "planar obstacles are points (THESIS-NOTES Q-D5); inflate dta/dug instead"
-                .into(),
+            message:
+                "planar obstacles are points (docs/thesis-notes.md Q-D5); inflate dta/dug instead"
+                    .into(),
         });
     }
     let planner = planner
