@@ -124,8 +124,8 @@ pub fn compute_link_clearances<A: ArmModel<2>>(
 /// ([`ArmModel::link_inverse_squared_length`]; a [`crate::PlanarChain`] does),
 /// instead of by the segment's `|b − a|²`. The two differ by the rounding of
 /// the joint positions only (a test bounds the difference), and the constant
-/// saves the division that the query would otherwise wait for (measured in
-/// `docs/steepest-descent.md`). Results therefore equal those of
+/// saves the division that the query would otherwise wait for. Results
+/// therefore equal those of
 /// [`compute_link_clearances`] with point obstacles up to rounding, not bit
 /// for bit.
 ///
@@ -164,8 +164,8 @@ pub fn fill_link_clearances_to_points<A: ArmModel<2>>(
     let links = out.clearances.len();
     // The blocks from the tip down: the gradient's sweep over the links runs
     // from the tip too, so it can begin on the last block's clearances while
-    // the first block's are still being computed (−6 ns on the
-    // steepest-descent step; every clearance is the same either way).
+    // the first block's are still being computed (every clearance is the
+    // same either way).
     for first in (0..links).step_by(BLOCK).rev() {
         let block = LinkBlock::new(arm, ws, first, links);
         block
@@ -236,7 +236,7 @@ struct BlockNearest {
 }
 
 // The block's arrays stay in registers only when its steps are inlined into
-// the caller's loop; as calls they are copied through memory (2x slower).
+// the caller's loop; as calls they are copied through memory.
 #[allow(clippy::inline_always)]
 impl LinkBlock {
     #[inline(always)]
@@ -320,9 +320,8 @@ impl BlockNearest {
                 None => *slot = Clearance::none(link),
                 Some(&obstacle_point) => {
                     // Field by field: `slot.link` is `link` already (see
-                    // `ProximityWorkspace::clearances`), and not writing it
-                    // again makes the planner steps faster
-                    // (`docs/steepest-descent.md`).
+                    // `ProximityWorkspace::clearances`) and is not written
+                    // again.
                     debug_assert_eq!(slot.link, link, "slot of another link");
                     let arm_point = Vec2::new(sx[k], sy[k]);
                     slot.distance = distance[k];
@@ -341,8 +340,7 @@ impl BlockNearest {
 /// distance 0), two lanes per instruction. A call of its own on purpose:
 /// inlined into `write`, the compiler takes the lanes one by one (four
 /// scalar roots and four scalar divisions queueing for the one divider
-/// instead of two packed ones of each), which measured 3–5 ns slower per
-/// planner step than the call.
+/// instead of two packed ones of each).
 #[inline(never)]
 fn roots_and_reciprocals(d2: [f64; BLOCK]) -> ([f64; BLOCK], [f64; BLOCK]) {
     let distance = d2.map(f64::sqrt);

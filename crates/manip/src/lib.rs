@@ -147,6 +147,23 @@
 //! tracking control and the thesis reproduction.
 #![warn(missing_docs)]
 
+/// The guides of `docs/`, whose examples run as doc tests of this crate.
+#[cfg(doctest)]
+mod guides {
+    #[doc = include_str!("../../../docs/task-priority.md")]
+    struct TaskPriority;
+    #[doc = include_str!("../../../docs/steepest-descent.md")]
+    struct SteepestDescent;
+    #[doc = include_str!("../../../docs/qp.md")]
+    struct Qp;
+    #[doc = include_str!("../../../docs/dynamics.md")]
+    struct Dynamics;
+    #[doc = include_str!("../../../docs/tracking-control.md")]
+    struct TrackingControl;
+    #[doc = include_str!("../../../docs/conventions.md")]
+    struct Conventions;
+}
+
 pub use manip_control as control;
 pub use manip_dynamics as dynamics;
 pub use manip_kinematics as kinematics;

@@ -1,5 +1,4 @@
-//! Quiet-machine estimates of the planner step times quoted in
-//! `docs/task-priority.md` and `docs/steepest-descent.md`.
+//! Quiet-machine estimates of the planner step times.
 //!
 //! The criterion benches (`cargo bench -p manip-planning`) are the reference
 //! figures; their medians move with the load of a shared machine. This

@@ -5,7 +5,9 @@
 
 use crate::dense::{axpy, column, column_mut, dot};
 use crate::error::{PlanningError, check_non_negative, check_positive};
-use crate::small_dense::{gram_singular_values, invert_symmetric, jacobi_svd, svd_combine};
+use crate::small_dense::{
+    SvdScratch, gram_singular_values, invert_symmetric, jacobi_svd, svd_combine,
+};
 
 /// How a task matrix is inverted.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -89,14 +91,8 @@ pub struct InverseReport {
 /// columns.
 #[derive(Debug, Clone)]
 pub struct InverseScratch {
-    pub(crate) n: usize,
     max_rows: usize,
-    /// `A V`, n × m: the columns `σ_k u_k` of the SVD.
-    pub(crate) w: Vec<f64>,
-    /// `V`, m × m.
-    pub(crate) v: Vec<f64>,
-    /// The singular values.
-    pub(crate) sigma: Vec<f64>,
+    svd: SvdScratch,
     g: Vec<f64>,
     g_inverse: Vec<f64>,
     elimination: Vec<f64>,
@@ -106,11 +102,8 @@ impl InverseScratch {
     /// Buffers for `m ≤ max_rows` rows and `n` columns.
     pub fn new(n: usize, max_rows: usize) -> InverseScratch {
         InverseScratch {
-            n,
             max_rows,
-            w: vec![0.0; n * max_rows],
-            v: vec![0.0; max_rows * max_rows],
-            sigma: vec![0.0; max_rows],
+            svd: SvdScratch::new(n, max_rows),
             g: vec![0.0; max_rows * max_rows],
             g_inverse: vec![0.0; max_rows * max_rows],
             elimination: vec![0.0; max_rows * max_rows],
@@ -134,7 +127,7 @@ pub fn pseudo_inverse(
     scratch: &mut InverseScratch,
     out: &mut [f64],
 ) -> InverseReport {
-    let n = scratch.n;
+    let n = scratch.svd.n;
     assert!(
         m <= scratch.max_rows,
         "{m} rows exceed the scratch's {}",
@@ -162,9 +155,9 @@ pub fn pseudo_inverse(
         InverseMethod::Closed { det_tol } => {
             let (det, sigma_min, sigma_max) = if m <= 2 {
                 let (smin, smax) = gram_singular_values(g, m);
-                scratch.sigma[0] = smax;
+                scratch.svd.sigma[0] = smax;
                 if m == 2 {
-                    scratch.sigma[1] = smin;
+                    scratch.svd.sigma[1] = smin;
                 }
                 let det = if m == 1 {
                     g[0]
@@ -173,7 +166,7 @@ pub fn pseudo_inverse(
                 };
                 (det, smin, smax)
             } else {
-                let (smin, smax) = jacobi_svd(c_t, m, scratch);
+                let (smin, smax) = jacobi_svd(c_t, m, &mut scratch.svd);
                 let det = invert_symmetric(
                     &scratch.g[..m * m],
                     m,
@@ -186,7 +179,10 @@ pub fn pseudo_inverse(
                 det: det.abs(),
                 sigma_min,
                 sigma_max,
-                rank: count_above(&scratch.sigma[..m], rank_cut(sigma_max, rank_tolerances)),
+                rank: count_above(
+                    &scratch.svd.sigma[..m],
+                    rank_cut(sigma_max, rank_tolerances),
+                ),
                 damping: 0.0,
                 active: false,
             };
@@ -214,27 +210,35 @@ pub fn pseudo_inverse(
             report
         }
         InverseMethod::Svd { rtol, atol } => {
-            let (sigma_min, sigma_max) = jacobi_svd(c_t, m, scratch);
+            let (sigma_min, sigma_max) = jacobi_svd(c_t, m, &mut scratch.svd);
             let cut = atol.max(rtol * sigma_max);
-            let used = svd_combine(scratch, m, out, |s| if s > cut { 1.0 / s } else { 0.0 });
+            let used = svd_combine(
+                &scratch.svd,
+                m,
+                out,
+                |s| if s > cut { 1.0 / s } else { 0.0 },
+            );
             InverseReport {
                 det: gram_det(scratch, m),
                 sigma_min,
                 sigma_max,
-                rank: count_above(&scratch.sigma[..m], rank_cut(sigma_max, rank_tolerances)),
+                rank: count_above(
+                    &scratch.svd.sigma[..m],
+                    rank_cut(sigma_max, rank_tolerances),
+                ),
                 damping: 0.0,
                 active: used > 0,
             }
         }
         InverseMethod::Damped { damping } => {
-            jacobi_svd(c_t, m, scratch);
+            jacobi_svd(c_t, m, &mut scratch.svd);
             damped(scratch, m, out, damping, rank_tolerances)
         }
         InverseMethod::Adaptive {
             max_damping,
             threshold,
         } => {
-            let (sigma_min, _) = jacobi_svd(c_t, m, scratch);
+            let (sigma_min, _) = jacobi_svd(c_t, m, &mut scratch.svd);
             let damping = if sigma_min < threshold {
                 let r = sigma_min / threshold;
                 ((1.0 - r * r) * max_damping * max_damping).sqrt()
@@ -332,11 +336,11 @@ fn damped(
     rank_tolerances: (f64, f64),
 ) -> InverseReport {
     let l2 = damping * damping;
-    let used = svd_combine(scratch, m, out, |s| {
+    let used = svd_combine(&scratch.svd, m, out, |s| {
         let d = s * s + l2;
         if d > 0.0 { s / d } else { 0.0 }
     });
-    let sigma = &scratch.sigma[..m];
+    let sigma = &scratch.svd.sigma[..m];
     let sigma_max = sigma.iter().copied().fold(0.0, f64::max);
     let sigma_min = sigma.iter().copied().fold(f64::INFINITY, f64::min);
     InverseReport {
@@ -364,6 +368,6 @@ fn gram_det(scratch: &InverseScratch, m: usize) -> f64 {
     match m {
         1 => g[0].abs(),
         2 => (g[0] * g[3] - g[1] * g[2]).abs(),
-        _ => scratch.sigma[..m].iter().map(|s| s * s).product(),
+        _ => scratch.svd.sigma[..m].iter().map(|s| s * s).product(),
     }
 }

@@ -3,7 +3,30 @@
 //! one-sided Jacobi SVD, and the inverse of a small symmetric matrix.
 
 use crate::dense::{axpy, column, column_mut, dot};
-use crate::pseudo_inverse::InverseScratch;
+
+/// The buffers of [`jacobi_svd`] for up to `max_rows` rows of `n` values.
+#[derive(Debug, Clone)]
+pub(crate) struct SvdScratch {
+    /// The row length.
+    pub(crate) n: usize,
+    /// `A V`, n × m: the columns `σ_k u_k`.
+    pub(crate) w: Vec<f64>,
+    /// `V`, m × m.
+    pub(crate) v: Vec<f64>,
+    /// The singular values.
+    pub(crate) sigma: Vec<f64>,
+}
+
+impl SvdScratch {
+    pub(crate) fn new(n: usize, max_rows: usize) -> SvdScratch {
+        SvdScratch {
+            n,
+            w: vec![0.0; n * max_rows],
+            v: vec![0.0; max_rows * max_rows],
+            sigma: vec![0.0; max_rows],
+        }
+    }
+}
 
 /// Singular values `(σ_min, σ_max)` of C from its Gram matrix, m ≤ 2.
 pub(crate) fn gram_singular_values(g: &[f64], m: usize) -> (f64, f64) {
@@ -24,7 +47,7 @@ pub(crate) fn gram_singular_values(g: &[f64], m: usize) -> (f64, f64) {
 /// `scratch.w` holds `A V` (orthogonal columns `σ_k u_k`), `scratch.v` holds
 /// `V` (m × m) and `scratch.sigma` the singular values. Returns
 /// `(σ_min, σ_max)`.
-pub(crate) fn jacobi_svd(c_t: &[f64], m: usize, scratch: &mut InverseScratch) -> (f64, f64) {
+pub(crate) fn jacobi_svd(c_t: &[f64], m: usize, scratch: &mut SvdScratch) -> (f64, f64) {
     let n = scratch.n;
     let w = &mut scratch.w[..n * m];
     w.copy_from_slice(c_t);
@@ -80,7 +103,7 @@ fn rotate_columns(data: &mut [f64], rows: usize, p: usize, q: usize, c: f64, s: 
 /// `out[:, c] = Σ_k gain(σ_k)/σ_k · w_k · V[c, k]` (so `gain = 1/σ` gives the
 /// pseudo-inverse). Returns how many singular directions contributed.
 pub(crate) fn svd_combine(
-    scratch: &InverseScratch,
+    scratch: &SvdScratch,
     m: usize,
     out: &mut [f64],
     gain: impl Fn(f64) -> f64,
