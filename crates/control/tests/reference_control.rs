@@ -7,7 +7,8 @@ use manip_control::{
 };
 use manip_dynamics::{GearedPlanarModel, Integrator, Plant};
 use manip_testdata::{
-    assert_close, cases_of, check_field, flat, load_cases, load_file, num, tolerance,
+    assert_all_close, assert_close, cases_of, check_field, flat, load_cases, load_file, num,
+    tolerance,
 };
 use serde_json::Value;
 
@@ -70,11 +71,13 @@ fn param_uncertainty_cases() {
 fn nested(case: &Value, group: &str, field: &str, actual: &[f64]) {
     let id = case["id"].as_str().unwrap();
     let e = flat(&case["expected"][group][field]);
-    let tol = tolerance(case, field);
-    assert_eq!(actual.len(), e.len(), "{id} {group}.{field}");
-    for (k, (a, b)) in actual.iter().zip(&e).enumerate() {
-        assert_close(id, &format!("{group}.{field}[{k}]"), *a, *b, tol);
-    }
+    assert_all_close(
+        id,
+        &format!("{group}.{field}"),
+        actual,
+        &e,
+        tolerance(case, field),
+    );
 }
 
 #[test]
@@ -234,15 +237,13 @@ fn compare_records(
         ];
         for (field, actual) in fields {
             let expected = flat(&records[field][row]);
-            for (j, (a, b)) in actual.iter().zip(&expected).enumerate() {
-                assert_close(
-                    file,
-                    &format!("step {k} {field}[{j}]"),
-                    *a,
-                    *b,
-                    tol_of(field),
-                );
-            }
+            assert_all_close(
+                file,
+                &format!("step {k} {field}"),
+                &actual,
+                &expected,
+                tol_of(field),
+            );
         }
         if let Some(v) = records.get("V") {
             assert_close(
@@ -316,26 +317,18 @@ fn adaptive_sliding_run_prefix_and_statistics() {
         num(&s["rms_e_all_joints_rad"]),
         stat("rms_e_all_joints_rad"),
     );
-    for (i, (a, b)) in summary
-        .max_abs_error
-        .iter()
-        .zip(flat(&s["max_abs_e_rad"]))
-        .enumerate()
-    {
-        assert_close(
-            file,
-            &format!("max_abs_e[{i}]"),
-            *a,
-            b,
-            stat("max_abs_e_rad"),
-        );
-    }
-    for (i, (a, b)) in summary
-        .rms_error
-        .iter()
-        .zip(flat(&s["rms_e_rad"]))
-        .enumerate()
-    {
-        assert_close(file, &format!("rms_e[{i}]"), *a, b, stat("rms_e_rad"));
-    }
+    assert_all_close(
+        file,
+        "max_abs_e",
+        &summary.max_abs_error,
+        &flat(&s["max_abs_e_rad"]),
+        stat("max_abs_e_rad"),
+    );
+    assert_all_close(
+        file,
+        "rms_e",
+        &summary.rms_error,
+        &flat(&s["rms_e_rad"]),
+        stat("rms_e_rad"),
+    );
 }

@@ -2,7 +2,9 @@
 //! the integrators, the Lagrangian checks and energy conservation.
 
 use manip_dynamics::{GearedPlanarModel, Integrator, Plant};
-use manip_testdata::{assert_close, cases_of, check_field, flat, load_cases, num, tolerance};
+use manip_testdata::{
+    assert_all_close, assert_close, cases_of, check_field, flat, load_cases, num, tolerance,
+};
 use serde_json::Value;
 
 fn model(arm: &Value) -> GearedPlanarModel {
@@ -20,11 +22,13 @@ fn model(arm: &Value) -> GearedPlanarModel {
 fn check_nested(case: &Value, group: &str, field: &str, actual: &[f64]) {
     let id = case["id"].as_str().unwrap();
     let expected = flat(&case["expected"][group][field]);
-    assert_eq!(actual.len(), expected.len(), "{id} {group}.{field} length");
-    let tol = tolerance(case, field);
-    for (k, (a, e)) in actual.iter().zip(&expected).enumerate() {
-        assert_close(id, &format!("{group}.{field}[{k}]"), *a, *e, tol);
-    }
+    assert_all_close(
+        id,
+        &format!("{group}.{field}"),
+        actual,
+        &expected,
+        tolerance(case, field),
+    );
 }
 
 #[test]
@@ -228,12 +232,8 @@ fn zero_torque_energy() {
         let exp = &case["expected"][key];
         let tol = tolerance(case, "q_final_rad");
         assert_close(key, "E0", e0, num(&exp["E0_J"]), tol);
-        for (k, (a, e)) in q.iter().zip(flat(&exp["q_final_rad"])).enumerate() {
-            assert_close(key, &format!("q_final[{k}]"), *a, e, tol);
-        }
-        for (k, (a, e)) in dq.iter().zip(flat(&exp["dq_final_rad_per_s"])).enumerate() {
-            assert_close(key, &format!("dq_final[{k}]"), *a, e, tol);
-        }
+        assert_all_close(key, "q_final", &q, &flat(&exp["q_final_rad"]), tol);
+        assert_all_close(key, "dq_final", &dq, &flat(&exp["dq_final_rad_per_s"]), tol);
         assert_close(
             key,
             "drift",

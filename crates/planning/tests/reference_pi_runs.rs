@@ -5,7 +5,7 @@ mod common;
 use common::{motion, pi_gains, pi_options, vec2};
 use manip_kinematics::{AngleConvention, PlanarChain};
 use manip_planning::{Environment, LinearMotion, PlannerState, PseudoInversePlanner};
-use manip_testdata::{assert_close, flat, load_file, num, tolerance};
+use manip_testdata::{assert_all_close, assert_close, flat, load_file, num, tolerance};
 
 fn replay(file: &str) {
     let run = load_file(file);
@@ -39,15 +39,13 @@ fn replay(file: &str) {
     let check = |name: &str, n: usize, actual: &[f64], field: &str| {
         let expected = flat(&records[field][n]);
         let tol = tolerance(&run, field);
-        for (k, (a, e)) in actual.iter().zip(&expected).enumerate() {
-            assert_close(
-                file,
-                &format!("step {n} {field}[{k}] ({name})"),
-                *a,
-                *e,
-                tol,
-            );
-        }
+        assert_all_close(
+            file,
+            &format!("step {n} {field} ({name})"),
+            actual,
+            &expected,
+            tol,
+        );
     };
     let mut min_clearance = f64::INFINITY;
     for n in 0..steps {

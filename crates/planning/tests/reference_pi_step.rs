@@ -8,7 +8,9 @@ use manip_kinematics::{AngleConvention, ArmModel, PlanarChain};
 use manip_planning::{
     PlannerState, PseudoInversePlanner, arm_as_obstacle_points, obstacle_point_count,
 };
-use manip_testdata::{assert_close, cases_of, check_field, flat, load_cases, tolerance};
+use manip_testdata::{
+    assert_all_close, assert_close, cases_of, check_field, flat, load_cases, tolerance,
+};
 use nalgebra::DMatrix;
 use serde_json::Value;
 
@@ -25,11 +27,7 @@ fn check_intermediate(case: &Value, planner: &PseudoInversePlanner) {
     let inter = &case["expected"]["intermediate"];
     let tol = tolerance(case, "intermediate");
     let compare = |name: &str, actual: &[f64], expected: &Value| {
-        let e = flat(expected);
-        assert_eq!(actual.len(), e.len(), "{id} {name} length");
-        for (k, (a, b)) in actual.iter().zip(&e).enumerate() {
-            assert_close(id, &format!("{name}[{k}]"), *a, *b, tol);
-        }
+        assert_all_close(id, name, actual, &flat(expected), tol);
     };
     let xam: Vec<f64> = planner
         .workspace()
@@ -134,9 +132,8 @@ fn pi_step_cases() {
             arm_as_obstacle_points(&other_arm, &ws, k, &mut pts);
             let ours: Vec<f64> = pts.iter().flat_map(|p| [p.x, p.y]).collect();
             let theirs: Vec<f64> = obstacles.iter().flat_map(|p| [p.x, p.y]).collect();
-            for (a, b) in ours.iter().zip(&theirs) {
-                assert!((a - b).abs() < 1e-12, "dual-arm obstacle points");
-            }
+            let id = case["id"].as_str().unwrap();
+            assert_all_close(id, "dual-arm obstacle points", &ours, &theirs, (1e-12, 0.0));
         }
         let report = *planner
             .step_among_points(&mut state, &vec2(&i["goal_m"]), &obstacles)

@@ -6,7 +6,8 @@ use common::{motion, points, sd_gains, sd_options, vec2};
 use manip_kinematics::{AngleConvention, PlanarChain};
 use manip_planning::{Environment, LinearMotion, PlannerState, SteepestDescentPlanner};
 use manip_testdata::{
-    assert_close, cases_of, check_field, flat, load_cases, load_file, num, tolerance,
+    assert_all_close, assert_close, cases_of, check_field, flat, load_cases, load_file, num,
+    tolerance,
 };
 
 #[test]
@@ -100,9 +101,7 @@ fn sd_run_8link() {
     let check = |n: usize, actual: &[f64], field: &str| {
         let expected = flat(&records[field][n]);
         let tol = tolerance(&run, field);
-        for (k, (a, e)) in actual.iter().zip(&expected).enumerate() {
-            assert_close(file, &format!("step {n} {field}[{k}]"), *a, *e, tol);
-        }
+        assert_all_close(file, &format!("step {n} {field}"), actual, &expected, tol);
     };
     let steps = s["steps"].as_u64().unwrap() as usize;
     let mut min_clearance = f64::INFINITY;

@@ -62,6 +62,22 @@ pub fn assert_close(id: &str, field: &str, actual: f64, expected: f64, tol: (f64
     );
 }
 
+/// Asserts that `actual` has as many entries as `expected` and that each is
+/// [`close`] to its reference, naming the case, the field and the entry: a
+/// short or long result fails instead of passing on the common prefix.
+pub fn assert_all_close(id: &str, field: &str, actual: &[f64], expected: &[f64], tol: (f64, f64)) {
+    assert_eq!(
+        actual.len(),
+        expected.len(),
+        "{id} {field}: {} values, the reference has {}",
+        actual.len(),
+        expected.len()
+    );
+    for (i, (a, e)) in actual.iter().zip(expected).enumerate() {
+        assert_close(id, &format!("{field}[{i}]"), *a, *e, tol);
+    }
+}
+
 /// Flattens nested JSON arrays of numbers.
 pub fn flat(v: &Value) -> Vec<f64> {
     match v {
@@ -80,11 +96,7 @@ pub fn num(v: &Value) -> f64 {
 pub fn check_field(case: &Value, field: &str, actual: &[f64]) {
     let id = case["id"].as_str().unwrap_or("?");
     let expected = flat(&case["expected"][field]);
-    assert_eq!(actual.len(), expected.len(), "{id} {field}: length");
-    let tol = tolerance(case, field);
-    for (i, (a, e)) in actual.iter().zip(&expected).enumerate() {
-        assert_close(id, &format!("{field}[{i}]"), *a, *e, tol);
-    }
+    assert_all_close(id, field, actual, &expected, tolerance(case, field));
 }
 
 /// A global allocator that counts allocations per thread and forwards to the
