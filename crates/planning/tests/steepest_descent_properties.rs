@@ -161,20 +161,22 @@ fn chatter(variant: Fig213Variant, window: usize) -> (usize, f64) {
 }
 
 #[test]
-fn variant_1_oscillates_near_the_goal_and_variant_6_does_not() {
-    // Fig. 2.13: without filter and schedule the constant-gain descent chatters
-    // around the goal (the rate flips sign step after step); the listing's
-    // variant (6) settles.
-    let (v1, _) = chatter(Fig213Variant::V1, 200);
-    let (v6, d6) = chatter(Fig213Variant::V6, 200);
-    assert!(
-        v1 >= 200,
-        "variant 1: {v1} sign changes in the last 200 steps"
-    );
-    assert!(
-        v6 <= 20,
-        "variant 6: {v6} sign changes in the last 200 steps"
-    );
-    assert!(v1 >= 10 * v6.max(1), "variant 1 {v1} vs variant 6 {v6}");
-    assert!(d6 < 5e-3);
+fn the_gain_schedule_removes_the_chatter_near_the_goal_and_the_filter_reduces_it() {
+    // Fig. 2.13 on the reference scenario: sign changes of the joint rates
+    // over the last 200 of 600 steps (8 joints: at most 1600).
+    use Fig213Variant::{V1, V2, V3, V4, V5, V6};
+    let count = |v| chatter(v, 200);
+    let [c1, c2, c3, c4, c5, c6] = [V1, V2, V3, V4, V5, V6].map(count);
+    let counts = [c1.0, c2.0, c3.0, c4.0, c5.0, c6.0];
+    // Without filter and schedule, (1) nearest link and (4) all links, every
+    // joint flips at nearly every step: measured 1488 and 1551.
+    assert!(c1.0 >= 1400 && c4.0 >= 1400, "{counts:?}");
+    // The filter alone, (2) and (5), reduces it about fourfold: 414 and 380.
+    assert!((300..=500).contains(&c2.0) && (300..=500).contains(&c5.0), "{counts:?}");
+    // The gain schedule, (3) and (6), removes it: 1 sign change each.
+    assert!(c3.0 <= 5 && c6.0 <= 5, "{counts:?}");
+    // Every variant still ends within 1 cm of the goal.
+    for (k, (_, distance)) in [c1, c2, c3, c4, c5, c6].iter().enumerate() {
+        assert!(*distance < 0.01, "variant {}: {distance} m", k + 1);
+    }
 }
