@@ -45,9 +45,21 @@ fn computed(model: ControllerModel) -> ControlLaw {
 }
 
 fn max_error(law: ControlLaw, noise: f64, plant: Plant, integrator: Integrator) -> f64 {
+    errors(law, noise, NoiseMode::Code, plant, integrator).0
+}
+
+/// The largest and the RMS tracking error (rad) of a run of the thesis
+/// scenario (§11).
+fn errors(
+    law: ControlLaw,
+    noise: f64,
+    mode: NoiseMode,
+    plant: Plant,
+    integrator: Integrator,
+) -> (f64, f64) {
     let model = thesis();
     let mut controller = Controller::new(law, 4, 10.0).unwrap();
-    let mut uncertainty = ActuatorUncertainty::new(noise, NoiseMode::Code, 1);
+    let mut uncertainty = ActuatorUncertainty::new(noise, mode, 1);
     let p = path();
     let settings = TrackingSettings {
         plant,
@@ -64,9 +76,49 @@ fn max_error(law: ControlLaw, noise: f64, plant: Plant, integrator: Integrator) 
         &[0.0; 4],
         &settings,
     )
+    .map(|(_, s)| (s.max_tracking_error, s.rms_tracking_error))
     .unwrap()
-    .1
-    .max_tracking_error
+}
+
+/// `|actual − expected| ≤ rel · expected`.
+fn near(actual: f64, expected: f64, rel: f64) -> bool {
+    (actual - expected).abs() <= rel * expected
+}
+
+#[test]
+fn the_documented_tracking_errors_hold_in_every_noise_mode() {
+    // docs/tracking-control.md (and the thesis notes, §12): the listing's
+    // plant and integrator, the largest and the RMS error (rad) of sliding
+    // control and of computed torque, at 0 %, 60 % `code` and 60 % `uniform`.
+    // The adaptive sliding runs are chaotic (Q-C1): held to 25 % (largest)
+    // and 15 % (RMS), the reference cases' rule; computed torque to 0.5 %.
+    let (plant, rk) = (Plant::Code, Integrator::Code);
+    let cases = [
+        (NoiseMode::Code, 0.0, (1.02e-3, 3.87e-4), (0.1282, 0.0467)),
+        (NoiseMode::Code, 0.6, (1.48e-3, 4.74e-4), (0.0781, 0.0277)),
+        (
+            NoiseMode::Uniform,
+            0.6,
+            (1.06e-3, 3.53e-4),
+            (0.1293, 0.0462),
+        ),
+    ];
+    for (mode, noise, (s_max, s_rms), (c_max, c_rms)) in cases {
+        let context = format!("{mode:?} {noise}");
+        let s = errors(sliding(), noise, mode, plant, rk);
+        let c = errors(computed(ControllerModel::Listing), noise, mode, plant, rk);
+        assert!(
+            near(s.0, s_max, 0.25) && near(s.1, s_rms, 0.15),
+            "{context}: sliding {s:?}"
+        );
+        assert!(
+            near(c.0, c_max, 5e-3) && near(c.1, c_rms, 5e-3),
+            "{context}: computed torque {c:?}"
+        );
+        // Sliding beats computed torque in every mode: 53× at 60 % `code`,
+        // 122× at 60 % `uniform`, 125× without noise.
+        assert!(c.0 / s.0 > 40.0, "{context}: ratio {}", c.0 / s.0);
+    }
 }
 
 #[test]
@@ -75,9 +127,9 @@ fn sliding_beats_computed_torque_under_uncertainty() {
     let sliding_0 = max_error(sliding(), 0.0, plant, rk);
     let sliding_60 = max_error(sliding(), 0.6, plant, rk);
     let computed_60 = max_error(computed(ControllerModel::Listing), 0.6, plant, rk);
-    // docs/thesis-notes.md §12: 1.0e-3 (0 %), 1.5e-3 (60 %) against 0.078 rad for computed torque.
+    // 1.48e-3 against 0.078 rad: 53×, within the chaotic run's 25 %.
     assert!(
-        computed_60 >= 20.0 * sliding_60,
+        near(computed_60 / sliding_60, 53.0, 0.25),
         "sliding {sliding_60:e} vs computed {computed_60:e}"
     );
     assert!(

@@ -172,7 +172,10 @@ fn the_gain_schedule_removes_the_chatter_near_the_goal_and_the_filter_reduces_it
     // joint flips at nearly every step: measured 1488 and 1551.
     assert!(c1.0 >= 1400 && c4.0 >= 1400, "{counts:?}");
     // The filter alone, (2) and (5), reduces it about fourfold: 414 and 380.
-    assert!((300..=500).contains(&c2.0) && (300..=500).contains(&c5.0), "{counts:?}");
+    assert!(
+        (300..=500).contains(&c2.0) && (300..=500).contains(&c5.0),
+        "{counts:?}"
+    );
     // The gain schedule, (3) and (6), removes it: 1 sign change each.
     assert!(c3.0 <= 5 && c6.0 <= 5, "{counts:?}");
     // Every variant still ends within 1 cm of the goal.
