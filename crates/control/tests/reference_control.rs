@@ -332,3 +332,15 @@ fn adaptive_sliding_run_prefix_and_statistics() {
         stat("rms_e_rad"),
     );
 }
+
+#[test]
+fn sgn_is_the_saturation_of_a_zero_boundary_layer() {
+    // eq. 3.25 with sgn(0) = 0 (Q-C1): sat(s/φ) with φ ≤ 0 is sgn(s).
+    let cases = manip_testdata::load_cases("primitives.json");
+    let case = cases_of(&cases, "sgn ")[0];
+    let x = flat(&case["inputs"]["x"]);
+    let signs: Vec<f64> = x.iter().map(|s| sat_over(*s, 0.0)).collect();
+    check_field(case, "sgn", &signs);
+    let negative: Vec<f64> = x.iter().map(|s| sat_over(*s, -1.0)).collect();
+    check_field(case, "sgn", &negative);
+}

@@ -87,16 +87,21 @@ proptest! {
         // a third level disturbs the first).
         let updates: &[NullSpaceUpdate] =
             if tasks.len() <= 2 { &[NullSpaceUpdate::Eq, NullSpaceUpdate::Code] } else { &[NullSpaceUpdate::Eq] };
+        // Stacks that are not well posed for a resolver are not checked; a
+        // case with none checked is rejected, and proptest fails the test
+        // when it rejects too many.
+        let mut checked = 0;
         for &update in updates {
             for inverse in [InverseMethod::THESIS, SVD] {
                 let mut s = solver(n, &tasks, update, inverse);
                 let qdot = s.solve(&tasks).to_vec();
-                if !well_posed(&s, &tasks) {
-                    continue;
+                if well_posed(&s, &tasks) {
+                    checked += 1;
+                    prop_assert!(tasks[0].residual(&qdot) <= 1e-10, "{update:?} {inverse:?}: {}", tasks[0].residual(&qdot));
                 }
-                prop_assert!(tasks[0].residual(&qdot) <= 1e-10, "{update:?} {inverse:?}: {}", tasks[0].residual(&qdot));
             }
         }
+        prop_assume!(checked > 0);
     }
 
     #[test]

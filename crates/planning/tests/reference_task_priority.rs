@@ -100,4 +100,42 @@ fn identity_2_38() {
     let c_pinv = c.clone().pseudo_inverse(1e-12).unwrap();
     let diff = (&p * &c_pinv - &c_pinv).abs().max();
     check_field(case, "max_abs_diff", &[diff]);
+    // The resolver: its second level is C = Jc P, and its rate equals the
+    // formula with the redundant factor P in front of C⁺ as well as without
+    // it, for rates of every direction.
+    let settings = TaskPrioritySettings {
+        inverse: InverseMethod::Svd {
+            rtol: 1e-12,
+            atol: 1e-9,
+        },
+        ..TaskPrioritySettings::default()
+    };
+    let mut solver = TaskPriority::new(n, &[je.nrows(), jc.nrows()], settings).unwrap();
+    let je_pinv = je.clone().pseudo_inverse(1e-12).unwrap();
+    for k in 0..je.nrows() + jc.nrows() {
+        let mut tasks = [TaskRows::new(je.nrows(), n), TaskRows::new(jc.nrows(), n)];
+        tasks[0].jacobian.copy_from(&je);
+        tasks[1].jacobian.copy_from(&jc);
+        let rate = |i: usize| if i == k { 1.0 } else { 0.5 - 0.1 * i as f64 };
+        tasks[0]
+            .rate
+            .iter_mut()
+            .enumerate()
+            .for_each(|(i, r)| *r = rate(i));
+        tasks[1]
+            .rate
+            .iter_mut()
+            .enumerate()
+            .for_each(|(i, r)| *r = rate(je.nrows() + i));
+        let qdot = nalgebra::DVector::from_column_slice(solver.solve(&tasks));
+        let mut level = DMatrix::zeros(jc.nrows(), n);
+        solver.task_matrix(1, &mut level);
+        assert!((&level - &c).amax() < 1e-12, "C_2 = Jc P");
+        let first = &je_pinv * &tasks[0].rate;
+        let v = &tasks[1].rate - &jc * &first;
+        let with_p = &first + &p * &c_pinv * &v;
+        let without_p = &first + &c_pinv * &v;
+        assert!((&qdot - &with_p).amax() < 1e-12, "{qdot} vs {with_p}");
+        assert!((&qdot - &without_p).amax() < 1e-12, "{qdot} vs {without_p}");
+    }
 }
