@@ -267,7 +267,9 @@ fn energy_is_conserved_without_torque_or_gravity() {
         model.crba(&mut ws, &q).unwrap();
         let e1 = model.kinetic_energy(&ws, &dq).unwrap();
         assert!(
-            ((e1 - e0) / e0).abs() < 1e-9,
+            // Measured: 2.9e-14 (Nyström); the bound leaves room for rounding
+            // on other machines.
+            ((e1 - e0) / e0).abs() < 1e-12,
             "{integrator:?}: energy {e0} -> {e1}"
         );
     }

@@ -39,19 +39,23 @@ fn planners_reach_or_are_held_off_as_the_notes_say() {
         (s.final_goal_distance - 0.0026).abs() < 2e-4 && (s.min_clearance - 0.169).abs() < 1e-3,
         "{s:?}"
     );
-    // Moving obstacle: SD still reaches (2.5 mm, min clearance 0.149 m); PI is held 2.9 cm away (0.158 m).
+    // Moving obstacle: SD still reaches (2.52 mm, min clearance 0.1488 m);
+    // PI is held 28.9 mm away (0.1575 m). These runs have no independent
+    // reference: their figures are held to 1e-9 relative, what a
+    // deterministic, non-chaotic run allows.
+    let near = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs();
     let s = summary("moving-obstacle-sd");
     assert!(
         s.reached
-            && (s.final_goal_distance - 0.0025).abs() < 3e-4
-            && (s.min_clearance - 0.149).abs() < 1e-3,
+            && near(s.final_goal_distance, 0.002_523_557_964_703_177)
+            && near(s.min_clearance, 0.148_846_029_361_603_52),
         "{s:?}"
     );
     let s = summary("moving-obstacle-pi");
     assert!(
         !s.reached
-            && (s.final_goal_distance - 0.029).abs() < 1e-3
-            && (s.min_clearance - 0.158).abs() < 1e-3,
+            && near(s.final_goal_distance, 0.028_912_041_396_157_606)
+            && near(s.min_clearance, 0.157_513_536_965_098_32),
         "{s:?}"
     );
     // Every Fig. 2.13 variant gets within 1 cm.
