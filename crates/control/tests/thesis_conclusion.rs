@@ -152,44 +152,64 @@ fn exact_model_computed_torque_tracks_to_integrator_accuracy() {
 }
 
 #[test]
-fn closed_loop_step_does_not_allocate() {
+fn closed_loop_steps_do_not_allocate_for_any_law_plant_or_integrator() {
     let model = thesis();
     let mut ws = model.new_workspace();
-    let mut controller = Controller::new(sliding(), 4, 10.0).unwrap();
-    let mut uncertainty = ActuatorUncertainty::new(0.6, NoiseMode::Uniform, 1);
     let p = path();
-    let (mut q, mut dq) = (p.start.clone(), vec![0.0; 4]);
-    let (mut qd, mut dqd, mut ddqd, mut applied) =
-        (vec![0.0; 4], vec![0.0; 4], vec![0.0; 4], vec![0.0; 4]);
-    let before = allocations();
-    for k in 0..500u32 {
-        p.sample(f64::from(k) * 1e-3, &mut qd, &mut dqd, &mut ddqd);
-        model.update(&mut ws, &q, &dq).unwrap();
-        let u = controller.compute(
-            &model,
-            &ws,
-            &q,
-            &dq,
-            Desired {
-                q: &qd,
-                dq: &dqd,
-                ddq: &ddqd,
-            },
-            1e-3,
-        );
-        uncertainty.apply(u, &mut applied);
-        model
-            .step(
-                &mut ws,
-                Integrator::Nystrom,
-                Plant::Exact,
-                1e-3,
-                &mut q,
-                &mut dq,
-                &applied,
-                &ddqd,
-            )
-            .unwrap();
+    let laws = [
+        sliding(),
+        ControlLaw::Sliding {
+            lambda: 10.0,
+            k: vec![1.0, 0.8, 0.4, 0.1],
+            phi: vec![0.05; 4],
+            adaptive_phi: false,
+            model: ControllerModel::Effective,
+        },
+        computed(ControllerModel::Listing),
+        ControlLaw::ComputedTorque {
+            kp: 100.0,
+            kd: 20.0,
+            ki: 5.0,
+            model: ControllerModel::Effective,
+        },
+        // PID gains act on generalised forces directly (N·m/rad, N·m·s/rad):
+        // the distal link's inertia of about 0.01 kg·m² bounds `kd` at 1 ms.
+        ControlLaw::Pid {
+            kp: 10.0,
+            kd: 1.0,
+            ki: 1.0,
+            integral_limit: Some(0.1),
+        },
+    ];
+    let modes = [NoiseMode::Code, NoiseMode::Uniform, NoiseMode::Gain];
+    for (l, law) in laws.into_iter().enumerate() {
+        for plant in [Plant::Code, Plant::Exact] {
+            for integrator in [Integrator::Code, Integrator::Nystrom, Integrator::Rk4] {
+                let mut controller = Controller::new(law.clone(), 4, 10.0).unwrap();
+                let mut uncertainty = ActuatorUncertainty::new(0.6, modes[l % 3], 1);
+                let (mut q, mut dq) = (p.start.clone(), vec![0.0; 4]);
+                let (mut qd, mut dqd, mut ddqd, mut applied) =
+                    (vec![0.0; 4], vec![0.0; 4], vec![0.0; 4], vec![0.0; 4]);
+                let before = allocations();
+                for k in 0..300u32 {
+                    p.sample(f64::from(k) * 1e-3, &mut qd, &mut dqd, &mut ddqd);
+                    model.update(&mut ws, &q, &dq).unwrap();
+                    let desired = Desired {
+                        q: &qd,
+                        dq: &dqd,
+                        ddq: &ddqd,
+                    };
+                    let u = controller.compute(&model, &ws, &q, &dq, desired, 1e-3);
+                    uncertainty.apply(u, &mut applied);
+                    model
+                        .step(
+                            &mut ws, integrator, plant, 1e-3, &mut q, &mut dq, &applied, &ddqd,
+                        )
+                        .unwrap_or_else(|e| panic!("law {l}, {plant:?}, {integrator:?}: {e}"));
+                }
+                let made = allocations() - before;
+                assert_eq!(made, 0, "law {l}, {plant:?}, {integrator:?}");
+            }
+        }
     }
-    assert_eq!(allocations() - before, 0);
 }

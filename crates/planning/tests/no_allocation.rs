@@ -146,29 +146,42 @@ fn spatial_tasks_and_resolver_do_not_allocate() {
 
 #[test]
 fn steepest_descent_steps_do_not_allocate() {
+    use Fig213Variant::{V1, V2, V3, V4, V5, V6};
     use manip_planning::{
-        Fig213Variant, SteepestDescentGains, SteepestDescentOptions, SteepestDescentPlanner,
+        Fig213Variant, ObstaclePotential, SteepestDescentGains, SteepestDescentOptions,
+        SteepestDescentPlanner,
     };
     let gains = SteepestDescentGains::THESIS_REFERENCE;
     let goal = Vec2::new(0.545, 0.94);
     let obstacles = [Vec2::new(0.865, 0.692), Vec2::new(0.325, 0.797)];
-    for variant in [Fig213Variant::V1, Fig213Variant::V3, Fig213Variant::V6] {
-        let arm = manip_models::thesis_8link();
-        let mut planner = SteepestDescentPlanner::new(
-            &arm,
-            gains,
-            SteepestDescentOptions::variant(variant),
-            0.01,
-        )
-        .unwrap();
-        let mut state = PlannerState::at_rest(&manip_models::THESIS_8LINK_Q0);
-        let before = allocations();
-        for _ in 0..300 {
-            planner
-                .step_among_points(&mut state, &goal, &obstacles)
-                .unwrap();
+    // Every variant and potential, on arms of both angle conventions.
+    let absolute = manip_models::thesis_8link();
+    let relative = manip_kinematics::PlanarChain::new(
+        absolute.link_lengths(),
+        Vec2::zeros(),
+        manip_kinematics::AngleConvention::Relative,
+    )
+    .unwrap();
+    for arm in [&absolute, &relative] {
+        for variant in [V1, V2, V3, V4, V5, V6] {
+            for potential in [ObstaclePotential::Code, ObstaclePotential::Inverse] {
+                let options = SteepestDescentOptions {
+                    obstacle_potential: potential,
+                    ..SteepestDescentOptions::variant(variant)
+                };
+                let mut planner = SteepestDescentPlanner::new(arm, gains, options, 0.01).unwrap();
+                let mut state = PlannerState::at_rest(&manip_models::THESIS_8LINK_Q0);
+                let before = allocations();
+                for _ in 0..300 {
+                    planner
+                        .step_among_points(&mut state, &goal, &obstacles)
+                        .unwrap();
+                }
+                let made = allocations() - before;
+                let convention = arm.angle_convention();
+                assert_eq!(made, 0, "{convention:?} {variant:?} {potential:?}");
+            }
         }
-        assert_eq!(allocations() - before, 0, "{variant:?}");
     }
     let spatial_arm = manip_models::panda();
     let mut spatial =
@@ -225,7 +238,7 @@ fn spatial_pseudo_inverse_steps_do_not_allocate() {
 /// levels, documented in docs/qp.md). A change in that count shows up here.
 #[cfg(feature = "qp")]
 #[test]
-fn qp_steps_allocate_a_bounded_amount() {
+fn qp_planner_steps_allocate_once_per_level() {
     use manip_planning::{QpOptions, TaskResolver};
     let arm = manip_models::thesis_8link();
     let mut planner = PseudoInversePlanner::new(
@@ -246,13 +259,146 @@ fn qp_steps_allocate_a_bounded_amount() {
             .step_among_points(&mut state, &goal, &obstacles)
             .unwrap();
     }
-    let before = allocations();
-    for _ in 0..100 {
+    let counts = allocations_per_call(0, 100, || {
         planner
             .step_among_points(&mut state, &goal, &obstacles)
             .unwrap();
+    });
+    // One per QP level (clarabel's solve), at every step.
+    assert!(counts.iter().all(|&c| c == 2), "{counts:?}");
+}
+
+/// The allocations of each of `steps` calls of `step` after `warm_up` calls.
+fn allocations_per_call(warm_up: usize, steps: usize, mut step: impl FnMut()) -> Vec<usize> {
+    for _ in 0..warm_up {
+        step();
     }
-    let per_step = (allocations() - before) as f64 / 100.0;
-    eprintln!("QP planner step: {per_step} allocations");
-    assert!(per_step <= 2.0, "{per_step} allocations per step");
+    (0..steps)
+        .map(|_| {
+            let before = allocations();
+            step();
+            allocations() - before
+        })
+        .collect()
+}
+
+/// What every form of the QP resolver allocates per solve: clarabel's
+/// `solve` allocates exactly once per QP it runs (the levels, the
+/// minimum-norm QP, the relaxation and the attempt that found the limits in
+/// conflict); our side nothing.
+#[cfg(feature = "qp")]
+#[test]
+fn qp_solves_allocate_once_per_qp_they_run() {
+    use manip_planning::{LimitRows, QpResolver, QpSettings};
+    let n = 7;
+    let mut first = TaskRows::new(3, n);
+    let mut second = TaskRows::new(2, n);
+    for (k, v) in first.jacobian.iter_mut().enumerate() {
+        *v = ((k * 7 % 11) as f64 - 5.0) / 5.0;
+    }
+    for (k, v) in second.jacobian.iter_mut().enumerate() {
+        *v = ((k * 5 % 13) as f64 - 6.0) / 6.0;
+    }
+    first.rate.fill(0.3);
+    second.rate.fill(-0.2);
+    let tasks = [first, second];
+    let mut limits = LimitRows::new(n, 0);
+    let (upper, lower) = (0..n, n..2 * n);
+    for r in upper {
+        limits.g[(r, r)] = 1.0;
+        limits.h[r] = 1.0;
+    }
+    for r in lower {
+        limits.g[(r, r - n)] = -1.0;
+        limits.h[r] = 1.0;
+    }
+    let conflicting = {
+        let mut l = limits.clone();
+        // Joint 0 at most −0.5 and at least 0.5: no rate keeps both.
+        l.h[0] = -0.5;
+        l.h[n] = -0.5;
+        l
+    };
+    let rows = [3, 2];
+    let plain = QpSettings::default();
+    let minimum_norm = QpSettings {
+        minimum_norm: true,
+        ..plain
+    };
+    for (what, settings, limits, qps) in [
+        ("two levels", plain, &limits, 2),
+        ("two levels and the minimum norm", minimum_norm, &limits, 3),
+        // The first level finds the limits infeasible, the relaxation finds
+        // the least violation, then both levels run on the relaxed limits.
+        ("two levels after a relaxation", plain, &conflicting, 4),
+    ] {
+        let mut resolver = QpResolver::new(n, &rows, &limits.kinds, settings).unwrap();
+        let counts = allocations_per_call(3, 20, || {
+            resolver.solve(&tasks, limits).unwrap();
+        });
+        assert!(counts.iter().all(|&c| c == qps), "{what}: {counts:?}");
+    }
+    let mut weighted = QpResolver::weighted(n, &rows, &[1.0, 0.1], &limits.kinds, plain).unwrap();
+    let counts = allocations_per_call(3, 20, || {
+        weighted.solve(&tasks, &limits).unwrap();
+    });
+    assert!(counts.iter().all(|&c| c == 1), "weighted: {counts:?}");
+}
+
+#[test]
+fn pseudo_inverse_steps_on_a_relative_angle_arm_do_not_allocate() {
+    let absolute = manip_models::thesis_8link();
+    let arm = manip_kinematics::PlanarChain::new(
+        absolute.link_lengths(),
+        Vec2::zeros(),
+        manip_kinematics::AngleConvention::Relative,
+    )
+    .unwrap();
+    let goal = Vec2::new(0.545, 0.94);
+    let obstacles = [Vec2::new(0.865, 0.692), Vec2::new(0.325, 0.797)];
+    for preset in [Preset::Corrected, Preset::ThesisCode] {
+        let mut planner =
+            PseudoInversePlanner::new(&arm, GAINS, PseudoInverseOptions::preset(preset), 0.01)
+                .unwrap();
+        let mut state =
+            PlannerState::at_rest(&[1.82, -0.394, -0.395, -0.394, -0.395, -0.394, -0.395, -0.394]);
+        let counts = allocations_per_call(1, 300, || {
+            planner
+                .step_among_points(&mut state, &goal, &obstacles)
+                .unwrap();
+        });
+        assert!(counts.iter().all(|&c| c == 0), "{preset:?}");
+    }
+}
+
+/// The Panda's QP planner step: one allocation per level, as on the planar
+/// arm.
+#[cfg(feature = "qp")]
+#[test]
+fn panda_qp_planner_steps_allocate_once_per_level() {
+    use manip_planning::{QpOptions, TaskResolver};
+    let arm = manip_models::panda();
+    let options = PseudoInverseOptions {
+        inverse: InverseMethod::Adaptive {
+            max_damping: 0.05,
+            threshold: 0.05,
+        },
+        resolver: TaskResolver::Qp(QpOptions::default()),
+        ..PseudoInverseOptions::default()
+    };
+    let gains = PseudoInverseGains {
+        dta: 0.05,
+        dug: 0.2,
+        ..GAINS
+    };
+    let mut planner = PseudoInversePlanner::new(&arm, gains, options, 0.01).unwrap();
+    let ball = [SpatialObstacle::ball(Vec3::new(0.55, 0.0, 0.3), 0.08).unwrap()];
+    let goal = Vec3::new(0.45, -0.25, 0.35);
+    let mut state = PlannerState::at_rest(&[0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.8]);
+    let counts = allocations_per_call(5, 100, || {
+        planner
+            .step_among_solids(&mut state, &goal, &ball, &[0.04; 7])
+            .unwrap();
+    });
+    assert!(counts.iter().all(|&c| c == 2), "{counts:?}");
 }
