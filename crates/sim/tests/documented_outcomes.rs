@@ -38,7 +38,7 @@ fn printed(cell: &str) -> (f64, f64) {
     if token == "0" {
         return (0.0, 1e-9);
     }
-    let decimals = mantissa.split_once('.').map_or(0, |(_, d)| d.len()) as i32;
+    let decimals = i32::try_from(mantissa.split_once('.').map_or(0, |(_, d)| d.len())).unwrap();
     (value, 0.5 * 10f64.powi(exponent - decimals))
 }
 
