@@ -3,6 +3,7 @@
 
     tools/bench_tables.py            # run every bench, then rewrite the tables
     tools/bench_tables.py --no-run   # rewrite the tables from target/criterion
+    tools/bench_tables.py --no-run --criterion DIR   # from another target's criterion/
 
 Each guide in docs/ holds its table between the lines
 `<!-- bench-table:NAME -->` and `<!-- /bench-table -->`; NAME selects the
@@ -123,6 +124,9 @@ def table_2_1(machine, date):
 
 
 def main():
+    global CRITERION
+    if "--criterion" in sys.argv:
+        CRITERION = pathlib.Path(sys.argv[sys.argv.index("--criterion") + 1])
     if "--no-run" not in sys.argv:
         for package, bench, extra in SUITES:
             subprocess.run(

@@ -107,3 +107,53 @@ fn control_loop_queries_do_not_allocate() {
         after - before
     );
 }
+
+/// The one query that allocates: a link penetrating a box or hull
+/// (parry's EPA finds the penetration depth). A ball, and every separated
+/// shape, allocates nothing; the count per penetrating query is pinned here.
+#[test]
+fn only_penetration_of_a_non_ball_solid_allocates() {
+    let (a, b) = (Vec3::new(-0.5, 0.0, 0.0), Vec3::new(0.5, 0.0, 0.0));
+    let pose = Pose3::identity();
+    let inside = [
+        SpatialObstacle::cuboid(&pose, Vec3::new(0.1, 0.1, 0.1)).unwrap(),
+        SpatialObstacle::convex_hull(&[
+            Vec3::new(-0.1, -0.1, -0.1),
+            Vec3::new(0.1, -0.1, -0.1),
+            Vec3::new(0.0, 0.1, -0.1),
+            Vec3::new(0.0, 0.0, 0.1),
+        ])
+        .unwrap(),
+    ];
+    let ball = SpatialObstacle::ball(Vec3::zeros(), 0.1).unwrap();
+    let apart = SpatialObstacle::cuboid(
+        &Pose3::from_parts(Translation3::new(0.0, 1.0, 0.0), Rotation3::identity()),
+        Vec3::new(0.1, 0.1, 0.1),
+    )
+    .unwrap();
+    let count = |obstacle: &SpatialObstacle| {
+        let before = allocations();
+        let c = obstacle.clearance_to_capsule(0, &a, &b, 0.02);
+        (allocations() - before, c.distance)
+    };
+    let (made, distance) = count(&ball);
+    assert!(distance < 0.0 && made == 0, "ball: {made} allocations");
+    let (made, distance) = count(&apart);
+    assert!(
+        distance > 0.0 && made == 0,
+        "separated box: {made} allocations"
+    );
+    let made: Vec<usize> = inside
+        .iter()
+        .map(|o| {
+            let (made, distance) = count(o);
+            assert!(distance < 0.0, "{distance}");
+            made
+        })
+        .collect();
+    eprintln!("{made:?}");
+    // Measured with parry3d 0.25; the same query again allocates as much
+    // (EPA keeps no state between queries).
+    assert_eq!(made, [17, 14], "allocations of a penetrating box and hull");
+    assert_eq!(count(&inside[0]).0, 17);
+}
