@@ -24,7 +24,6 @@ CRITERION = ROOT / "target" / "criterion"
 
 # (package, bench target, extra cargo arguments)
 SUITES = [
-    ("manip-kinematics", "kinematics", []),
     ("manip-dynamics", "dynamics", []),
     ("manip-control", "control", []),
     ("manip-planning", "task_priority", []),
@@ -34,13 +33,6 @@ SUITES = [
 
 # Table name -> (bench id, what it times).
 TABLES = {
-    "kinematics": [
-        ("planar8/forward", "forward kinematics of the 8-link planar arm"),
-        ("planar8/point_jacobian", "a point Jacobian of the 8-link arm"),
-        ("planar8/closest_points", "link clearances to two obstacle points"),
-        ("panda/forward", "forward kinematics of the Panda"),
-        ("panda/frame_jacobian", "the Panda's tip Jacobian (6 × 7)"),
-    ],
     "task-priority": [
         ("planar8/thesis_step_corrected", "a pseudo-inverse planner step, `Corrected` preset"),
         ("planar8/thesis_step_code", "a pseudo-inverse planner step, `ThesisCode` preset"),
@@ -80,7 +72,7 @@ def cpu_model():
 
 
 def median_ns(bench_id):
-    path = CRITERION / bench_id / "new" / "estimates.json"
+    path = CRITERION / bench_id.replace("/", "_") / "new" / "estimates.json"
     if not path.exists():
         return None
     return json.loads(path.read_text())["median"]["point_estimate"]
@@ -134,7 +126,7 @@ def main():
                  "--warm-up-time", "2", "--measurement-time", "5", "--noplot"],
                 cwd=ROOT, check=True)
     machine, date = cpu_model(), datetime.date.today().isoformat()
-    pattern = re.compile(r"(<!-- bench-table:([a-z-]+) -->\n).*?(<!-- /bench-table -->)", re.S)
+    pattern = re.compile(r"(<!-- bench-table:([a-z0-9-]+) -->\n).*?(<!-- /bench-table -->)", re.S)
     for guide in sorted((ROOT / "docs").glob("*.md")):
         text = guide.read_text()
         def fill(m):
