@@ -139,6 +139,20 @@ fn sliding_beats_computed_torque_under_uncertainty() {
 }
 
 #[test]
+fn the_rotor_feed_forward_is_what_computed_torque_lacks() {
+    // docs/thesis-reproduction.md: on the listing's plant and integrator,
+    // computed torque with the true inertia (the rotors' feed-forward,
+    // Q-Y4) tracks to 4e-5 rad instead of 0.128 rad.
+    let e = max_error(
+        computed(ControllerModel::Effective),
+        0.0,
+        Plant::Code,
+        Integrator::Code,
+    );
+    assert!((e - 4e-5).abs() <= 0.5e-5, "max error {e:e}");
+}
+
+#[test]
 fn exact_model_computed_torque_tracks_to_integrator_accuracy() {
     // With H_eff (rotor feed-forward, Q-Y4), the exact plant and no noise the
     // only error left is the zero-order hold of the torques over dt.

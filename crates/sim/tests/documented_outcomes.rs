@@ -148,3 +148,56 @@ fn the_steepest_descent_guide_table_2_1_holds() {
         }
     }
 }
+
+/// A column of a bundled run's trajectory (arm `arm`).
+fn column(name: &str, arm: usize, column: &str) -> Vec<f64> {
+    let text = manip_sim::bundled(name).unwrap().text;
+    let scenario = manip_sim::Scenario::from_toml(text, Path::new(".")).unwrap();
+    let run = manip_sim::run(&scenario).unwrap();
+    run.arms[arm].trajectory.column(column).unwrap()
+}
+
+/// `value` is the bound `printed` and within one unit of its last digit
+/// above it (a "≥ 1.5e-3" printed for 1.54e-3).
+fn tight_lower_bound(value: f64, printed: &str) -> bool {
+    let (bound, half) = self::printed(printed);
+    value >= bound && value < bound + 2.0 * half
+}
+
+#[test]
+fn the_thesis_reproduction_figures_hold() {
+    // Fig. 2.3/2.4: det(J_e J_eᵀ) ≥ 0.077 m⁴ in both runs; when active,
+    // det(C₂C₂ᵀ) ≥ 1.5e-3 and, for `code`, det(C₃C₃ᵀ) ≥ 4e-4.
+    let active_min = |v: Vec<f64>| {
+        v.into_iter()
+            .filter(|d| *d > 1e-9)
+            .fold(f64::INFINITY, f64::min)
+    };
+    let all_min = |v: Vec<f64>| v.into_iter().fold(f64::INFINITY, f64::min);
+    let code_det1 = all_min(column("thesis-pi-code", 0, "det1"));
+    let corrected_det1 = all_min(column("thesis-pi-corrected", 0, "det1"));
+    assert!(
+        tight_lower_bound(code_det1.min(corrected_det1), "0.077"),
+        "{code_det1} {corrected_det1}"
+    );
+    for name in ["thesis-pi-code", "thesis-pi-corrected"] {
+        let det2 = active_min(column(name, 0, "det2"));
+        assert!(tight_lower_bound(det2, "1.5e-3"), "{name}: {det2}");
+    }
+    let det3 = active_min(column("thesis-pi-code", 0, "det3"));
+    assert!(tight_lower_bound(det3, "4e-4"), "{det3}");
+    // Fig. 2.15: both arms within 1 cm after 5.6 s and 7.6 s, at 9e-6 m after
+    // 10 s, never closer than 0.107 m.
+    for (arm, after) in [(0, "5.6"), (1, "7.6")] {
+        let distance = column("dual-arm", arm, "goal_distance");
+        let t = column("dual-arm", arm, "t");
+        let first = distance.iter().position(|d| *d < 0.01).unwrap();
+        let (value, half) = printed(after);
+        assert!((t[first] - value).abs() <= half, "arm {arm}: {}", t[first]);
+        let (end, half) = printed("9e-6");
+        assert!((distance[distance.len() - 1] - end).abs() <= half);
+        let clearance = all_min(column("dual-arm", arm, "clearance"));
+        let (value, half) = printed("0.107");
+        assert!(clearance >= value - half, "arm {arm}: {clearance}");
+    }
+}
