@@ -45,8 +45,8 @@
 //! (lower priorities, in the null space of the first). Each step advances a
 //! [`planning::PlannerState`] (`q`, `q̇`, `q̈` of the desired trajectory).
 //! The avoidance task of a short arm often passes near singular
-//! configurations: with the thesis' closed-form inverse this plan peaks at
-//! 99 rad/s, with the adaptive damped inverse at 1.1 rad/s.
+//! configurations, where the thesis' closed-form inverse drives the rates
+//! up; the adaptive damped inverse keeps this plan under 1.2 rad/s.
 //!
 //! ```
 //! use manip::kinematics::Vec2;

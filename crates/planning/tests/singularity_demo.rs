@@ -68,25 +68,29 @@ fn adaptive_damping_bounds_the_rates_where_the_closed_form_jumps() {
         max_damping: 0.05,
         threshold: 0.05,
     });
-    // The thesis' singularity problem: an active task with det just above 1e-9.
+    // The thesis' singularity problem: an active task with det just above
+    // 1e-9 (3.9e-9), rates of 683 rad/s, the run ending 0.91 m away
+    // (docs/task-priority.md; 1 % for the rounding a near-singular run
+    // amplifies).
+    let near = |a: f64, b: f64| (a - b).abs() <= 0.01 * b;
     assert!(
-        closed.min_active_det2 < 1e-7,
+        near(closed.min_active_det2, 3.9e-9),
         "min det {:e}",
         closed.min_active_det2
     );
     assert!(
-        closed.max_rate > 100.0,
+        near(closed.max_rate, 683.0),
         "closed max rate {}",
         closed.max_rate
     );
     assert!(
-        closed.final_goal_distance > 0.1,
+        near(closed.final_goal_distance, 0.91),
         "closed run ends {} m away",
         closed.final_goal_distance
     );
-    // Adaptive damping: rates stay near the reference run's 0.68 rad/s and the goal is reached.
+    // Adaptive damping: rates of 1.51 rad/s at most and the goal reached.
     assert!(
-        adaptive.max_rate < 3.0,
+        near(adaptive.max_rate, 1.51),
         "adaptive max rate {}",
         adaptive.max_rate
     );
