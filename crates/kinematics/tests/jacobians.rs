@@ -228,6 +228,7 @@ proptest! {
             arm.jacobian_transpose_mul(&ws, f.link, &f.point, &f.force, &mut one);
             for (e, o) in expected.iter_mut().zip(&one) { *e += o; }
         }
+        prop_assert_eq!(total.len(), expected.len());
         for (a, b) in total.iter().zip(&expected) {
             prop_assert!((a - b).abs() < 1e-12, "planar {a} vs {b}");
         }
@@ -247,6 +248,7 @@ proptest! {
             spatial.jacobian_transpose_mul(&sws, f.link, &f.point, &f.force, &mut one);
             for (e, o) in expected.iter_mut().zip(&one) { *e += o; }
         }
+        prop_assert_eq!(total.len(), expected.len());
         for (a, b) in total.iter().zip(&expected) {
             prop_assert!((a - b).abs() < 1e-11, "spatial {a} vs {b}");
         }

@@ -85,6 +85,7 @@ proptest! {
         let limits = LimitRows::new(n, 0);
         let mut qp = QpResolver::new(n, &rows, &limits.kinds, settings()).unwrap();
         let got = qp.solve(&tasks, &limits).unwrap().to_vec();
+        prop_assert_eq!(got.len(), expected.len());
         for (a, b) in got.iter().zip(&expected) {
             prop_assert!((a - b).abs() <= 1e-6, "{got:?} vs {expected:?} {:?}", qp.report());
         }
