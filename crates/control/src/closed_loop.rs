@@ -176,16 +176,18 @@ pub fn run_tracking_with<C: TrackingController>(
         &mut record.u_applied,
         &mut record.phi,
     ] {
-        v.reserve(steps * n);
+        v.reserve(steps.min(100_000).saturating_mul(n));
     }
-    record.t.reserve(steps);
-    record.v.reserve(steps);
+    // Room for the first steps; a long run grows as it goes.
+    record.t.reserve(steps.min(100_000));
+    record.v.reserve(steps.min(100_000));
     let mut max_abs = vec![0.0f64; n];
     let mut sum_sq = vec![0.0f64; n];
     for k in 0..steps {
         let t = k as f64 * dt;
         desired(t, &mut qd, &mut dqd, &mut ddqd);
-        model.update(&mut ws, &q, &dq)?;
+        let failed = |source| ControlError::Step { step: k, source };
+        model.update(&mut ws, &q, &dq).map_err(failed)?;
         let u = controller.compute(
             model,
             &ws,
@@ -214,16 +216,18 @@ pub fn run_tracking_with<C: TrackingController>(
             sum_sq[i] += e * e;
         }
         // RungeKutta with the applied torques and ddqm = the desired acceleration (Q-Y3).
-        model.step(
-            &mut ws,
-            settings.integrator,
-            settings.plant,
-            dt,
-            &mut q,
-            &mut dq,
-            &applied,
-            &ddqd,
-        )?;
+        model
+            .step(
+                &mut ws,
+                settings.integrator,
+                settings.plant,
+                dt,
+                &mut q,
+                &mut dq,
+                &applied,
+                &ddqd,
+            )
+            .map_err(failed)?;
     }
     let rms: Vec<f64> = sum_sq.iter().map(|s| (s / steps as f64).sqrt()).collect();
     let summary = TrackingSummary {

@@ -38,9 +38,48 @@ pub enum ControlError {
         /// Given.
         got: usize,
     },
-    /// The plant failed.
+    /// The model rejected an input.
     #[error(transparent)]
     Dynamics(#[from] manip_dynamics::DynamicsError),
+    /// The closed loop failed at a control step (the plant's state became
+    /// singular or not finite).
+    #[error("control step {step}: {source}")]
+    Step {
+        /// The control step.
+        step: usize,
+        /// What the model said.
+        #[source]
+        source: manip_dynamics::DynamicsError,
+    },
+}
+
+impl ControlError {
+    /// The control step a closed-loop failure happened at.
+    pub fn step(&self) -> Option<usize> {
+        match self {
+            ControlError::Step { step, .. } => Some(*step),
+            _ => None,
+        }
+    }
+}
+
+/// `value` finite and `>= 0`.
+fn non_negative(name: &'static str, value: f64) -> Result<(), ControlError> {
+    finite(name, value)?;
+    if value < 0.0 {
+        return Err(ControlError::InvalidSetting {
+            name,
+            value,
+            reason: "must be >= 0",
+        });
+    }
+    Ok(())
+}
+
+/// Every entry finite and `>= 0`.
+fn non_negative_vector(name: &'static str, v: &[f64], n: usize) -> Result<(), ControlError> {
+    check_vector(name, v, n)?;
+    v.iter().try_for_each(|x| non_negative(name, *x))
 }
 
 fn finite(name: &'static str, value: f64) -> Result<(), ControlError> {
@@ -79,13 +118,13 @@ pub(crate) fn check_gains(law: &ControlLaw, n: usize) -> Result<(), ControlError
                     reason: "must be > 0",
                 });
             }
-            check_vector("k", k, n)?;
-            check_vector("phi", phi, n)
+            non_negative_vector("k", k, n)?;
+            non_negative_vector("phi", phi, n)
         }
         ControlLaw::ComputedTorque { kp, kd, ki, .. } => {
-            finite("kp", *kp)?;
-            finite("kd", *kd)?;
-            finite("ki", *ki)
+            non_negative("kp", *kp)?;
+            non_negative("kd", *kd)?;
+            non_negative("ki", *ki)
         }
         ControlLaw::Pid {
             kp,
@@ -93,9 +132,9 @@ pub(crate) fn check_gains(law: &ControlLaw, n: usize) -> Result<(), ControlError
             ki,
             integral_limit,
         } => {
-            finite("kp", *kp)?;
-            finite("kd", *kd)?;
-            finite("ki", *ki)?;
+            non_negative("kp", *kp)?;
+            non_negative("kd", *kd)?;
+            non_negative("ki", *ki)?;
             if let Some(l) = integral_limit
                 && !(l.is_finite() && *l > 0.0)
             {

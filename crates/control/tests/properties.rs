@@ -49,9 +49,10 @@ proptest! {
 
 #[test]
 fn sliding_tolerates_model_mismatch() {
-    // The controller believes masses 20 % heavier and inertias 30 % lighter.
+    // The controller believes masses 20 % heavier and inertias 10 % lighter
+    // (still a physical arm: each inertia about its joint above m·d²).
     let plant = thesis();
-    let belief = plant.with_parameter_errors(&[1.2; 4], &[0.7; 4]).unwrap();
+    let belief = plant.with_parameter_errors(&[1.2; 4], &[0.9; 4]).unwrap();
     let path = Quintic {
         start: vec![0.3, 0.9, 1.5, 2.0],
         end: vec![1.1, 0.3, 2.4, 1.3],

@@ -227,3 +227,85 @@ fn closed_loop_steps_do_not_allocate_for_any_law_plant_or_integrator() {
         }
     }
 }
+
+#[test]
+fn a_diverging_loop_reports_the_control_step_it_failed_at() {
+    // PID gains too stiff for the distal link at 1 ms: the plant's state
+    // blows up some steps in, and the error says which.
+    let law = ControlLaw::Pid {
+        kp: 100.0,
+        kd: 20.0,
+        ki: 0.0,
+        integral_limit: None,
+    };
+    let model = thesis();
+    let mut controller = Controller::new(law, 4, 10.0).unwrap();
+    let mut uncertainty = ActuatorUncertainty::new(0.0, NoiseMode::Code, 1);
+    let p = path();
+    let settings = TrackingSettings {
+        plant: Plant::Exact,
+        integrator: Integrator::Rk4,
+        dt: 1e-3,
+        steps: 3000,
+    };
+    let err = run_tracking(
+        &model,
+        &mut controller,
+        &mut uncertainty,
+        &p,
+        &p.start,
+        &[0.0; 4],
+        &settings,
+    )
+    .unwrap_err();
+    let step = err.step().expect("a failure inside the loop");
+    assert!(step > 0 && step < 3000, "{err}");
+    assert!(
+        err.to_string()
+            .starts_with(&format!("control step {step}:")),
+        "{err}"
+    );
+}
+
+#[test]
+fn negative_gains_are_refused_by_name() {
+    for (law, name) in [
+        (computed(ControllerModel::Listing), ""),
+        (
+            ControlLaw::ComputedTorque {
+                kp: -1.0,
+                kd: 20.0,
+                ki: 0.0,
+                model: ControllerModel::Listing,
+            },
+            "kp",
+        ),
+        (
+            ControlLaw::Pid {
+                kp: 1.0,
+                kd: -2.0,
+                ki: 0.0,
+                integral_limit: None,
+            },
+            "kd",
+        ),
+        (
+            ControlLaw::Sliding {
+                lambda: 10.0,
+                k: vec![1.0, -0.8, 0.4, 0.1],
+                phi: vec![0.1; 4],
+                adaptive_phi: true,
+                model: ControllerModel::Listing,
+            },
+            "k",
+        ),
+    ] {
+        match Controller::new(law, 4, 10.0) {
+            Ok(_) => assert!(name.is_empty()),
+            Err(manip_control::ControlError::InvalidSetting { name: got, .. }) => {
+                assert_eq!(got, name);
+            }
+            Err(other) => panic!("{other}"),
+        }
+    }
+}

@@ -41,6 +41,18 @@ pub enum KinematicsError {
         /// Why it is rejected.
         reason: &'static str,
     },
+    /// A URDF joint's `<limit>` has a value no joint can have.
+    #[error("joint `{joint}`: limit {what} = {value} is invalid: {reason}")]
+    InvalidJointLimit {
+        /// The joint.
+        joint: String,
+        /// Which attribute: `velocity`, `effort`, `lower` or `upper`.
+        what: &'static str,
+        /// Its value.
+        value: f64,
+        /// What is allowed.
+        reason: &'static str,
+    },
     /// An arm needs at least one moving joint.
     #[error("an arm needs at least one joint")]
     NoJoints,

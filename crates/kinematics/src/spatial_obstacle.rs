@@ -153,7 +153,9 @@ impl SpatialObstacle {
     /// segment `a → b` and this obstacle.
     ///
     /// Penetration (negative distance) is resolved by parry's EPA, which
-    /// allocates; separated shapes are handled without allocation.
+    /// allocates; separated shapes are handled without allocation. A
+    /// segment end or radius that is not finite gives a NaN distance (and
+    /// no query), which the planners refuse as a non-finite result.
     pub fn clearance_to_capsule(
         &self,
         link: usize,
@@ -161,6 +163,17 @@ impl SpatialObstacle {
         b: &Vec3,
         radius: f64,
     ) -> Clearance<3> {
+        if !(a.iter().chain(b.iter()).all(|v| v.is_finite()) && radius.is_finite()) {
+            return Clearance {
+                distance: f64::NAN,
+                link,
+                fraction: 0.0,
+                arm_point: *a,
+                obstacle_point: *a,
+                direction: Vec3::zeros(),
+                obstacle: None,
+            };
+        }
         let capsule = Capsule::new((*a).into(), (*b).into(), radius);
         let identity = Isometry3::identity();
         let shape = self.parry_shape();

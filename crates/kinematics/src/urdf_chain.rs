@@ -90,8 +90,48 @@ fn pose_of(origin: &urdf_rs::Pose) -> Pose3 {
     )
 }
 
-fn positive_or_unbounded(value: f64) -> f64 {
-    if value > 0.0 { value } else { f64::INFINITY }
+/// A URDF speed or effort limit: 0 is the format's "unspecified" and reads
+/// as unbounded; a negative or non-finite value is an error naming the
+/// joint.
+fn positive_or_unbounded(
+    joint: &urdf_rs::Joint,
+    what: &'static str,
+    value: f64,
+) -> Result<f64, KinematicsError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(if value > 0.0 { value } else { f64::INFINITY })
+    } else {
+        Err(KinematicsError::InvalidJointLimit {
+            joint: joint.name.clone(),
+            what,
+            value,
+            reason: "must be finite and >= 0 (0: unspecified)",
+        })
+    }
+}
+
+/// A URDF position limit pair, checked: finite, `lower <= upper`.
+fn position_limits(joint: &urdf_rs::Joint) -> Result<(f64, f64), KinematicsError> {
+    let (lower, upper) = (joint.limit.lower, joint.limit.upper);
+    for (what, value) in [("lower", lower), ("upper", upper)] {
+        if !value.is_finite() {
+            return Err(KinematicsError::InvalidJointLimit {
+                joint: joint.name.clone(),
+                what,
+                value,
+                reason: "must be finite",
+            });
+        }
+    }
+    if lower > upper {
+        return Err(KinematicsError::InvalidJointLimit {
+            joint: joint.name.clone(),
+            what: "lower",
+            value: lower,
+            reason: "must not exceed upper",
+        });
+    }
+    Ok((lower, upper))
 }
 
 fn joint_kind_name(kind: &urdf_rs::JointType) -> &'static str {
@@ -308,19 +348,17 @@ impl UrdfChain {
                         });
                     }
                     let axis = unit_axis(joint)?;
-                    let limits = match joint.joint_type {
-                        urdf_rs::JointType::Continuous => JointLimits {
-                            lower: f64::NEG_INFINITY,
-                            upper: f64::INFINITY,
-                            velocity: positive_or_unbounded(joint.limit.velocity),
-                            effort: positive_or_unbounded(joint.limit.effort),
-                        },
-                        _ => JointLimits {
-                            lower: joint.limit.lower,
-                            upper: joint.limit.upper,
-                            velocity: positive_or_unbounded(joint.limit.velocity),
-                            effort: positive_or_unbounded(joint.limit.effort),
-                        },
+                    let velocity = positive_or_unbounded(joint, "velocity", joint.limit.velocity)?;
+                    let effort = positive_or_unbounded(joint, "effort", joint.limit.effort)?;
+                    let (lower, upper) = match joint.joint_type {
+                        urdf_rs::JointType::Continuous => (f64::NEG_INFINITY, f64::INFINITY),
+                        _ => position_limits(joint)?,
+                    };
+                    let limits = JointLimits {
+                        lower,
+                        upper,
+                        velocity,
+                        effort,
                     };
                     joints.push(SpatialJoint {
                         name: joint.name.clone(),

@@ -140,3 +140,25 @@ fn obstacles_are_validated() {
     assert!(SpatialObstacle::ball(Vec3::zeros(), f64::NAN).is_err());
     assert!(SpatialObstacle::convex_hull(&[Vec3::zeros(), Vec3::x(), Vec3::y()]).is_err());
 }
+
+#[test]
+fn a_non_finite_segment_gives_a_nan_clearance_instead_of_a_panic() {
+    // parry's GJK asserts finite bounds; the query is not run for such input.
+    let solids = [
+        SpatialObstacle::ball(Vec3::zeros(), 0.1).unwrap(),
+        SpatialObstacle::cuboid(
+            &manip_kinematics::Pose3::identity(),
+            Vec3::new(0.1, 0.1, 0.1),
+        )
+        .unwrap(),
+    ];
+    for solid in &solids {
+        for bad in [f64::NAN, f64::INFINITY, -f64::INFINITY] {
+            let a = Vec3::new(bad, 0.0, 0.0);
+            let c = solid.clearance_to_capsule(3, &a, &Vec3::x(), 0.02);
+            assert!(c.distance.is_nan() && c.link == 3);
+            let c = solid.clearance_to_capsule(3, &Vec3::zeros(), &Vec3::x(), bad);
+            assert!(c.distance.is_nan());
+        }
+    }
+}

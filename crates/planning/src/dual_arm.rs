@@ -9,10 +9,13 @@ use crate::{
     Environment, Planner, PlannerState, PseudoInversePlanner, PseudoInverseReport, StepReport,
 };
 
+/// The most points per link [`DualArmPlanner`] takes.
+pub const MAX_POINTS_PER_LINK: usize = 1000;
+
 /// Number of obstacle points [`arm_as_obstacle_points`] writes for an arm of
-/// `links` links.
+/// `links` links (saturating at `usize::MAX`).
 pub fn obstacle_point_count(links: usize, points_per_link: usize) -> usize {
-    1 + links * points_per_link
+    links.saturating_mul(points_per_link).saturating_add(1)
 }
 
 /// Writes the arm as obstacle points into `out`: the base, then for every
@@ -67,16 +70,16 @@ impl<'a> DualArmPlanner<'a> {
     /// the other.
     ///
     /// # Errors
-    /// `points_per_link == 0`.
+    /// `points_per_link` outside 1 to [`MAX_POINTS_PER_LINK`].
     pub fn new(
         planners: [PseudoInversePlanner<'a>; 2],
         points_per_link: usize,
     ) -> Result<DualArmPlanner<'a>, PlanningError> {
-        if points_per_link == 0 {
+        if points_per_link == 0 || points_per_link > MAX_POINTS_PER_LINK {
             return Err(PlanningError::InvalidSetting {
                 name: "points_per_link",
-                value: 0.0,
-                reason: "each arm needs at least one point per link",
+                value: points_per_link as f64,
+                reason: "each arm needs 1 to 1000 points per link",
             });
         }
         let other_ws = [

@@ -32,7 +32,9 @@ mod task_priority;
 mod test_random;
 
 pub use avoidance_task::AvoidanceTask;
-pub use dual_arm::{DualArmPlanner, arm_as_obstacle_points, obstacle_point_count};
+pub use dual_arm::{
+    DualArmPlanner, MAX_POINTS_PER_LINK, arm_as_obstacle_points, obstacle_point_count,
+};
 pub use end_effector_task::{EndEffectorAvoidance, EndEffectorTask};
 pub use environment::{Environment, LinearMotion};
 pub use error::PlanningError;

@@ -284,3 +284,30 @@ fn steps_through_the_trait_do_not_allocate() {
     }
     assert_eq!(allocations() - before, 0);
 }
+
+#[test]
+fn the_dual_arm_refuses_more_points_per_link_than_it_can_hold() {
+    let (left_arm, right_arm) = (manip_models::thesis_8link(), right_arm());
+    for points in [0, manip_planning::MAX_POINTS_PER_LINK + 1, usize::MAX / 4] {
+        let left = PseudoInversePlanner::new(&left_arm, PI, PseudoInverseOptions::default(), 0.01)
+            .unwrap();
+        let right =
+            PseudoInversePlanner::new(&right_arm, PI, PseudoInverseOptions::default(), 0.01)
+                .unwrap();
+        let err = DualArmPlanner::new([left, right], points).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                PlanningError::InvalidSetting {
+                    name: "points_per_link",
+                    ..
+                }
+            ),
+            "{err}"
+        );
+    }
+    assert_eq!(
+        manip_planning::obstacle_point_count(8, usize::MAX),
+        usize::MAX
+    );
+}

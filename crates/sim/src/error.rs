@@ -85,6 +85,14 @@ impl ScenarioError {
     }
 }
 
+/// Words users reach for that are far from the key they mean.
+const ALIASES: [(&str, &str); 4] = [
+    ("file", "urdf"),
+    ("path", "urdf"),
+    ("type", "kind"),
+    ("model", "kind"),
+];
+
 /// Levenshtein distance (for "did you mean").
 fn edit_distance(a: &str, b: &str) -> usize {
     let b: Vec<char> = b.chars().collect();
@@ -160,7 +168,14 @@ pub(crate) fn parse_error(text: &str, error: &toml::de::Error) -> ScenarioError 
     let mut key = key_path(text, offset);
     let mut suggestion = None;
     if let Some((bad, choices)) = words.split_first() {
-        if message.starts_with("unknown field") || message.starts_with("missing field") {
+        // The error points at a whole table (its header, or an inline
+        // table's `{`): the bad key is inside it.
+        let rest = &text[offset.min(text.len())..];
+        let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+        let at_table = rest.starts_with('{') || text[line_start..].trim_start().starts_with('[');
+        if at_table && message.starts_with("unknown field") && !key.is_empty() {
+            key = format!("{key}.{bad}");
+        } else if message.starts_with("unknown field") || message.starts_with("missing field") {
             let table = key.rsplit_once('.').map(|(t, _)| t.to_owned());
             let leaf_is_bad = key.ends_with(bad);
             key = match (&table, leaf_is_bad) {
@@ -170,12 +185,18 @@ pub(crate) fn parse_error(text: &str, error: &toml::de::Error) -> ScenarioError 
                 _ => format!("{key}.{bad}"),
             };
         }
-        suggestion = choices
+        let alias = ALIASES
             .iter()
-            .map(|c| (edit_distance(bad, c), *c))
-            .filter(|(d, c)| *d <= 3 && *d < c.len())
-            .min()
-            .map(|(_, c)| c.to_owned());
+            .find(|(word, key)| *word == *bad && choices.contains(key))
+            .map(|(_, key)| (*key).to_owned());
+        suggestion = alias.or_else(|| {
+            choices
+                .iter()
+                .map(|c| (edit_distance(bad, c), *c))
+                .filter(|(d, c)| *d <= 3 && *d < c.len())
+                .min()
+                .map(|(_, c)| c.to_owned())
+        });
     }
     ScenarioError::Parse {
         key,

@@ -32,4 +32,4 @@ pub use run::{
 };
 pub use scenario::file::ScenarioFile;
 pub use scenario::tracking::{DesiredChoice, TrackingSetup};
-pub use scenario::{ArmSetup, MovingPoint, PlannerChoice, Scenario, ScenarioArm};
+pub use scenario::{ArmSetup, MAX_STEPS, MovingPoint, PlannerChoice, Scenario, ScenarioArm};

@@ -76,7 +76,8 @@ impl GearedPlanarModel {
     ///
     /// # Errors
     /// Mismatched lengths, non-finite values, non-positive lengths, masses or
-    /// link inertias, negative rotor inertias, zero gear ratios.
+    /// link inertias, a link inertia below `m·d²` (it is taken about the
+    /// joint), negative rotor inertias, zero gear ratios.
     pub fn new(
         link_lengths: &[f64],
         masses: &[f64],
@@ -120,6 +121,15 @@ impl GearedPlanarModel {
             }
             if inertias[i] <= 0.0 {
                 return bad("inertias", i, inertias[i], "must be > 0");
+            }
+            // About the joint: the inertia about the centre of mass plus m·d².
+            if inertias[i] < masses[i] * com_distances[i] * com_distances[i] {
+                return bad(
+                    "inertias",
+                    i,
+                    inertias[i],
+                    "an inertia about the joint is at least mass · com_distance²",
+                );
             }
             if rotor_inertias[i] < 0.0 {
                 return bad("rotor_inertias", i, rotor_inertias[i], "must be >= 0");
@@ -203,7 +213,8 @@ impl GearedPlanarModel {
     /// model while the plant is the original).
     ///
     /// # Errors
-    /// Factors of the wrong length, or that make a mass or inertia ≤ 0.
+    /// Factors of the wrong length, or that make a mass or inertia ≤ 0, or an
+    /// inertia about its joint smaller than `m·d²` (no physical arm).
     pub fn with_parameter_errors(
         &self,
         mass_factors: &[f64],

@@ -37,10 +37,7 @@ pub(crate) fn run_tracking(
         &dq0,
         &setup.settings,
     )
-    .map_err(|e| ScenarioError::Run {
-        step: 0,
-        source: e.into(),
-    })
+    .map_err(tracking_failure)
 }
 
 /// Tracks the plan: the planner's `q, q̇, q̈` interpolated linearly in time
@@ -66,8 +63,14 @@ fn run_plan(
         setup.dq0.as_deref(),
         &setup.settings,
     )
-    .map_err(|e| ScenarioError::Run {
-        step: 0,
-        source: e.into(),
-    })
+    .map_err(tracking_failure)
+}
+
+/// A failed tracking run: the control step it failed at (0 when it failed
+/// before the first).
+fn tracking_failure(error: manip_control::ControlError) -> ScenarioError {
+    ScenarioError::Run {
+        step: error.step().unwrap_or(0),
+        source: error.into(),
+    }
 }

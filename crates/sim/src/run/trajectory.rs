@@ -30,7 +30,8 @@ impl Trajectory {
         let width = columns.len();
         Trajectory {
             columns,
-            values: Vec::with_capacity(width * steps),
+            // Room for the first rows; a long run grows as it goes.
+            values: Vec::with_capacity(width * steps.min(100_000)),
             dof,
         }
     }

@@ -387,14 +387,32 @@ pub struct TrackingSpec {
     pub dq0: Option<Vec<f64>>,
 }
 
-/// `tracking.model`.
-#[derive(Debug, Clone, Deserialize, PartialEq)]
-#[serde(untagged)]
+/// `tracking.model`: a bundled model's name or an inline table.
+#[derive(Debug, Clone, PartialEq)]
 pub enum ModelSpec {
     /// A bundled model.
     Named(String),
     /// The listing's GetParameter data.
     Inline(InlineModelSpec),
+}
+
+/// A string or a table, told apart by the value itself, so that a bad key
+/// in the table is reported as such (not as "no variant matched").
+impl<'de> Deserialize<'de> for ModelSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        match toml::Value::deserialize(deserializer)? {
+            toml::Value::String(name) => Ok(ModelSpec::Named(name)),
+            table @ toml::Value::Table(_) => table
+                .try_into::<InlineModelSpec>()
+                .map(ModelSpec::Inline)
+                .map_err(|e| D::Error::custom(e.message())),
+            other => Err(D::Error::custom(format!(
+                "expected a bundled model name or a [tracking.model] table, got a {}",
+                other.type_str()
+            ))),
+        }
+    }
 }
 
 /// `[tracking.model]`.
@@ -415,9 +433,8 @@ pub struct InlineModelSpec {
     pub gear_ratios: Vec<f64>,
 }
 
-/// `tracking.desired`.
-#[derive(Debug, Clone, Deserialize, PartialEq)]
-#[serde(untagged)]
+/// `tracking.desired`: `"plan"` or `{ quintic = { from, to, duration } }`.
+#[derive(Debug, Clone, PartialEq)]
 pub enum DesiredSpec {
     /// `"plan"`.
     Plan(String),
@@ -426,6 +443,31 @@ pub enum DesiredSpec {
         /// The quintic.
         quintic: QuinticSpec,
     },
+}
+
+/// The table form of `tracking.desired`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DesiredTable {
+    quintic: QuinticSpec,
+}
+
+/// A string or a table, told apart by the value itself (as [`ModelSpec`]).
+impl<'de> Deserialize<'de> for DesiredSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        match toml::Value::deserialize(deserializer)? {
+            toml::Value::String(word) => Ok(DesiredSpec::Plan(word)),
+            table @ toml::Value::Table(_) => table
+                .try_into::<DesiredTable>()
+                .map(|t| DesiredSpec::Quintic { quintic: t.quintic })
+                .map_err(|e| D::Error::custom(e.message())),
+            other => Err(D::Error::custom(format!(
+                "expected \"plan\" or {{ quintic = {{ from, to, duration }} }}, got a {}",
+                other.type_str()
+            ))),
+        }
+    }
 }
 
 /// A rest-to-rest quintic.

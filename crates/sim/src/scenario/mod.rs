@@ -252,10 +252,13 @@ impl Scenario {
             )?]
         };
         let points_per_link = file.points_per_link.unwrap_or(1);
-        if points_per_link == 0 {
+        if !(1..=manip_planning::MAX_POINTS_PER_LINK).contains(&points_per_link) {
             return Err(ScenarioError::invalid(
                 "points_per_link",
-                "must be at least 1",
+                format!(
+                    "{points_per_link} is outside 1 to {}",
+                    manip_planning::MAX_POINTS_PER_LINK
+                ),
             ));
         }
         let tracking = match &file.tracking {
@@ -269,6 +272,21 @@ impl Scenario {
             points_per_link,
             tracking,
         })
+    }
+}
+
+/// The most planner or control steps a scenario may ask for.
+pub const MAX_STEPS: usize = 10_000_000;
+
+/// `steps` within 1 to [`MAX_STEPS`].
+pub(crate) fn check_steps(key: &str, steps: usize) -> Result<(), ScenarioError> {
+    if (1..=MAX_STEPS).contains(&steps) {
+        Ok(())
+    } else {
+        Err(ScenarioError::invalid(
+            key,
+            format!("{steps} is outside 1 to {MAX_STEPS} steps"),
+        ))
     }
 }
 
@@ -377,12 +395,7 @@ fn build_arm(
             format!("{} must be a finite time step > 0", planner.dt),
         ));
     }
-    if planner.steps == 0 {
-        return Err(ScenarioError::invalid(
-            format!("{pk}.steps"),
-            "must be at least 1",
-        ));
-    }
+    check_steps(&format!("{pk}.steps"), planner.steps)?;
     let choice = build_planner(&pk, planner)?;
     Ok(ArmSetup {
         arm,

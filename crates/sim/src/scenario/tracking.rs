@@ -153,9 +153,7 @@ pub(crate) fn build_tracking(
             format!("{} must be a finite time step > 0", spec.dt),
         ));
     }
-    if spec.steps == 0 {
-        return Err(bad("steps", "must be at least 1"));
-    }
+    super::check_steps("tracking.steps", spec.steps)?;
     let controller_model = ControllerModel::from(
         spec.controller_model
             .unwrap_or(ControllerModelSpec::Listing),
@@ -214,7 +212,16 @@ pub(crate) fn build_tracking(
             integral_limit: spec.integral_limit,
         },
     };
-    Controller::new(law.clone(), n, lambda).map_err(|e| bad("controller", e.to_string()))?;
+    Controller::new(law.clone(), n, lambda).map_err(|e| {
+        // The law's own checks name the gain: the key of the same name.
+        let key = match &e {
+            manip_control::ControlError::InvalidSetting { name, .. }
+            | manip_control::ControlError::WrongLength { name, .. } => *name,
+            manip_control::ControlError::NotFinite { what, .. } => *what,
+            _ => "controller",
+        };
+        bad(key, e.to_string())
+    })?;
     let desired = match &spec.desired {
         DesiredSpec::Plan(word) if word == "plan" => {
             let Some(planned_dof) = planned_dof else {
@@ -251,8 +258,11 @@ pub(crate) fn build_tracking(
         }
     };
     let noise = spec.noise.unwrap_or(0.0);
-    if !noise.is_finite() {
-        return Err(bad("noise", "must be finite"));
+    if !(noise.is_finite() && noise >= 0.0) {
+        return Err(bad(
+            "noise",
+            format!("{noise} must be finite and >= 0 (a fraction of the commanded torque)"),
+        ));
     }
     Ok(TrackingSetup {
         settings: TrackingSettings {
