@@ -90,6 +90,70 @@ fn pose_of(origin: &urdf_rs::Pose) -> Pose3 {
     )
 }
 
+/// The largest URDF text read (16 MiB): robot descriptions are far smaller.
+pub const MAX_URDF_BYTES: usize = 16 << 20;
+
+/// The deepest element nesting a URDF may have: a robot's descriptions nest
+/// a few levels; deep nesting only overflows the XML parser's stack.
+pub const MAX_URDF_DEPTH: usize = 64;
+
+/// Refuses text larger than [`MAX_URDF_BYTES`] or nested deeper than
+/// [`MAX_URDF_DEPTH`], before the XML parser sees it.
+fn check_xml_shape(text: &str, source_name: &str) -> Result<(), KinematicsError> {
+    let refuse = |message: String| KinematicsError::UrdfParse {
+        source_name: source_name.to_owned(),
+        message,
+    };
+    if text.len() > MAX_URDF_BYTES {
+        return Err(refuse(format!(
+            "{} bytes, more than the {MAX_URDF_BYTES} a URDF may have",
+            text.len()
+        )));
+    }
+    // Element depth: `<name` opens, `</` and `/>` close; comments,
+    // declarations and processing instructions are skipped whole.
+    let bytes = text.as_bytes();
+    let skip_past = |from: usize, end: &[u8]| {
+        bytes[from..]
+            .windows(end.len())
+            .position(|w| w == end)
+            .map_or(bytes.len(), |p| from + p + end.len())
+    };
+    let (mut depth, mut i) = (0usize, 0usize);
+    while i < bytes.len() {
+        if bytes[i] == b'<' {
+            if bytes[i..].starts_with(b"<!--") {
+                i = skip_past(i + 4, b"-->");
+                continue;
+            }
+            match bytes.get(i + 1) {
+                Some(b'?') => {
+                    i = skip_past(i + 2, b"?>");
+                    continue;
+                }
+                Some(b'!') => {
+                    i = skip_past(i + 2, b">");
+                    continue;
+                }
+                Some(b'/') => depth = depth.saturating_sub(1),
+                Some(_) => {
+                    depth += 1;
+                    if depth > MAX_URDF_DEPTH {
+                        return Err(refuse(format!(
+                            "elements nested more than {MAX_URDF_DEPTH} deep"
+                        )));
+                    }
+                }
+                None => {}
+            }
+        } else if bytes[i] == b'/' && bytes.get(i + 1) == Some(&b'>') {
+            depth = depth.saturating_sub(1);
+        }
+        i += 1;
+    }
+    Ok(())
+}
+
 /// A URDF speed or effort limit: 0 is the format's "unspecified" and reads
 /// as unbounded; a negative or non-finite value is an error naming the
 /// joint.
@@ -208,6 +272,7 @@ impl UrdfChain {
     /// [`KinematicsError::UrdfParse`] for text that is not URDF, and the
     /// errors of the module documentation for a tree that is not a chain.
     pub fn from_urdf_str(text: &str, options: &UrdfOptions) -> Result<UrdfChain, KinematicsError> {
+        check_xml_shape(text, "<string>")?;
         let robot = urdf_rs::read_from_string(text).map_err(|e| KinematicsError::UrdfParse {
             source_name: "<string>".to_owned(),
             message: e.to_string(),
@@ -224,14 +289,24 @@ impl UrdfChain {
         path: &Path,
         options: &UrdfOptions,
     ) -> Result<UrdfChain, KinematicsError> {
-        let text = std::fs::read_to_string(path).map_err(|e| KinematicsError::UrdfParse {
-            source_name: path.display().to_string(),
-            message: e.to_string(),
-        })?;
-        let robot = urdf_rs::read_from_string(&text).map_err(|e| KinematicsError::UrdfParse {
-            source_name: path.display().to_string(),
-            message: e.to_string(),
-        })?;
+        let source_name = path.display().to_string();
+        let refuse = |message: String| KinematicsError::UrdfParse {
+            source_name: source_name.clone(),
+            message,
+        };
+        let metadata = std::fs::metadata(path).map_err(|e| refuse(e.to_string()))?;
+        if !metadata.is_file() {
+            return Err(refuse("not a regular file".to_owned()));
+        }
+        if metadata.len() > MAX_URDF_BYTES as u64 {
+            return Err(refuse(format!(
+                "{} bytes, more than the {MAX_URDF_BYTES} a URDF may have",
+                metadata.len()
+            )));
+        }
+        let text = std::fs::read_to_string(path).map_err(|e| refuse(e.to_string()))?;
+        check_xml_shape(&text, &source_name)?;
+        let robot = urdf_rs::read_from_string(&text).map_err(|e| refuse(e.to_string()))?;
         UrdfChain::from_robot(&robot, options)
     }
 

@@ -237,3 +237,34 @@ fn a_link_with_two_parents_is_an_error() {
     let e = UrdfChain::from_urdf_str(&text, &options("world", "flange")).unwrap_err();
     assert!(matches!(e, KinematicsError::MalformedTree(_)), "{e}");
 }
+
+#[test]
+fn deep_or_oversized_xml_is_refused_before_the_parser() {
+    // 20 000 nested elements once overflowed the XML parser's stack.
+    let deep = format!(
+        "<robot name=\"deep\">{}{}</robot>",
+        "<link name=\"a\">".repeat(20_000),
+        "</link>".repeat(20_000)
+    );
+    let err = UrdfChain::from_urdf_str(&deep, &UrdfOptions::default()).unwrap_err();
+    assert!(err.to_string().contains("nested more than 64"), "{err}");
+    let huge = " ".repeat(manip_kinematics::MAX_URDF_BYTES + 1);
+    let err = UrdfChain::from_urdf_str(&huge, &UrdfOptions::default()).unwrap_err();
+    assert!(err.to_string().contains("more than the"), "{err}");
+    // A device or a folder is no URDF file.
+    for path in ["/dev/zero", "."] {
+        let err = UrdfChain::from_urdf_file(std::path::Path::new(path), &UrdfOptions::default())
+            .unwrap_err();
+        assert!(
+            err.to_string().contains("not a regular file"),
+            "{path}: {err}"
+        );
+    }
+    // Comments, declarations and self-closing elements do not deepen it.
+    let shallow = format!(
+        "<?xml version=\"1.0\"?><!-- a -->{}<robot name=\"r\"><link name=\"base\"/></robot>",
+        "<!-- <x> -->".repeat(100)
+    );
+    let err = UrdfChain::from_urdf_str(&shallow, &UrdfOptions::default()).unwrap_err();
+    assert!(!err.to_string().contains("nested"), "{err}");
+}
