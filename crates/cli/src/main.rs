@@ -30,9 +30,12 @@ enum Command {
     /// Run every bundled scenario and write its trajectory and summary under
     /// DIR/NAME/, then print a table of the outcomes.
     Demo {
-        /// Output folder.
+        /// Output folder (replaced whole when the demo is complete).
         #[arg(long, default_value = "out")]
         out: PathBuf,
+        /// Replace an --out folder that holds files of something else.
+        #[arg(long)]
+        force: bool,
         /// Also write every figure into this folder, flat, as
         /// SCENARIO-FIGURE.svg (how docs/figures is regenerated).
         #[arg(long)]
@@ -42,9 +45,12 @@ enum Command {
     Run {
         /// The scenario (TOML, see docs/scenario-format.md), or a bundled name.
         scenario: String,
-        /// Output folder.
+        /// Output folder (replaced whole when the run is complete).
         #[arg(long, default_value = "out")]
         out: PathBuf,
+        /// Replace an --out folder that holds files of something else.
+        #[arg(long)]
+        force: bool,
     },
     /// Validate a scenario file (or a bundled scenario by name) without running it.
     Check {
@@ -156,12 +162,26 @@ fn run_with_bar(scenario: &manip_sim::Scenario) -> Result<manip_sim::RunOutput, 
     Ok(result?)
 }
 
-fn run_command(scenario: &str, out: &Path) -> Result<(), Failure> {
+/// A failure after the output folder was prepared: the target is unchanged.
+fn kept(out: &Path) -> impl Fn(Failure) -> Failure + '_ {
+    move |f| Failure {
+        code: f.code,
+        message: format!("{} ({} is left as it was)", f.message, out.display()),
+    }
+}
+
+fn run_command(scenario: &str, out: &Path, force: bool) -> Result<(), Failure> {
     let mut stdout = std::io::stdout().lock();
     let scenario = load_scenario(scenario)?;
-    let run = run_with_bar(&scenario)?;
-    manip_sim::write_run(out, &run)?;
-    manip_sim::write_figures(out, &manip_sim::figures(&scenario, &run))?;
+    let dir = manip_sim::OutputDir::prepare(out, force)?;
+    let write = || -> Result<manip_sim::RunOutput, Failure> {
+        let run = run_with_bar(&scenario)?;
+        manip_sim::write_run(dir.path(), &run)?;
+        manip_sim::write_figures(dir.path(), &manip_sim::figures(&scenario, &run))?;
+        Ok(run)
+    };
+    let run = write().map_err(kept(out))?;
+    dir.commit()?;
     let s = manip_sim::summary_json(&run);
     writeln!(
         stdout,
@@ -172,7 +192,15 @@ fn run_command(scenario: &str, out: &Path) -> Result<(), Failure> {
     Ok(())
 }
 
-fn demo(out: &Path, flat_figures: Option<&Path>) -> Result<(), Failure> {
+fn demo(out: &Path, force: bool, flat_figures: Option<&Path>) -> Result<(), Failure> {
+    let dir = manip_sim::OutputDir::prepare(out, force)?;
+    write_demo(dir.path(), out, flat_figures).map_err(kept(out))?;
+    dir.commit()?;
+    kinematics_tour()
+}
+
+/// Runs every bundled scenario into `staging`, which becomes `out`.
+fn write_demo(staging: &Path, out: &Path, flat_figures: Option<&Path>) -> Result<(), Failure> {
     let mut stdout = std::io::stdout().lock();
     if let Some(dir) = flat_figures {
         std::fs::create_dir_all(dir)
@@ -194,9 +222,10 @@ fn demo(out: &Path, flat_figures: Option<&Path>) -> Result<(), Failure> {
     for b in manip_sim::BUNDLED {
         let scenario = manip_sim::Scenario::from_toml(b.text, Path::new("."))?;
         let run = manip_sim::run(&scenario)?;
-        manip_sim::write_run(&out.join(b.name), &run)?;
+        let folder = staging.join(b.name);
+        manip_sim::write_run(&folder, &run)?;
         let figures = manip_sim::figures(&scenario, &run);
-        manip_sim::write_figures(&out.join(b.name), &figures)?;
+        manip_sim::write_figures(&folder, &figures)?;
         if let Some(dir) = flat_figures {
             let renamed: Vec<manip_sim::Figure> = figures
                 .iter()
@@ -241,12 +270,11 @@ fn demo(out: &Path, flat_figures: Option<&Path>) -> Result<(), Failure> {
             .map_err(stdout_failure)?;
         }
     }
-    let index = out.join("index.html");
+    let index = staging.join("index.html");
     std::fs::write(&index, manip_sim::html_report(&entries))
         .map_err(|e| Failure::run(format!("{}: {e}", index.display())))?;
-    writeln!(stdout, "\nreport: {}\n", index.display()).map_err(stdout_failure)?;
-    drop(stdout);
-    kinematics_tour()
+    writeln!(stdout, "\nreport: {}\n", out.join("index.html").display()).map_err(stdout_failure)?;
+    Ok(())
 }
 
 /// The sample configuration of `manip demo`: `0.4 sin(0.9 i + 0.5)` rad,
@@ -405,8 +433,16 @@ fn main() -> ExitCode {
             writeln!(std::io::stdout(), "{text}").map_err(stdout_failure)
         }),
         Command::Models => models(),
-        Command::Demo { out, figures } => demo(&out, figures.as_deref()),
-        Command::Run { scenario, out } => run_command(&scenario, &out),
+        Command::Demo {
+            out,
+            force,
+            figures,
+        } => demo(&out, force, figures.as_deref()),
+        Command::Run {
+            scenario,
+            out,
+            force,
+        } => run_command(&scenario, &out, force),
         Command::Check { scenario } => check(&scenario),
         Command::Scenarios => scenarios(),
         Command::Show { name } => show(&name),

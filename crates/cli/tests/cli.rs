@@ -466,3 +466,101 @@ fn a_closed_stdout_ends_a_command_quietly() {
         assert!(stderr.is_empty(), "{args:?}: {stderr}");
     }
 }
+
+#[test]
+fn out_must_be_a_folder_and_foreign_files_are_kept() {
+    let dir = temp_dir("out-guard");
+    let file = dir.join("a-file");
+    std::fs::write(&file, "mine").unwrap();
+    let out = manip(&[
+        "run",
+        "thesis-pi-corrected",
+        "--out",
+        file.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("not a directory"));
+    // A folder with a user's files is not replaced without --force.
+    let foreign = dir.join("foreign");
+    std::fs::create_dir_all(&foreign).unwrap();
+    std::fs::write(foreign.join("notes.txt"), "mine").unwrap();
+    let out = manip(&[
+        "run",
+        "thesis-pi-corrected",
+        "--out",
+        foreign.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2), "{out:?}");
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--force"));
+    assert_eq!(
+        std::fs::read_to_string(foreign.join("notes.txt")).unwrap(),
+        "mine"
+    );
+    let out = manip(&[
+        "run",
+        "thesis-pi-corrected",
+        "--out",
+        foreign.to_str().unwrap(),
+        "--force",
+    ]);
+    assert_eq!(out.status.code(), Some(0), "{out:?}");
+    assert!(foreign.join("trajectory.csv").exists() && !foreign.join("notes.txt").exists());
+}
+
+#[test]
+fn a_new_run_replaces_the_earlier_output_whole() {
+    let dir = temp_dir("out-replace");
+    let out_dir = dir.join("run");
+    let path = out_dir.to_str().unwrap();
+    assert!(manip(&["run", "dual-arm", "--out", path]).status.success());
+    assert!(out_dir.join("trajectory-arm0.csv").exists());
+    assert!(
+        manip(&["run", "thesis-track-sliding-0", "--out", path])
+            .status
+            .success()
+    );
+    assert!(out_dir.join("tracking.csv").exists());
+    assert!(
+        !out_dir.join("trajectory-arm0.csv").exists(),
+        "a file of the earlier run was left beside the new ones"
+    );
+    // No staging folder is left beside it.
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains("partial"))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+}
+
+#[test]
+fn a_failed_run_leaves_the_earlier_output_as_it_was() {
+    let dir = temp_dir("out-failed");
+    let out_dir = dir.join("run");
+    let path = out_dir.to_str().unwrap();
+    assert!(
+        manip(&["run", "thesis-track-sliding-0", "--out", path])
+            .status
+            .success()
+    );
+    let before = std::fs::read_to_string(out_dir.join("summary.json")).unwrap();
+    // PID gains too stiff for the distal link at 1 ms: the run diverges.
+    let text = manip_sim::bundled("thesis-track-computed-torque-0")
+        .unwrap()
+        .text
+        .replace("controller = \"computed-torque\"", "controller = \"pid\"");
+    let scenario = dir.join("diverges.toml");
+    std::fs::write(&scenario, text).unwrap();
+    let out = manip(&["run", scenario.to_str().unwrap(), "--out", path]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("control step") && stderr.contains("left as it was"),
+        "{stderr}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(out_dir.join("summary.json")).unwrap(),
+        before
+    );
+    assert!(!out_dir.join("trajectory.csv").exists());
+}

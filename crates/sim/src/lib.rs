@@ -24,8 +24,8 @@ mod scenario;
 pub use bundled::{BUNDLED, BundledScenario, bundled};
 pub use error::{RunFailure, ScenarioError};
 pub use output::{
-    Chart, Figure, ReportEntry, Series, figures, html_report, line_chart, summary_json,
-    tracking_csv, trajectory_csv, write_figures, write_run,
+    Chart, Figure, OUTPUT_MARKER, OutputDir, ReportEntry, Series, figures, html_report, line_chart,
+    summary_json, tracking_csv, trajectory_csv, write_figures, write_run,
 };
 pub use run::{
     ArmRun, RunOutput, Summary, TrackingRun, Trajectory, run, run_with_progress, total_steps,

@@ -1,10 +1,12 @@
 //! Writing a run: `trajectory.csv`, `tracking.csv` and `summary.json`, the
 //! SVG figures and the HTML report.
 
+mod output_dir;
 mod records;
 mod report;
 mod svg_plot;
 
+pub use output_dir::{OUTPUT_MARKER, OutputDir};
 pub use records::{summary_json, tracking_csv, trajectory_csv, write_run};
 pub use report::{Figure, ReportEntry, figures, html_report, write_figures};
 pub use svg_plot::{Chart, Series, line_chart};
