@@ -51,6 +51,10 @@ enum Command {
         /// Replace an --out folder that holds files of something else.
         #[arg(long)]
         force: bool,
+        /// Exit with 1 when an arm ends more than 1 cm from its goal (by
+        /// default such a run succeeds, and its summary says reached: false).
+        #[arg(long)]
+        require_reached: bool,
     },
     /// Validate a scenario file (or a bundled scenario by name) without running it.
     Check {
@@ -170,7 +174,12 @@ fn kept(out: &Path) -> impl Fn(Failure) -> Failure + '_ {
     }
 }
 
-fn run_command(scenario: &str, out: &Path, force: bool) -> Result<(), Failure> {
+fn run_command(
+    scenario: &str,
+    out: &Path,
+    force: bool,
+    require_reached: bool,
+) -> Result<(), Failure> {
     let mut stdout = std::io::stdout().lock();
     let scenario = load_scenario(scenario)?;
     let dir = manip_sim::OutputDir::prepare(out, force)?;
@@ -189,6 +198,26 @@ fn run_command(scenario: &str, out: &Path, force: bool) -> Result<(), Failure> {
         serde_json::to_string_pretty(&s).unwrap_or_default()
     )
     .map_err(stdout_failure)?;
+    if require_reached {
+        let missed: Vec<String> = run
+            .arms
+            .iter()
+            .enumerate()
+            .filter(|(_, a)| !a.summary.reached)
+            .map(|(k, a)| {
+                format!(
+                    "arm {k} ends {:e} m from its goal",
+                    a.summary.final_goal_distance
+                )
+            })
+            .collect();
+        if !missed.is_empty() {
+            return Err(Failure::run(format!(
+                "the goal was not reached (--require-reached: within 1 cm): {}",
+                missed.join("; ")
+            )));
+        }
+    }
     Ok(())
 }
 
@@ -442,7 +471,8 @@ fn main() -> ExitCode {
             scenario,
             out,
             force,
-        } => run_command(&scenario, &out, force),
+            require_reached,
+        } => run_command(&scenario, &out, force, require_reached),
         Command::Check { scenario } => check(&scenario),
         Command::Scenarios => scenarios(),
         Command::Show { name } => show(&name),

@@ -564,3 +564,31 @@ fn a_failed_run_leaves_the_earlier_output_as_it_was() {
     );
     assert!(!out_dir.join("trajectory.csv").exists());
 }
+
+#[test]
+fn a_missed_goal_exits_0_unless_required() {
+    // moving-obstacle-pi is held 2.9 cm from its goal.
+    let dir = temp_dir("require-reached");
+    let path = dir.join("run");
+    let out = manip(&["run", "moving-obstacle-pi", "--out", path.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("\"reached\": false"));
+    let out = manip(&[
+        "run",
+        "moving-obstacle-pi",
+        "--out",
+        path.to_str().unwrap(),
+        "--require-reached",
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("arm 0 ends 2.89"), "{stderr}");
+    let out = manip(&[
+        "run",
+        "thesis-pi-corrected",
+        "--out",
+        path.to_str().unwrap(),
+        "--require-reached",
+    ]);
+    assert_eq!(out.status.code(), Some(0));
+}
