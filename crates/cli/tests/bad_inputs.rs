@@ -1,7 +1,8 @@
 //! The corpus of bad inputs in `tests/data/bad/`: every file is refused by
 //! `manip check` and `manip run` with its documented exit code and a message
 //! that names the key (or the joint), without a panic and without writing a
-//! result. Each file says what it once did and what is expected, in its
+//! result. A file expecting exit 1 is valid but cannot start: `check` passes
+//! it and `run` refuses it. Each file says what it once did and what is expected, in its
 //! first lines: `# expect: CODE WORD`.
 
 use std::path::{Path, PathBuf};
@@ -56,6 +57,11 @@ fn every_bad_input_is_refused_naming_what_is_wrong() {
                 .expect("manip runs");
             let stderr = String::from_utf8_lossy(&result.stderr);
             let name = file.file_name().unwrap().to_string_lossy();
+            // Exit 1 is a valid file whose run cannot start: `check` passes it.
+            if code == 1 && args[0] == "check" {
+                assert_eq!(result.status.code(), Some(0), "check {name}: {stderr}");
+                continue;
+            }
             assert_eq!(
                 result.status.code(),
                 Some(code),

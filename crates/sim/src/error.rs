@@ -66,6 +66,10 @@ pub enum RunFailure {
     /// The tracking loop failed.
     #[error(transparent)]
     Control(#[from] manip_control::ControlError),
+    /// The arm cannot start where the scenario puts it (outside its
+    /// limits, or touching an obstacle) and the scenario does not allow it.
+    #[error("{0}")]
+    Start(String),
 }
 
 impl ScenarioError {

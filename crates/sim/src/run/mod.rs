@@ -9,10 +9,10 @@ mod trajectory;
 use manip_kinematics::{ArmModel, SpatialChain};
 use manip_planning::{
     DualArmPlanner, Environment, Planner, PlannerState, PseudoInversePlanner,
-    SteepestDescentPlanner,
+    SteepestDescentPlanner, StepReport,
 };
 
-use crate::error::ScenarioError;
+use crate::error::{RunFailure, ScenarioError};
 use crate::scenario::{ArmSetup, PlannerChoice, Scenario, ScenarioArm};
 pub use recorder::{ArmRun, Summary};
 use recorder::{Progress, Recorder};
@@ -107,6 +107,49 @@ pub fn run_with_progress(
     })
 }
 
+fn start_failure(message: String) -> ScenarioError {
+    ScenarioError::Run {
+        step: 0,
+        source: RunFailure::Start(message),
+    }
+}
+
+/// Every arm starts within its position limits, unless its scenario allows
+/// otherwise.
+fn check_start_within_limits(setups: &[&ArmSetup]) -> Result<(), ScenarioError> {
+    for (k, setup) in setups.iter().enumerate() {
+        if let (false, Some((joint, q, l))) = (
+            setup.allow_outside_limits,
+            setup.arm.outside_limits(&setup.initial.q),
+        ) {
+            return Err(start_failure(format!(
+                "arm {k}: joint {joint} starts at {q} rad, outside its limits [{}, {}]; \
+                 give [initial] allow_outside_limits = true to run from there",
+                l.lower, l.upper
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// No arm starts touching an obstacle (the first step's clearances, at the
+/// start configuration for an arm at rest), unless its scenario allows it.
+fn check_start_clear(setups: &[&ArmSetup], reports: &[StepReport]) -> Result<(), ScenarioError> {
+    for (k, (setup, report)) in setups.iter().zip(reports).enumerate() {
+        if !setup.allow_collision && report.clearance <= crate::scenario::COLLISION_TOLERANCE {
+            let link = report
+                .nearest_link
+                .map_or(String::new(), |l| format!("link {l} "));
+            return Err(start_failure(format!(
+                "arm {k}: {link}starts touching an obstacle (clearance {:e} m); \
+                 give [initial] allow_collision = true to run from there",
+                report.clearance
+            )));
+        }
+    }
+    Ok(())
+}
+
 /// What arm `setup` sees: its goal and obstacles (points, or balls for a
 /// spatial arm), moving linearly.
 fn environment<const D: usize>(setup: &ArmSetup) -> Result<Environment<D>, ScenarioError> {
@@ -141,6 +184,7 @@ fn drive<const D: usize>(
     let mut recorders: Vec<Recorder<'_>> =
         setups.iter().map(|s| Recorder::new(s, progress)).collect();
     let (dt, steps) = (setups[0].dt, setups[0].steps);
+    check_start_within_limits(setups)?;
     for n in 0..steps {
         let t = n as f64 * dt;
         for env in &mut environments {
@@ -149,6 +193,9 @@ fn drive<const D: usize>(
         let reports = planner
             .step(&environments, &mut states)
             .map_err(run_error(n))?;
+        if n == 0 {
+            check_start_clear(setups, reports)?;
+        }
         for (k, report) in reports.iter().enumerate() {
             recorders[k].record(&setups[k].arm, t, &states[k], report);
         }

@@ -117,7 +117,7 @@ impl<'a> Recorder<'a> {
                 max_joint_rate: self.max_rate,
                 max_limit_violation: self.max_violation,
                 reached: self.last_goal < 0.01,
-                collided: self.min_clearance <= 0.0,
+                collided: self.min_clearance <= crate::scenario::COLLISION_TOLERANCE,
                 wall_seconds: seconds,
             },
             trajectory: self.trajectory,

@@ -84,6 +84,10 @@ pub struct InitialSpec {
     pub ddq: Option<Vec<f64>>,
     /// Steepest-descent filter input state, default zeros.
     pub raw_rate: Option<Vec<f64>>,
+    /// Run even when `q` is outside the arm's position limits (default false).
+    pub allow_outside_limits: Option<bool>,
+    /// Run even when the arm starts touching an obstacle (default false).
+    pub allow_collision: Option<bool>,
 }
 
 /// `[goal]`: `x(t) = position + velocity·t`.

@@ -44,6 +44,17 @@ impl ScenarioArm {
         }
     }
 
+    /// The first coordinate of `q` outside its position limits, with the
+    /// limits.
+    pub fn outside_limits(&self, q: &[f64]) -> Option<(usize, f64, JointLimits)> {
+        self.limits()
+            .iter()
+            .zip(q)
+            .enumerate()
+            .find(|(_, (l, v))| l.position_violation(**v) > 0.0)
+            .map(|(i, (l, v))| (i, *v, *l))
+    }
+
     /// The largest excursion of `q` beyond the position limits (rad), 0
     /// inside them.
     pub fn limit_violation(&self, q: &[f64]) -> f64 {
@@ -119,7 +130,14 @@ pub struct ArmSetup {
     pub dt: f64,
     /// Number of steps.
     pub steps: usize,
+    /// Whether the run may start outside the position limits.
+    pub allow_outside_limits: bool,
+    /// Whether the run may start touching an obstacle.
+    pub allow_collision: bool,
 }
+
+/// A clearance at or below this (m) is a collision: contact up to rounding.
+pub const COLLISION_TOLERANCE: f64 = 1e-9;
 
 /// A validated scenario.
 #[derive(Debug, Clone)]
@@ -405,6 +423,8 @@ fn build_arm(
         planner: choice,
         dt: planner.dt,
         steps: planner.steps,
+        allow_outside_limits: initial.allow_outside_limits.unwrap_or(false),
+        allow_collision: initial.allow_collision.unwrap_or(false),
     })
 }
 
