@@ -67,9 +67,10 @@ pub enum RunFailure {
     #[error(transparent)]
     Control(#[from] manip_control::ControlError),
     /// The arm cannot start where the scenario puts it (outside its
-    /// limits, or touching an obstacle) and the scenario does not allow it.
+    /// limits, or touching an obstacle) and the scenario does not allow it,
+    /// or its state stopped being finite.
     #[error("{0}")]
-    Start(String),
+    State(String),
 }
 
 impl ScenarioError {

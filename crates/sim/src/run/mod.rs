@@ -110,7 +110,7 @@ pub fn run_with_progress(
 fn start_failure(message: String) -> ScenarioError {
     ScenarioError::Run {
         step: 0,
-        source: RunFailure::Start(message),
+        source: RunFailure::State(message),
     }
 }
 
@@ -145,6 +145,34 @@ fn check_start_clear(setups: &[&ArmSetup], reports: &[StepReport]) -> Result<(),
                  give [initial] allow_collision = true to run from there",
                 report.clearance
             )));
+        }
+    }
+    Ok(())
+}
+
+/// Stops a run whose state or geometry stopped being finite, naming the
+/// step and the quantity (the planners refuse non-finite rates; this also
+/// catches distances that overflowed).
+fn check_finite_state(
+    step: usize,
+    states: &[PlannerState],
+    reports: &[StepReport],
+) -> Result<(), ScenarioError> {
+    for (k, (state, report)) in states.iter().zip(reports).enumerate() {
+        let quantities = [
+            ("q", state.q.iter().all(|v| v.is_finite())),
+            ("goal distance", report.goal_distance.is_finite()),
+            ("clearance", !report.clearance.is_nan()),
+            (
+                "end-effector clearance",
+                !report.end_effector_clearance.is_nan(),
+            ),
+        ];
+        if let Some((what, _)) = quantities.iter().find(|(_, ok)| !ok) {
+            return Err(ScenarioError::Run {
+                step,
+                source: RunFailure::State(format!("arm {k}: the {what} is not finite")),
+            });
         }
     }
     Ok(())
@@ -196,6 +224,7 @@ fn drive<const D: usize>(
         if n == 0 {
             check_start_clear(setups, reports)?;
         }
+        check_finite_state(n, &states, reports)?;
         for (k, report) in reports.iter().enumerate() {
             recorders[k].record(&setups[k].arm, t, &states[k], report);
         }

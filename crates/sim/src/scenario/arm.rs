@@ -82,6 +82,7 @@ pub(super) fn build_model(
         }
     };
     let radius = spec.link_radius.unwrap_or(0.0);
+    finite(&kk("arm.link_radius"), &[radius])?;
     if !(radius.is_finite() && radius >= 0.0) {
         return Err(ScenarioError::invalid(
             kk("arm.link_radius"),
@@ -133,6 +134,9 @@ pub(super) fn build_model(
                     "required for kind = \"dh\": rows [a, alpha, d, theta_offset]",
                 )
             })?;
+            for (i, row) in rows.iter().enumerate() {
+                finite(&kk(&format!("arm.dh[{i}]")), row)?;
+            }
             let convention = match spec.dh_convention.as_deref().unwrap_or("standard") {
                 "standard" => DhConvention::Standard,
                 "modified" => DhConvention::Modified,

@@ -316,8 +316,24 @@ pub(super) fn key(prefix: &str, k: &str) -> String {
     }
 }
 
-pub(super) fn finite(k: &str, values: &[f64]) -> Result<(), ScenarioError> {
-    match values.iter().position(|v| !v.is_finite()) {
+/// The largest magnitude of a length, position, angle, rate or inertia in a
+/// scenario (m, rad, m/s, rad/s, kg, kg·m²): plausible for any arm, and far
+/// from where the computations overflow.
+pub const MAX_MAGNITUDE: f64 = 1e6;
+
+/// Every value finite and at most [`MAX_MAGNITUDE`] in magnitude.
+pub(crate) fn finite(k: &str, values: &[f64]) -> Result<(), ScenarioError> {
+    match values
+        .iter()
+        .position(|v| !(v.is_finite() && v.abs() <= MAX_MAGNITUDE))
+    {
+        Some(i) if values[i].is_finite() => Err(ScenarioError::invalid(
+            format!("{k}[{i}]"),
+            format!(
+                "{} is larger in magnitude than the {MAX_MAGNITUDE:e} a scenario takes",
+                values[i]
+            ),
+        )),
         Some(i) => Err(ScenarioError::invalid(
             format!("{k}[{i}]"),
             format!("{} is not a finite number", values[i]),
@@ -446,6 +462,7 @@ fn moving_point(
         None => vec![0.0; dim],
     };
     let radius = radius.unwrap_or(0.0);
+    finite(&format!("{k}.radius"), &[radius])?;
     if !(radius.is_finite() && radius >= 0.0) {
         return Err(ScenarioError::invalid(
             format!("{k}.radius"),

@@ -102,12 +102,7 @@ fn vector(key: &str, v: &[f64], n: usize) -> Result<Vec<f64>, ScenarioError> {
             ),
         ));
     }
-    if let Some(i) = v.iter().position(|x| !x.is_finite()) {
-        return Err(bad(
-            &format!("{key}[{i}]"),
-            format!("{} is not a finite number", v[i]),
-        ));
-    }
+    super::finite(&format!("tracking.{key}"), v)?;
     Ok(v.to_vec())
 }
 
