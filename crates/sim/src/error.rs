@@ -90,6 +90,63 @@ impl ScenarioError {
     }
 }
 
+/// The 1-based line and column of the value of `key` (a path like
+/// `arm.kind`, `planner.pseudo_inverse.dug`, `obstacles[1].position` or
+/// `initial.q[3]`) in scenario `text`, when it is written there.
+pub(crate) fn locate(text: &str, key: &str) -> Option<(usize, usize)> {
+    // The table path and the leaf; `arms[1].planner.dt` is the 2nd `[[arms]]`
+    // entry's `[arms.planner]` table.
+    let strip = |part: &str| part.split('[').next().unwrap_or(part).to_owned();
+    let index = |part: &str| -> usize {
+        part.split_once('[')
+            .and_then(|(_, rest)| rest.trim_end_matches(']').parse().ok())
+            .unwrap_or(0)
+    };
+    let parts: Vec<&str> = key.split('.').collect();
+    let (leaf, tables) = parts.split_last()?;
+    let leaf = strip(leaf);
+    let table: Vec<String> = tables.iter().map(|p| strip(p)).collect();
+    let wanted = table.join(".");
+    // The entry of an array of tables: the n-th `[[name]]` header.
+    let entry = tables.first().map_or(0, |p| index(p));
+    // A key that names a table is found at its header.
+    let whole = if wanted.is_empty() {
+        leaf.clone()
+    } else {
+        format!("{wanted}.{leaf}")
+    };
+    let (mut current, mut seen) = (String::new(), 0usize);
+    for (n, line) in text.lines().enumerate() {
+        let t = line.trim();
+        let in_entry = match table.first() {
+            Some(name) if text.contains(&format!("[[{name}]]")) => seen == entry + 1,
+            _ => true,
+        };
+        if let Some(rest) = t.strip_prefix('[') {
+            let name = rest
+                .trim_start_matches('[')
+                .split(']')
+                .next()
+                .unwrap_or("")
+                .trim();
+            if t.starts_with("[[") && Some(name) == table.first().map(String::as_str) {
+                seen += 1;
+            }
+            if name == whole && in_entry {
+                return Some((n + 1, 1));
+            }
+            name.clone_into(&mut current);
+            continue;
+        }
+        let key_here = t.split('=').next().unwrap_or("").trim();
+        if current == wanted && in_entry && key_here == leaf && t.contains('=') {
+            let column = line.find('=').map_or(1, |c| c + 2);
+            return Some((n + 1, column));
+        }
+    }
+    None
+}
+
 /// Words users reach for that are far from the key they mean.
 const ALIASES: [(&str, &str); 4] = [
     ("file", "urdf"),

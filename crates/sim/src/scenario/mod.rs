@@ -165,7 +165,16 @@ impl Scenario {
     /// this version cannot run.
     pub fn from_toml(text: &str, base_dir: &Path) -> Result<Scenario, ScenarioError> {
         let file: ScenarioFile = toml::from_str(text).map_err(|e| parse_error(text, &e))?;
-        Scenario::from_file(&file, base_dir)
+        Scenario::from_file(&file, base_dir).map_err(|e| match e {
+            ScenarioError::Invalid { key, message } => {
+                let message = match crate::error::locate(text, &key) {
+                    Some((line, column)) => format!("{message} (line {line}, column {column})"),
+                    None => message,
+                };
+                ScenarioError::Invalid { key, message }
+            }
+            other => other,
+        })
     }
 
     /// Reads and validates a scenario file.
