@@ -22,6 +22,8 @@ mod spatial_obstacle;
 #[cfg(feature = "urdf")]
 mod urdf_chain;
 #[cfg(feature = "urdf")]
+mod urdf_input;
+#[cfg(feature = "urdf")]
 mod urdf_tree;
 mod validate;
 
@@ -52,9 +54,9 @@ pub use spatial_obstacle::{
     SpatialObstacle, SpatialShape, compute_spatial_link_clearances, distance_to_solids,
 };
 #[cfg(feature = "urdf")]
-pub use urdf_chain::{
-    AttachedLink, LockedJoint, MAX_URDF_BYTES, MAX_URDF_DEPTH, UrdfChain, UrdfInertial, UrdfOptions,
-};
+pub use urdf_chain::{AttachedLink, LockedJoint, UrdfChain, UrdfInertial, UrdfOptions};
+#[cfg(feature = "urdf")]
+pub use urdf_input::{MAX_URDF_BYTES, MAX_URDF_DEPTH};
 #[doc(hidden)] // shared with manip-planning (its input checks); not part of the API
 pub use validate::all_finite;
 

@@ -13,6 +13,10 @@
 //! Every problem keeps one dense sparsity pattern, built once; each solve
 //! overwrites its values in place (presolve, equilibration and zero-dropping
 //! off, as clarabel's data updates require).
+//!
+//! This file holds the resolver with its three problem forms (the levels,
+//! the minimum-norm QP and the relaxation) and their settings and reports,
+//! which share its state; one level's problem is in `level_problem.rs`.
 
 mod level_problem;
 

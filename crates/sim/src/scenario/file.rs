@@ -1,6 +1,10 @@
 //! The scenario file schema (`docs/scenario-format.md`): plain serde structs.
 //! Unknown keys are errors; absent optional keys take only the defaults the
 //! format writes down.
+//!
+//! One struct or enum per table and choice of the format, each documented:
+//! the whole schema in one file (longer than most), so that it reads as the
+//! format does.
 
 use serde::Deserialize;
 
