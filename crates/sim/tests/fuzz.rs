@@ -1,7 +1,8 @@
 //! Fuzzing on the stable toolchain, driven by proptest with a fixed seed: the
 //! scenario parser and runner, and the URDF loader, take mutated copies of a
 //! seed corpus (the bundled scenarios and URDFs, and `tests/data/bad/`)
-//! without panicking. `cargo test` runs a bounded number of cases;
+//! without panicking. Scenario mutations also set every key the format
+//! documents (docs/scenario-format.md) to hostile values. `cargo test` runs a bounded number of cases;
 //! `MANIP_FUZZ_CASES=100000 cargo test -p manip-sim --test fuzz` runs more.
 //! An input that ever crashed joins `tests/data/bad/` with its expectation.
 
@@ -47,8 +48,19 @@ fn scenario_seeds() -> Vec<String> {
     seeds
 }
 
-/// Values that have broken parsers and runners.
-const HOSTILE: [&str; 14] = [
+/// Values that have broken parsers and runners, and ordinary ones (so that
+/// mutated scenarios also pass validation and run).
+const HOSTILE: [&str; 24] = [
+    "0.5",
+    "1.0",
+    "2",
+    "10",
+    "0.01",
+    "false",
+    "\"code\"",
+    "\"eq\"",
+    "[0.1, 0.2]",
+    "[0.1, 0.2, 0.3]",
     "1e308",
     "-1e308",
     "nan",
@@ -65,8 +77,32 @@ const HOSTILE: [&str; 14] = [
     "\"x\"",
 ];
 
+/// Every documented key of docs/scenario-format.md, as `(table, key)`:
+/// "top" for the keys outside a table, "[obstacles]" and "[arms]" for the
+/// arrays of tables.
+fn documented_keys() -> Vec<(String, String)> {
+    let doc = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/scenario-format.md"),
+    )
+    .unwrap();
+    let mut keys = Vec::new();
+    let mut table = None;
+    for line in doc.lines() {
+        if let Some(rest) = line.strip_prefix("### `[") {
+            table = rest.split("]`").next().map(str::to_owned);
+        } else if let (Some(t), Some(rest)) = (&table, line.strip_prefix("| `")) {
+            keys.push((t.clone(), rest.split('`').next().unwrap().to_owned()));
+        }
+    }
+    assert!(keys.len() > 80, "{} documented keys", keys.len());
+    keys
+}
+
 #[derive(Debug, Clone)]
 enum Mutation {
+    /// Set documented key `key` (an index into [`documented_keys`]) to a
+    /// hostile value, in its table when the scenario has it.
+    Key { key: usize, hostile: usize },
     /// Replace the value of line `line` (a `key = value` line) by a hostile one.
     Value { line: usize, hostile: usize },
     /// Flip byte `at` to `byte`.
@@ -79,6 +115,7 @@ enum Mutation {
 
 fn mutation() -> impl Strategy<Value = Mutation> {
     prop_oneof![
+        4 => (any::<usize>(), 0..HOSTILE.len()).prop_map(|(key, hostile)| Mutation::Key { key, hostile }),
         4 => (any::<usize>(), 0..HOSTILE.len()).prop_map(|(line, hostile)| Mutation::Value { line, hostile }),
         2 => (any::<usize>(), any::<u8>()).prop_map(|(at, byte)| Mutation::Byte { at, byte }),
         1 => (any::<usize>(), 1usize..40).prop_map(|(at, len)| Mutation::Delete { at, len }),
@@ -86,9 +123,30 @@ fn mutation() -> impl Strategy<Value = Mutation> {
     ]
 }
 
-fn apply(text: &str, m: &Mutation) -> String {
+fn apply(text: &str, m: &Mutation, keys: &[(String, String)]) -> String {
     let lines: Vec<&str> = text.lines().collect();
     match *m {
+        Mutation::Key { .. } if keys.is_empty() => text.to_owned(),
+        Mutation::Key { key, hostile } => {
+            let (table, name) = &keys[key % keys.len()];
+            let header = match table.as_str() {
+                "top" => String::new(),
+                t if t.starts_with('[') => format!("[{t}]"),
+                t => format!("[{t}]"),
+            };
+            let assignment = format!("{name} = {}", HOSTILE[hostile]);
+            if header.is_empty() {
+                return format!("{assignment}\n{text}");
+            }
+            match lines.iter().position(|l| l.trim() == header) {
+                Some(i) => {
+                    let mut out: Vec<String> = lines.iter().map(|l| (*l).to_owned()).collect();
+                    out.insert(i + 1, assignment);
+                    out.join("\n")
+                }
+                None => format!("{text}\n{header}\n{assignment}\n"),
+            }
+        }
         Mutation::Value { line, hostile } => {
             let values: Vec<usize> = (0..lines.len())
                 .filter(|i| lines[*i].contains(" = "))
@@ -153,12 +211,17 @@ fn exercise(text: &str) -> Result<(), TestCaseError> {
 #[test]
 fn mutated_scenarios_never_panic_and_check_ok_means_the_run_validates() {
     let seeds = scenario_seeds();
-    let strategy = (0..seeds.len(), prop::collection::vec(mutation(), 1..4));
-    runner(cases(200))
+    let keys = documented_keys();
+    // Mostly the bundled scenarios (valid, so mutations reach the runner),
+    // sometimes the bad corpus.
+    let bundled = manip_sim::BUNDLED.len();
+    let seed = prop_oneof![3 => 0..bundled, 1 => 0..seeds.len()];
+    let strategy = (seed, prop::collection::vec(mutation(), 1..3));
+    runner(cases(300))
         .run(&strategy, |(seed, mutations)| {
             let text = mutations
                 .iter()
-                .fold(seeds[seed].clone(), |t, m| apply(&t, m));
+                .fold(seeds[seed].clone(), |t, m| apply(&t, m, &keys));
             exercise(&text)
         })
         .unwrap();
@@ -177,7 +240,7 @@ fn mutated_urdfs_never_panic_the_loader() {
         .run(&strategy, |(seed, mutations)| {
             let text = mutations
                 .iter()
-                .fold(seeds[seed].clone(), |t, m| apply(&t, m));
+                .fold(seeds[seed].clone(), |t, m| apply(&t, m, &[]));
             let _ = UrdfChain::from_urdf_str(&text, &UrdfOptions::default());
             Ok(())
         })
