@@ -111,3 +111,13 @@ pub(crate) fn check_arm_count<const D: usize>(
     }
     Ok(())
 }
+
+/// Checks capsule radii for the links of an arm of `links` links: one each,
+/// finite and `>= 0`.
+pub(crate) fn check_link_radii(links: usize, radii: &[f64]) -> Result<(), PlanningError> {
+    crate::error::check_length("link_radii", radii, links)?;
+    for r in radii {
+        crate::error::check_non_negative("link radius", *r)?;
+    }
+    Ok(())
+}

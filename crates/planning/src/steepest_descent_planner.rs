@@ -139,10 +139,7 @@ impl<'a, A: ArmModel<D>, const D: usize> SteepestDescentPlanner<'a, A, D> {
         mut self,
         radii: &[f64],
     ) -> Result<SteepestDescentPlanner<'a, A, D>, PlanningError> {
-        crate::error::check_length("link_radii", radii, self.arm.link_count())?;
-        for r in radii {
-            crate::error::check_non_negative("link radius", *r)?;
-        }
+        crate::planner::check_link_radii(self.arm.link_count(), radii)?;
         self.link_radii.copy_from_slice(radii);
         Ok(self)
     }
