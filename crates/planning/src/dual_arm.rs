@@ -146,10 +146,6 @@ impl<'a> DualArmPlanner<'a> {
 }
 
 impl Planner<2> for DualArmPlanner<'_> {
-    fn arm_count(&self) -> usize {
-        2
-    }
-
     fn dof(&self, arm: usize) -> usize {
         self.planners[arm].arm().dof()
     }

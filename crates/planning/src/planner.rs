@@ -59,8 +59,11 @@ impl StepReport {
 /// # Ok::<(), manip_planning::PlanningError>(())
 /// ```
 pub trait Planner<const D: usize> {
-    /// How many arms each step advances (1, or 2 for the dual arm).
-    fn arm_count(&self) -> usize;
+    /// How many arms each step advances (1, or 2 for the dual arm): one
+    /// report per arm.
+    fn arm_count(&self) -> usize {
+        self.reports().len()
+    }
 
     /// The number of coordinates of arm `arm`.
     ///

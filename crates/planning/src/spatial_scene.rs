@@ -1,28 +1,44 @@
-//! The balls of an [`Environment`] as the solids a spatial planner measures
-//! its links against.
+//! What a spatial planner measures its links against through the
+//! [`crate::Planner`] interface: its links' capsule radii, and the
+//! environment's balls as solids.
 
 use manip_kinematics::SpatialObstacle;
 
 use crate::{Environment, PlanningError};
 
-/// Writes the environment's obstacles, balls at their current centres, into
-/// `solids` (one per obstacle, in order). Allocates only when the number of
-/// obstacles grows.
-///
-/// # Errors
-/// [`PlanningError::Kinematics`] for a centre that is not finite.
-pub(crate) fn balls_of(
-    env: &Environment<3>,
-    solids: &mut Vec<SpatialObstacle>,
-) -> Result<(), PlanningError> {
-    let count = env.obstacles().len();
-    solids.truncate(count);
-    for (k, (center, radius)) in env.obstacles().iter().zip(env.radii()).enumerate() {
-        let ball = SpatialObstacle::ball(*center, *radius)?;
-        match solids.get_mut(k) {
-            Some(slot) => *slot = ball,
-            None => solids.push(ball),
+/// A spatial planner's geometry buffers: made with the planner, filled each
+/// step from the environment.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct SpatialScene {
+    /// The environment's balls at their current centres, one per obstacle.
+    pub(crate) solids: Vec<SpatialObstacle>,
+    /// The links' capsule radii (m), one per link.
+    pub(crate) link_radii: Vec<f64>,
+}
+
+impl SpatialScene {
+    /// Segments (radius 0) for `links` links, no solids yet.
+    pub(crate) fn new(links: usize) -> SpatialScene {
+        SpatialScene {
+            solids: Vec::new(),
+            link_radii: vec![0.0; links],
         }
     }
-    Ok(())
+
+    /// Writes the environment's obstacles, balls at their current centres,
+    /// into the solids. Allocates only when the number of obstacles grows.
+    ///
+    /// # Errors
+    /// [`PlanningError::Kinematics`] for a centre that is not finite.
+    pub(crate) fn update(&mut self, env: &Environment<3>) -> Result<(), PlanningError> {
+        self.solids.truncate(env.obstacles().len());
+        for (k, (center, radius)) in env.obstacles().iter().zip(env.radii()).enumerate() {
+            let ball = SpatialObstacle::ball(*center, *radius)?;
+            match self.solids.get_mut(k) {
+                Some(slot) => *slot = ball,
+                None => self.solids.push(ball),
+            }
+        }
+        Ok(())
+    }
 }

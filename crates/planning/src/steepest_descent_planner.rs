@@ -19,6 +19,7 @@ use crate::error::{PlanningError, check_finite, check_positive};
 use crate::planar_descent::planar_steepest_descent_rate;
 use crate::planner::check_arm_count;
 use crate::profiles::tustin_lowpass;
+use crate::spatial_scene::SpatialScene;
 use crate::steepest_descent::{ObstacleTerms, ScheduledGoal, scheduled_rate};
 use crate::{
     Environment, Planner, PlannerState, SteepestDescentGains, SteepestDescentOptions, StepReport,
@@ -73,10 +74,8 @@ pub struct SteepestDescentPlanner<'a, A: ArmModel<D>, const D: usize> {
     /// force and moment.
     loads: Vec<(Vec2, f64)>,
     report: SteepestDescentReport,
-    /// The spatial links' capsule radii (m).
-    link_radii: Vec<f64>,
-    /// The environment's balls as solids (spatial arms).
-    solids: Vec<SpatialObstacle>,
+    /// The links' capsule radii and the environment's solids (spatial arms).
+    scene: SpatialScene,
     step_report: [StepReport; 1],
 }
 
@@ -102,8 +101,7 @@ impl<'a, A: ArmModel<D>, const D: usize> SteepestDescentPlanner<'a, A, D> {
             raw: vec![0.0; n],
             forces: Vec::with_capacity(arm.link_count() + 1),
             loads: vec![(Vec2::zeros(), 0.0); arm.link_count()],
-            link_radii: vec![0.0; arm.link_count()],
-            solids: Vec::new(),
+            scene: SpatialScene::new(arm.link_count()),
             step_report: [StepReport::NONE],
             arm,
             gains,
@@ -126,7 +124,7 @@ impl<'a, A: ArmModel<D>, const D: usize> SteepestDescentPlanner<'a, A, D> {
 
     /// The spatial links' capsule radii (m), one per link.
     pub fn link_radii(&self) -> &[f64] {
-        &self.link_radii
+        &self.scene.link_radii
     }
 
     /// With links modelled as capsules of `radii` (m, one per link) in the
@@ -140,7 +138,7 @@ impl<'a, A: ArmModel<D>, const D: usize> SteepestDescentPlanner<'a, A, D> {
         radii: &[f64],
     ) -> Result<SteepestDescentPlanner<'a, A, D>, PlanningError> {
         crate::planner::check_link_radii(self.arm.link_count(), radii)?;
-        self.link_radii.copy_from_slice(radii);
+        self.scene.link_radii.copy_from_slice(radii);
         Ok(self)
     }
 
@@ -338,10 +336,6 @@ impl SteepestDescentPlanner<'_, SpatialChain, 3> {
 }
 
 impl Planner<2> for SteepestDescentPlanner<'_, PlanarChain, 2> {
-    fn arm_count(&self) -> usize {
-        1
-    }
-
     fn dof(&self, arm: usize) -> usize {
         assert!(arm == 0, "arm {arm} of a single-arm planner");
         self.arm.dof()
@@ -370,10 +364,6 @@ impl Planner<2> for SteepestDescentPlanner<'_, PlanarChain, 2> {
 }
 
 impl Planner<3> for SteepestDescentPlanner<'_, SpatialChain, 3> {
-    fn arm_count(&self) -> usize {
-        1
-    }
-
     fn dof(&self, arm: usize) -> usize {
         assert!(arm == 0, "arm {arm} of a single-arm planner");
         self.arm.dof()
@@ -390,16 +380,16 @@ impl Planner<3> for SteepestDescentPlanner<'_, SpatialChain, 3> {
     ) -> Result<&[StepReport], PlanningError> {
         check_arm_count(1, environments, states)?;
         let env = &environments[0];
-        let mut solids = std::mem::take(&mut self.solids);
-        let radii = std::mem::take(&mut self.link_radii);
-        let result = crate::spatial_scene::balls_of(env, &mut solids).and_then(|()| {
-            self.step_among_solids(&mut states[0], &env.goal(), &solids, &radii)
+        // The scene is moved out for the step, which borrows the planner.
+        let mut scene = std::mem::take(&mut self.scene);
+        let result = scene.update(env).and_then(|()| {
+            let (solids, radii) = (&scene.solids, &scene.link_radii);
+            self.step_among_solids(&mut states[0], &env.goal(), solids, radii)
                 .map(|_| ())
         });
         let tip = self.arm.tip_position(&self.ws);
-        let ee = distance_to_solids(&tip, &solids).distance;
-        self.solids = solids;
-        self.link_radii = radii;
+        let ee = distance_to_solids(&tip, &scene.solids).distance;
+        self.scene = scene;
         result?;
         Ok(self.set_step_report(ee))
     }

@@ -9,11 +9,11 @@
 //! nearest link (GetV0 with `k3`) and of the second-nearest link (`k4`) —
 //! into the new rate; difference it into the acceleration.
 
-use manip_kinematics::{
-    ArmModel, PlanarChain, PointClearance, ProximityWorkspace, SpatialObstacle, VecD,
-};
+use manip_kinematics::{ArmModel, PlanarChain, PointClearance, ProximityWorkspace, VecD};
 
 mod steps;
+
+use crate::spatial_scene::SpatialScene;
 
 use crate::error::{PlanningError, check_finite, check_positive};
 use crate::{
@@ -85,10 +85,8 @@ pub struct PseudoInversePlanner<'a, A: ArmModel<D> = PlanarChain, const D: usize
     tasks: [TaskRows; 3],
     ee: PointClearance<D>,
     report: PseudoInverseReport<D>,
-    /// The spatial links' capsule radii (m).
-    link_radii: Vec<f64>,
-    /// The environment's balls as solids (spatial arms).
-    solids: Vec<SpatialObstacle>,
+    /// The links' capsule radii and the environment's solids (spatial arms).
+    scene: SpatialScene,
     step_report: [StepReport; 1],
     #[cfg(feature = "qp")]
     qp: Option<Box<crate::qp_planner::QpBackend>>,
@@ -137,8 +135,7 @@ impl<'a, A: ArmModel<D>, const D: usize> PseudoInversePlanner<'a, A, D> {
                 TaskRows::new(D, n),
                 TaskRows::new(D, n),
             ],
-            link_radii: vec![0.0; arm.link_count()],
-            solids: Vec::new(),
+            scene: SpatialScene::new(arm.link_count()),
             arm,
             gains,
             options,
@@ -219,7 +216,7 @@ impl<'a, A: ArmModel<D>, const D: usize> PseudoInversePlanner<'a, A, D> {
 
     /// The spatial links' capsule radii (m), one per link.
     pub fn link_radii(&self) -> &[f64] {
-        &self.link_radii
+        &self.scene.link_radii
     }
 
     /// With links modelled as capsules of `radii` (m, one per link) in the
@@ -233,7 +230,7 @@ impl<'a, A: ArmModel<D>, const D: usize> PseudoInversePlanner<'a, A, D> {
         radii: &[f64],
     ) -> Result<PseudoInversePlanner<'a, A, D>, PlanningError> {
         crate::planner::check_link_radii(self.arm.link_count(), radii)?;
-        self.link_radii.copy_from_slice(radii);
+        self.scene.link_radii.copy_from_slice(radii);
         Ok(self)
     }
 

@@ -79,10 +79,6 @@ impl PseudoInversePlanner<'_, SpatialChain, 3> {
 }
 
 impl Planner<2> for PseudoInversePlanner<'_, PlanarChain, 2> {
-    fn arm_count(&self) -> usize {
-        1
-    }
-
     fn dof(&self, arm: usize) -> usize {
         assert!(arm == 0, "arm {arm} of a single-arm planner");
         self.arm.dof()
@@ -110,10 +106,6 @@ impl Planner<2> for PseudoInversePlanner<'_, PlanarChain, 2> {
 }
 
 impl Planner<3> for PseudoInversePlanner<'_, SpatialChain, 3> {
-    fn arm_count(&self) -> usize {
-        1
-    }
-
     fn dof(&self, arm: usize) -> usize {
         assert!(arm == 0, "arm {arm} of a single-arm planner");
         self.arm.dof()
@@ -131,14 +123,14 @@ impl Planner<3> for PseudoInversePlanner<'_, SpatialChain, 3> {
         check_arm_count(1, environments, states)?;
         let env = &environments[0];
         self.take_obstacle_velocities(env);
-        let mut solids = std::mem::take(&mut self.solids);
-        let radii = std::mem::take(&mut self.link_radii);
-        let result = crate::spatial_scene::balls_of(env, &mut solids).and_then(|()| {
-            self.step_among_solids(&mut states[0], &env.goal(), &solids, &radii)
+        // The scene is moved out for the step, which borrows the planner.
+        let mut scene = std::mem::take(&mut self.scene);
+        let result = scene.update(env).and_then(|()| {
+            let (solids, radii) = (&scene.solids, &scene.link_radii);
+            self.step_among_solids(&mut states[0], &env.goal(), solids, radii)
                 .map(|_| ())
         });
-        self.solids = solids;
-        self.link_radii = radii;
+        self.scene = scene;
         result?;
         Ok(self.set_step_report())
     }
