@@ -85,39 +85,77 @@ fn near(actual: f64, expected: f64, rel: f64) -> bool {
     (actual - expected).abs() <= rel * expected
 }
 
+/// The rows of the results table of docs/tracking-control.md: controller,
+/// uncertainty and the printed largest and RMS errors (rad).
+fn documented_tracking_errors() -> Vec<(String, String, f64, f64)> {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/tracking-control.md");
+    let text = std::fs::read_to_string(path).unwrap();
+    let start = text
+        .find("| controller | uncertainty |")
+        .expect("the results table");
+    let number = |cell: &str| -> f64 { cell.split_whitespace().next().unwrap().parse().unwrap() };
+    text[start..]
+        .lines()
+        .skip(2)
+        .take_while(|l| l.starts_with('|'))
+        .map(|row| {
+            let cells: Vec<&str> = row.split('|').map(str::trim).collect();
+            (
+                cells[1].to_owned(),
+                cells[2].to_owned(),
+                number(cells[3]),
+                number(cells[4]),
+            )
+        })
+        .collect()
+}
+
 #[test]
 fn the_documented_tracking_errors_hold_in_every_noise_mode() {
-    // docs/tracking-control.md (and the thesis notes, §12): the listing's
-    // plant and integrator, the largest and the RMS error (rad) of sliding
-    // control and of computed torque, at 0 %, 60 % `code` and 60 % `uniform`.
-    // The adaptive sliding runs are chaotic (Q-C1): held to 25 % (largest)
-    // and 15 % (RMS), the reference cases' rule; computed torque to 0.5 %.
+    // docs/tracking-control.md's results table, read from the guide: the
+    // listing's plant and integrator, the largest and the RMS error of
+    // sliding control and of computed torque at 0 %, 60 % `code` and 60 %
+    // `uniform`. The adaptive sliding runs are chaotic (Q-C1): held to 25 %
+    // (largest) and 15 % (RMS), the reference cases' rule; computed torque
+    // to the printed digits (half a unit of 1e-3 rad).
     let (plant, rk) = (Plant::Code, Integrator::Code);
-    let cases = [
-        (NoiseMode::Code, 0.0, (1.02e-3, 3.87e-4), (0.1282, 0.0467)),
-        (NoiseMode::Code, 0.6, (1.48e-3, 4.74e-4), (0.0781, 0.0277)),
-        (
-            NoiseMode::Uniform,
-            0.6,
-            (1.06e-3, 3.53e-4),
-            (0.1293, 0.0462),
-        ),
-    ];
-    for (mode, noise, (s_max, s_rms), (c_max, c_rms)) in cases {
-        let context = format!("{mode:?} {noise}");
-        let s = errors(sliding(), noise, mode, plant, rk);
-        let c = errors(computed(ControllerModel::Listing), noise, mode, plant, rk);
-        assert!(
-            near(s.0, s_max, 0.25) && near(s.1, s_rms, 0.15),
-            "{context}: sliding {s:?}"
-        );
-        assert!(
-            near(c.0, c_max, 5e-3) && near(c.1, c_rms, 5e-3),
-            "{context}: computed torque {c:?}"
-        );
-        // Sliding beats computed torque in every mode: 53× at 60 % `code`,
-        // 122× at 60 % `uniform`, 125× without noise.
-        assert!(c.0 / s.0 > 40.0, "{context}: ratio {}", c.0 / s.0);
+    let rows = documented_tracking_errors();
+    assert_eq!(rows.len(), 6, "{rows:?}");
+    let mut largest = std::collections::HashMap::new();
+    for (controller, uncertainty, max, rms) in rows {
+        let (noise, mode) = if uncertainty.starts_with("0 %") {
+            (0.0, NoiseMode::Code)
+        } else if uncertainty.contains("`uniform`") {
+            (0.6, NoiseMode::Uniform)
+        } else {
+            (0.6, NoiseMode::Code)
+        };
+        let context = format!("{controller}, {uncertainty}");
+        if controller.starts_with("sliding") {
+            let s = errors(sliding(), noise, mode, plant, rk);
+            assert!(
+                near(s.0, max, 0.25) && near(s.1, rms, 0.15),
+                "{context}: {s:?}"
+            );
+            largest.insert((format!("{noise} {mode:?}"), "sliding"), s.0);
+        } else {
+            let c = errors(computed(ControllerModel::Listing), noise, mode, plant, rk);
+            assert!(
+                (c.0 - max).abs() <= 5e-4 && (c.1 - rms).abs() <= 5e-4,
+                "{context}: {c:?}"
+            );
+            largest.insert((format!("{noise} {mode:?}"), "computed"), c.0);
+        }
+    }
+    // Sliding beats computed torque in every mode (53× at 60 % `code`, 122×
+    // at 60 % `uniform`, 125× without noise).
+    assert_eq!(largest.len(), 6, "one run per row");
+    for ((uncertainty, law), c) in &largest {
+        if *law == "computed" {
+            let s = largest[&(uncertainty.clone(), "sliding")];
+            assert!(c / s > 40.0, "{uncertainty}: ratio {}", c / s);
+        }
     }
 }
 
