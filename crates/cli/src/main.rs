@@ -146,13 +146,17 @@ fn load_scenario(scenario: &str) -> Result<manip_sim::Scenario, Failure> {
     Ok(manip_sim::Scenario::load(path)?)
 }
 
-/// Runs a scenario with a progress bar on stderr when it is a terminal and
-/// the run is long enough to watch; quiet otherwise.
-fn run_with_bar(scenario: &manip_sim::Scenario) -> Result<manip_sim::RunOutput, Failure> {
+/// Runs a scenario into `dir` (its files written as it goes) with a
+/// progress bar on stderr when it is a terminal and the run is long enough
+/// to watch; quiet otherwise.
+fn run_with_bar(
+    scenario: &manip_sim::Scenario,
+    dir: &Path,
+) -> Result<manip_sim::RunOutput, Failure> {
     use std::io::IsTerminal;
     let total = manip_sim::total_steps(scenario);
     if !std::io::stderr().is_terminal() || total < 100_000 {
-        return Ok(manip_sim::run(scenario)?);
+        return Ok(manip_sim::run_into(scenario, dir, &|_, _| {})?);
     }
     let bar = indicatif::ProgressBar::new(total);
     bar.set_style(
@@ -161,7 +165,7 @@ fn run_with_bar(scenario: &manip_sim::Scenario) -> Result<manip_sim::RunOutput, 
             .progress_chars("=> "),
     );
     bar.set_message(scenario.name.clone());
-    let result = manip_sim::run_with_progress(scenario, &|done, _| bar.set_position(done));
+    let result = manip_sim::run_into(scenario, dir, &|done, _| bar.set_position(done));
     bar.finish_and_clear();
     Ok(result?)
 }
@@ -184,8 +188,7 @@ fn run_command(
     let scenario = load_scenario(scenario)?;
     let dir = manip_sim::OutputDir::prepare(out, force)?;
     let write = || -> Result<manip_sim::RunOutput, Failure> {
-        let run = run_with_bar(&scenario)?;
-        manip_sim::write_run(dir.path(), &run)?;
+        let run = run_with_bar(&scenario, dir.path())?;
         manip_sim::write_figures(dir.path(), &manip_sim::figures(&scenario, &run))?;
         Ok(run)
     };
@@ -250,9 +253,8 @@ fn write_demo(staging: &Path, out: &Path, flat_figures: Option<&Path>) -> Result
     let mut entries = Vec::new();
     for b in manip_sim::BUNDLED {
         let scenario = manip_sim::Scenario::from_toml(b.text, Path::new("."))?;
-        let run = manip_sim::run(&scenario)?;
         let folder = staging.join(b.name);
-        manip_sim::write_run(&folder, &run)?;
+        let run = manip_sim::run_into(&scenario, &folder, &|_, _| {})?;
         let figures = manip_sim::figures(&scenario, &run);
         manip_sim::write_figures(&folder, &figures)?;
         if let Some(dir) = flat_figures {

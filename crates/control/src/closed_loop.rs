@@ -49,6 +49,114 @@ pub struct TrackingRecord {
     pub v: Vec<f64>,
 }
 
+/// One control step's row, as the loop hands it to a [`TrackingSink`]
+/// (the quantities of [`TrackingRecord`] at one step).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrackingRow<'a> {
+    /// `t_k` (s).
+    pub t: f64,
+    /// Desired angles (rad).
+    pub q_des: &'a [f64],
+    /// Measured angles (rad).
+    pub q: &'a [f64],
+    /// Measured rates (rad/s).
+    pub dq: &'a [f64],
+    /// Sliding variable (rad/s).
+    pub s: &'a [f64],
+    /// Commanded motor torques (N·m).
+    pub u: &'a [f64],
+    /// Applied motor torques after the uncertainty (N·m).
+    pub u_applied: &'a [f64],
+    /// Boundary layer used (rad/s).
+    pub phi: &'a [f64],
+    /// `V = sᵀ M s`.
+    pub v: f64,
+}
+
+/// Where [`run_tracking_into`] puts each control step's row: a
+/// [`TrackingRecord`] keeps them all; a file writer or a decimating plot
+/// buffer keeps memory flat.
+pub trait TrackingSink {
+    /// Takes the row of control step `step`.
+    ///
+    /// # Errors
+    /// A message saying why the row could not be kept (the loop stops and
+    /// returns [`ControlError::Recording`]).
+    fn record(&mut self, step: usize, row: &TrackingRow<'_>) -> Result<(), String>;
+}
+
+impl TrackingRecord {
+    /// Reserves room for `steps` more rows.
+    pub fn reserve(&mut self, steps: usize) {
+        let n = self.dof;
+        for v in [
+            &mut self.q_des,
+            &mut self.q,
+            &mut self.dq,
+            &mut self.s,
+            &mut self.u,
+            &mut self.u_applied,
+            &mut self.phi,
+        ] {
+            v.reserve(steps.saturating_mul(n));
+        }
+        self.t.reserve(steps);
+        self.v.reserve(steps);
+    }
+
+    /// Number of rows.
+    pub fn len(&self) -> usize {
+        self.t.len()
+    }
+
+    /// Whether no row was recorded.
+    pub fn is_empty(&self) -> bool {
+        self.t.is_empty()
+    }
+
+    /// Row `k`.
+    ///
+    /// # Panics
+    /// If `k >= self.len()`.
+    pub fn row(&self, k: usize) -> TrackingRow<'_> {
+        fn at(v: &[f64], k: usize, n: usize) -> &[f64] {
+            &v[k * n..(k + 1) * n]
+        }
+        let n = self.dof;
+        TrackingRow {
+            t: self.t[k],
+            q_des: at(&self.q_des, k, n),
+            q: at(&self.q, k, n),
+            dq: at(&self.dq, k, n),
+            s: at(&self.s, k, n),
+            u: at(&self.u, k, n),
+            u_applied: at(&self.u_applied, k, n),
+            phi: at(&self.phi, k, n),
+            v: self.v[k],
+        }
+    }
+
+    /// Appends one row.
+    pub fn push(&mut self, row: &TrackingRow<'_>) {
+        self.t.push(row.t);
+        self.q_des.extend_from_slice(row.q_des);
+        self.q.extend_from_slice(row.q);
+        self.dq.extend_from_slice(row.dq);
+        self.s.extend_from_slice(row.s);
+        self.u.extend_from_slice(row.u);
+        self.u_applied.extend_from_slice(row.u_applied);
+        self.phi.extend_from_slice(row.phi);
+        self.v.push(row.v);
+    }
+}
+
+impl TrackingSink for TrackingRecord {
+    fn record(&mut self, _step: usize, row: &TrackingRow<'_>) -> Result<(), String> {
+        self.push(row);
+        Ok(())
+    }
+}
+
 /// Error statistics of a run (over all steps, before each step).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrackingSummary {
@@ -130,6 +238,42 @@ pub fn run_tracking_with<C: TrackingController>(
     dq0: Option<&[f64]>,
     settings: &TrackingSettings,
 ) -> Result<(TrackingRecord, TrackingSummary), ControlError> {
+    let mut record = TrackingRecord {
+        dof: model.dof(),
+        ..TrackingRecord::default()
+    };
+    record.reserve(settings.steps.min(100_000));
+    let summary = run_tracking_into(
+        model,
+        controller,
+        uncertainty,
+        desired,
+        q0,
+        dq0,
+        settings,
+        &mut record,
+    )?;
+    Ok((record, summary))
+}
+
+/// [`run_tracking_with`], handing every row to `sink` as it is produced
+/// instead of keeping them: memory stays flat in the number of steps (a
+/// sink that writes a CSV file, or that keeps every k-th row for a plot).
+///
+/// # Errors
+/// As [`run_tracking`], and [`ControlError::Recording`] when `sink`
+/// refuses a row (the loop stops there).
+#[allow(clippy::too_many_arguments)]
+pub fn run_tracking_into<C: TrackingController>(
+    model: &GearedPlanarModel,
+    controller: &mut C,
+    uncertainty: &mut ActuatorUncertainty,
+    desired: &DesiredFn<'_>,
+    q0: Option<&[f64]>,
+    dq0: Option<&[f64]>,
+    settings: &TrackingSettings,
+    sink: &mut dyn TrackingSink,
+) -> Result<TrackingSummary, ControlError> {
     let n = model.dof();
     let dt = settings.dt;
     if !(dt.is_finite() && dt > 0.0) {
@@ -163,24 +307,6 @@ pub fn run_tracking_with<C: TrackingController>(
     let (mut q, mut dq) = (q0, dq0);
     let mut applied = vec![0.0; n];
     let steps = settings.steps;
-    let mut record = TrackingRecord {
-        dof: n,
-        ..TrackingRecord::default()
-    };
-    for v in [
-        &mut record.q_des,
-        &mut record.q,
-        &mut record.dq,
-        &mut record.s,
-        &mut record.u,
-        &mut record.u_applied,
-        &mut record.phi,
-    ] {
-        v.reserve(steps.min(100_000).saturating_mul(n));
-    }
-    // Room for the first steps; a long run grows as it goes.
-    record.t.reserve(steps.min(100_000));
-    record.v.reserve(steps.min(100_000));
     let mut max_abs = vec![0.0f64; n];
     let mut sum_sq = vec![0.0f64; n];
     for k in 0..steps {
@@ -201,15 +327,19 @@ pub fn run_tracking_with<C: TrackingController>(
             dt,
         );
         uncertainty.apply(u, &mut applied);
-        record.t.push(t);
-        record.q_des.extend_from_slice(&qd);
-        record.q.extend_from_slice(&q);
-        record.dq.extend_from_slice(&dq);
-        record.s.extend_from_slice(controller.sliding_variable());
-        record.u.extend_from_slice(controller.motor_torques());
-        record.u_applied.extend_from_slice(&applied);
-        record.phi.extend_from_slice(controller.boundary_layer());
-        record.v.push(controller.lyapunov());
+        let row = TrackingRow {
+            t,
+            q_des: &qd,
+            q: &q,
+            dq: &dq,
+            s: controller.sliding_variable(),
+            u: controller.motor_torques(),
+            u_applied: &applied,
+            phi: controller.boundary_layer(),
+            v: controller.lyapunov(),
+        };
+        sink.record(k, &row)
+            .map_err(|message| ControlError::Recording { step: k, message })?;
         for i in 0..n {
             let e = q[i] - qd[i];
             max_abs[i] = max_abs[i].max(e.abs());
@@ -236,5 +366,5 @@ pub fn run_tracking_with<C: TrackingController>(
         max_abs_error: max_abs,
         rms_error: rms,
     };
-    Ok((record, summary))
+    Ok(summary)
 }

@@ -51,13 +51,22 @@ pub enum ControlError {
         #[source]
         source: manip_dynamics::DynamicsError,
     },
+    /// The sink given to `run_tracking_into` could not keep a row (a
+    /// file that could not be written).
+    #[error("control step {step}: the row could not be recorded: {message}")]
+    Recording {
+        /// The control step.
+        step: usize,
+        /// What the sink said.
+        message: String,
+    },
 }
 
 impl ControlError {
     /// The control step a closed-loop failure happened at.
     pub fn step(&self) -> Option<usize> {
         match self {
-            ControlError::Step { step, .. } => Some(*step),
+            ControlError::Step { step, .. } | ControlError::Recording { step, .. } => Some(*step),
             _ => None,
         }
     }

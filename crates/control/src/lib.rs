@@ -34,7 +34,8 @@ mod trajectory;
 mod uncertainty;
 
 pub use closed_loop::{
-    TrackingRecord, TrackingSettings, TrackingSummary, run_tracking, run_tracking_with,
+    TrackingRecord, TrackingRow, TrackingSettings, TrackingSink, TrackingSummary, run_tracking,
+    run_tracking_into, run_tracking_with,
 };
 pub use controller::{
     ControlLaw, Controller, ControllerModel, Desired, TrackingController, sat_over,

@@ -108,8 +108,24 @@ impl SampledTrajectory {
             ddq.fill(0.0);
             return;
         }
-        let w = x - k as f64;
-        let (a, b) = (row(k), row(k + 1));
+        SampledTrajectory::blend(row(k), row(k + 1), x - k as f64, q, dq, ddq);
+    }
+
+    /// The sample a fraction `w` of the way from sample `a` to sample `b`
+    /// (each `q`, `q̇`, `q̈` in a row of `3·dof` values), as
+    /// [`sample`](Self::sample) computes it between two samples: for a
+    /// caller that keeps only the two samples around `t` (a plan read back
+    /// from a file as time goes on).
+    ///
+    /// # Panics
+    /// If `a` or `b` is not `3·q.len()` long, or `dq`, `ddq` not as long
+    /// as `q`.
+    pub fn blend(a: &[f64], b: &[f64], w: f64, q: &mut [f64], dq: &mut [f64], ddq: &mut [f64]) {
+        let n = q.len();
+        assert!(
+            a.len() == 3 * n && b.len() == 3 * n && dq.len() == n && ddq.len() == n,
+            "blend: rows of 3·{n} values and outputs of {n}"
+        );
         for i in 0..n {
             q[i] = a[i] + w * (b[i] - a[i]);
             dq[i] = a[n + i] + w * (b[n + i] - a[n + i]);

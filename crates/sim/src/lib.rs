@@ -4,7 +4,8 @@
 //! obstacles, and a planner; [`Scenario::from_toml`] validates it with errors
 //! that name the key, the line and the column; [`run`] steps the planner and
 //! records every step; [`write_run`] writes `trajectory.csv` and
-//! `summary.json`.
+//! `summary.json`. [`run_into`] writes the same files as the run goes, in
+//! memory that does not grow with the steps (what `manip run` does).
 //!
 //! ```
 //! let text = manip_sim::bundled("thesis-pi-corrected").unwrap().text;
@@ -28,7 +29,8 @@ pub use output::{
     summary_json, tracking_csv, trajectory_csv, write_figures, write_run,
 };
 pub use run::{
-    ArmRun, RunOutput, Summary, TrackingRun, Trajectory, run, run_with_progress, total_steps,
+    ArmRun, FIGURE_ROWS, RunOutput, Summary, TrackingRun, Trajectory, run, run_into,
+    run_with_progress, total_steps,
 };
 pub use scenario::file::ScenarioFile;
 pub use scenario::tracking::{DesiredChoice, TrackingSetup};

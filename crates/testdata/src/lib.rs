@@ -99,8 +99,9 @@ pub fn check_field(case: &Value, field: &str, actual: &[f64]) {
     assert_all_close(id, field, actual, &expected, tolerance(case, field));
 }
 
-/// A global allocator that counts allocations per thread and forwards to the
-/// system allocator, for the "allocates nothing in the loop" tests:
+/// A global allocator that counts allocations and the bytes held per thread
+/// and forwards to the system allocator, for the "allocates nothing in the
+/// loop" and "memory stays flat" tests:
 ///
 /// ```ignore
 /// #[global_allocator]
@@ -113,6 +114,37 @@ pub struct CountingAllocator;
 
 thread_local! {
     static ALLOCATIONS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+    /// Bytes this thread allocated minus the bytes it freed.
+    /// (Memory freed here that another thread allocated counts as 0 below.)
+    static LIVE: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+    /// The largest `LIVE` since the last [`reset_peak_bytes`].
+    static PEAK: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+}
+
+/// Adds `grown` bytes to the bytes held and takes `freed` away.
+fn held(grown: usize, freed: usize) {
+    let live = LIVE.with(|c| {
+        c.set(c.get().saturating_add(grown).saturating_sub(freed));
+        c.get()
+    });
+    PEAK.with(|p| p.set(p.get().max(live)));
+}
+
+/// Heap bytes this thread holds (allocated minus freed by it), when
+/// [`CountingAllocator`] is the global allocator.
+pub fn live_bytes() -> usize {
+    LIVE.with(std::cell::Cell::get)
+}
+
+/// The most heap bytes this thread held since the last
+/// [`reset_peak_bytes`].
+pub fn peak_bytes() -> usize {
+    PEAK.with(std::cell::Cell::get)
+}
+
+/// Starts a new peak at the bytes held now.
+pub fn reset_peak_bytes() {
+    PEAK.with(|p| p.set(live_bytes()));
 }
 
 /// Allocations (and reallocations) made by this thread so far, when
@@ -127,13 +159,16 @@ pub fn allocations() -> usize {
 unsafe impl std::alloc::GlobalAlloc for CountingAllocator {
     unsafe fn alloc(&self, layout: std::alloc::Layout) -> *mut u8 {
         ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        held(layout.size(), 0);
         unsafe { std::alloc::System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: std::alloc::Layout) {
+        held(0, layout.size());
         unsafe { std::alloc::System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: std::alloc::Layout, new_size: usize) -> *mut u8 {
         ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        held(new_size, layout.size());
         unsafe { std::alloc::System.realloc(ptr, layout, new_size) }
     }
 }

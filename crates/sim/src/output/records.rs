@@ -1,36 +1,20 @@
 //! Writing a run: `trajectory.csv` (one per arm for dual-arm scenarios) and
 //! `summary.json`, numbers at full round-trip precision.
 
-use std::fmt::Write as _;
 use std::path::Path;
 
+use super::csv_rows::{push_tracking_row, push_trajectory_row, tracking_header};
 use crate::error::ScenarioError;
-use crate::run::{RunOutput, Trajectory};
-
-/// A number as text that parses back to the same `f64` (`inf`, `-inf`, `NaN`
-/// for the non-finite values).
-fn number(x: f64) -> String {
-    format!("{x:?}")
-}
+use crate::run::{RunOutput, Trajectory, trajectory_file};
 
 /// The CSV text of a trajectory.
 pub fn trajectory_csv(trajectory: &Trajectory) -> String {
     let mut out = String::with_capacity(trajectory.values.len() * 20);
     out.push_str(&trajectory.columns.join(","));
     out.push('\n');
-    let link_column = trajectory.columns.iter().position(|c| c == "nearest_link");
+    let link_column = trajectory.link_column();
     for r in 0..trajectory.rows() {
-        for (c, v) in trajectory.row(r).iter().enumerate() {
-            if c > 0 {
-                out.push(',');
-            }
-            if Some(c) == link_column {
-                let _ = write!(out, "{}", *v as i64);
-            } else {
-                out.push_str(&number(*v));
-            }
-        }
-        out.push('\n');
+        push_trajectory_row(&mut out, trajectory.row(r), link_column);
     }
     out
 }
@@ -113,7 +97,8 @@ fn write(path: &Path, text: &str) -> Result<(), ScenarioError> {
     })
 }
 
-/// Writes the run's files into `dir` (created if needed).
+/// Writes the run's files into `dir` (created if needed): the rows of a
+/// run from [`run`](crate::run) and its `summary.json`.
 ///
 /// # Errors
 /// [`ScenarioError::Io`] naming the file that could not be written.
@@ -122,22 +107,20 @@ pub fn write_run(dir: &Path, run: &RunOutput) -> Result<(), ScenarioError> {
         path: dir.display().to_string(),
         message: e.to_string(),
     })?;
-    if run.arms.len() == 1 {
+    for (k, arm) in run.arms.iter().enumerate() {
         write(
-            &dir.join("trajectory.csv"),
-            &trajectory_csv(&run.arms[0].trajectory),
+            &dir.join(trajectory_file(k, run.arms.len())),
+            &trajectory_csv(&arm.trajectory),
         )?;
-    } else {
-        for (i, arm) in run.arms.iter().enumerate() {
-            write(
-                &dir.join(format!("trajectory-arm{i}.csv")),
-                &trajectory_csv(&arm.trajectory),
-            )?;
-        }
     }
     if let Some(t) = &run.tracking {
         write(&dir.join("tracking.csv"), &tracking_csv(&t.record))?;
     }
+    write_summary(dir, run)
+}
+
+/// Writes `summary.json` into `dir`.
+pub(crate) fn write_summary(dir: &Path, run: &RunOutput) -> Result<(), ScenarioError> {
     let json = serde_json::to_string_pretty(&summary_json(run)).unwrap_or_default();
     write(&dir.join("summary.json"), &(json + "\n"))
 }
@@ -145,33 +128,9 @@ pub fn write_run(dir: &Path, run: &RunOutput) -> Result<(), ScenarioError> {
 /// The CSV text of a tracking record (docs/scenario-format.md `tracking.csv`).
 pub fn tracking_csv(record: &manip_control::TrackingRecord) -> String {
     let n = record.dof;
-    let groups: [(&str, &Vec<f64>); 7] = [
-        ("q_des", &record.q_des),
-        ("q", &record.q),
-        ("dq", &record.dq),
-        ("s", &record.s),
-        ("u", &record.u),
-        ("u_applied", &record.u_applied),
-        ("phi", &record.phi),
-    ];
-    let mut header = vec!["t".to_owned()];
-    for (name, _) in &groups {
-        header.extend((0..n).map(|i| format!("{name}{i}")));
-    }
-    header.push("V".to_owned());
-    let mut out = header.join(",");
-    out.push('\n');
-    for k in 0..record.t.len() {
-        out.push_str(&number(record.t[k]));
-        for (_, values) in &groups {
-            for v in &values[k * n..(k + 1) * n] {
-                out.push(',');
-                out.push_str(&number(*v));
-            }
-        }
-        out.push(',');
-        out.push_str(&number(record.v[k]));
-        out.push('\n');
+    let mut out = tracking_header(n);
+    for k in 0..record.len() {
+        push_tracking_row(&mut out, &record.row(k));
     }
     out
 }

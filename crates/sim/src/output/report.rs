@@ -112,7 +112,7 @@ fn arm_snapshots(
     let _ = writeln!(
         out,
         r##"<rect width="440" height="470" fill="#ffffff"/><text x="220" y="18" font-size="13" text-anchor="middle">The arm every {} steps; tip path (blue)</text><text x="220" y="34" font-size="11" text-anchor="middle">obstacles red, goal green</text>"##,
-        (rows / 8).max(1)
+        (rows / 8).max(1) * trajectory.stride
     );
     for (k, frame) in frames.iter().enumerate() {
         let shade = 200 - 150 * k / frames.len().max(1);

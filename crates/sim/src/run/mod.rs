@@ -1,9 +1,13 @@
 //! Running a scenario: environment → planner → recorder.
 
+use std::path::Path;
 use std::time::Instant;
 
+mod plan_file;
 mod recorder;
+mod thinning;
 mod tracking;
+mod tracking_recorder;
 mod trajectory;
 
 use manip_kinematics::{ArmModel, SpatialChain};
@@ -16,13 +20,18 @@ use crate::error::{RunFailure, ScenarioError};
 use crate::scenario::{ArmSetup, PlannerChoice, Scenario, ScenarioArm};
 pub use recorder::{ArmRun, Summary};
 use recorder::{Progress, Recorder};
+pub use thinning::FIGURE_ROWS;
+use tracking::PlanSource;
 pub use trajectory::Trajectory;
 
 /// What a tracking run produced.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TrackingRun {
-    /// Every control step.
+    /// Every control step, or for a run streamed to its files
+    /// ([`run_into`]) every `stride`-th step and the last.
     pub record: manip_control::TrackingRecord,
+    /// Control steps between consecutive rows of `record` (1: every step).
+    pub stride: usize,
     /// Error statistics.
     pub summary: manip_control::TrackingSummary,
     /// Control steps.
@@ -57,7 +66,9 @@ pub fn total_steps(scenario: &Scenario) -> u64 {
     (planning + tracking) as u64
 }
 
-/// Runs a scenario.
+/// Runs a scenario, keeping every row in memory: for library callers and
+/// runs of moderate length ([`run_into`] streams a run of any length to its
+/// files).
 ///
 /// # Errors
 /// [`ScenarioError::Run`] if a planner step fails (non-finite rates).
@@ -75,6 +86,55 @@ pub fn run_with_progress(
     scenario: &Scenario,
     progress: &dyn Fn(u64, u64),
 ) -> Result<RunOutput, ScenarioError> {
+    run_recording(scenario, None, progress)
+}
+
+/// Runs a scenario and writes its files into `dir` (created if needed) as
+/// it goes: every row of `trajectory.csv` (`trajectory-arm0.csv`,
+/// `trajectory-arm1.csv` for two arms) and `tracking.csv` is written when
+/// it is produced, and `summary.json` at the end, the same text
+/// [`write_run`](crate::write_run) writes for [`run`]'s output. A plan is
+/// tracked by reading it back from its file, so memory stays flat however
+/// many steps the scenario takes.
+///
+/// The returned run keeps at most [`FIGURE_ROWS`] rows per arm and of the
+/// tracking run (every `stride`-th step and the last), for
+/// [`figures`](crate::figures); its summaries cover every step.
+///
+/// # Errors
+/// As [`run`], and [`ScenarioError::Io`] naming a file that could not be
+/// written or read back. The files written until then stay in `dir`
+/// (an [`OutputDir`](crate::OutputDir) discards them).
+pub fn run_into(
+    scenario: &Scenario,
+    dir: &Path,
+    progress: &dyn Fn(u64, u64),
+) -> Result<RunOutput, ScenarioError> {
+    std::fs::create_dir_all(dir).map_err(|e| ScenarioError::Io {
+        path: dir.display().to_string(),
+        message: e.to_string(),
+    })?;
+    let run = run_recording(scenario, Some(dir), progress)?;
+    crate::output::write_summary(dir, &run)?;
+    Ok(run)
+}
+
+/// The file name of arm `k`'s trajectory in a run of `arms` planned arms.
+pub(crate) fn trajectory_file(k: usize, arms: usize) -> String {
+    if arms == 1 {
+        "trajectory.csv".to_owned()
+    } else {
+        format!("trajectory-arm{k}.csv")
+    }
+}
+
+/// Runs a scenario, every row kept in memory (`dir` = `None`) or streamed
+/// into `dir`.
+fn run_recording(
+    scenario: &Scenario,
+    dir: Option<&Path>,
+    progress: &dyn Fn(u64, u64),
+) -> Result<RunOutput, ScenarioError> {
     let counter = Progress {
         done: std::cell::Cell::new(0),
         report: progress,
@@ -82,19 +142,35 @@ pub fn run_with_progress(
     };
     let arms = match scenario.arms.len() {
         0 => Vec::new(),
-        2 => run_dual(scenario, &counter)?,
-        _ => vec![run_single(&scenario.name, &scenario.arms[0], &counter)?],
+        2 => run_dual(scenario, dir, &counter)?,
+        _ => vec![run_single(
+            &scenario.name,
+            &scenario.arms[0],
+            dir,
+            &counter,
+        )?],
     };
     let tracking = match &scenario.tracking {
         None => None,
         Some(setup) => {
             let start = Instant::now();
-            let plan = arms.first().map(|a| (&a.trajectory, scenario.arms[0].dt));
-            let (record, summary) = tracking::run_tracking(setup, plan)?;
+            let plan_file = dir.map(|d| d.join(trajectory_file(0, arms.len())));
+            let plan = match (arms.first(), &plan_file) {
+                (None, _) => None,
+                (Some(a), None) => Some(PlanSource::Rows(&a.trajectory, scenario.arms[0].dt)),
+                (Some(_), Some(path)) => Some(PlanSource::File(
+                    path,
+                    scenario.arms[0].dt,
+                    scenario.arms[0].steps,
+                )),
+            };
+            let file = dir.map(|d| d.join("tracking.csv"));
+            let tracked = tracking::run_tracking(setup, plan, file.as_deref())?;
             counter.advance(setup.settings.steps as u64);
             Some(TrackingRun {
-                record,
-                summary,
+                record: tracked.record,
+                stride: tracked.stride,
+                summary: tracked.summary,
                 steps: setup.settings.steps,
                 wall_seconds: start.elapsed().as_secs_f64(),
             })
@@ -201,6 +277,7 @@ fn drive<const D: usize>(
     name: &str,
     planner: &mut dyn Planner<D>,
     setups: &[&ArmSetup],
+    dir: Option<&Path>,
     progress: &Progress<'_>,
 ) -> Result<Vec<ArmRun>, ScenarioError> {
     let start = Instant::now();
@@ -209,8 +286,14 @@ fn drive<const D: usize>(
         .map(|s| environment::<D>(s))
         .collect::<Result<Vec<_>, _>>()?;
     let mut states: Vec<PlannerState> = setups.iter().map(|s| s.initial.clone()).collect();
-    let mut recorders: Vec<Recorder<'_>> =
-        setups.iter().map(|s| Recorder::new(s, progress)).collect();
+    let files: Vec<Option<std::path::PathBuf>> = (0..setups.len())
+        .map(|k| dir.map(|d| d.join(trajectory_file(k, setups.len()))))
+        .collect();
+    let mut recorders = setups
+        .iter()
+        .zip(&files)
+        .map(|(s, file)| Recorder::new(s, progress, file.as_deref()))
+        .collect::<Result<Vec<_>, _>>()?;
     let (dt, steps) = (setups[0].dt, setups[0].steps);
     check_start_within_limits(setups)?;
     for n in 0..steps {
@@ -226,19 +309,20 @@ fn drive<const D: usize>(
         }
         check_finite_state(n, &states, reports)?;
         for (k, report) in reports.iter().enumerate() {
-            recorders[k].record(&setups[k].arm, t, &states[k], report);
+            recorders[k].record(&setups[k].arm, t, &states[k], report)?;
         }
     }
     let seconds = start.elapsed().as_secs_f64();
-    Ok(recorders
+    recorders
         .into_iter()
         .map(|r| r.finish(name, steps, seconds))
-        .collect())
+        .collect()
 }
 
 fn run_single(
     name: &str,
     setup: &ArmSetup,
+    dir: Option<&Path>,
     progress: &Progress<'_>,
 ) -> Result<ArmRun, ScenarioError> {
     let dt = setup.dt;
@@ -247,30 +331,34 @@ fn run_single(
         (ScenarioArm::Planar(arm), PlannerChoice::PseudoInverse(gains, options)) => {
             let mut planner = PseudoInversePlanner::new(arm, *gains, options.clone(), dt)
                 .map_err(run_error(0))?;
-            drive::<2>(name, &mut planner, &setups, progress)?
+            drive::<2>(name, &mut planner, &setups, dir, progress)?
         }
         (ScenarioArm::Planar(arm), PlannerChoice::SteepestDescent(gains, options)) => {
             let mut planner =
                 SteepestDescentPlanner::new(arm, *gains, *options, dt).map_err(run_error(0))?;
-            drive::<2>(name, &mut planner, &setups, progress)?
+            drive::<2>(name, &mut planner, &setups, dir, progress)?
         }
         (ScenarioArm::Spatial(arm, radius), PlannerChoice::PseudoInverse(gains, options)) => {
             let mut planner = PseudoInversePlanner::new(arm, *gains, options.clone(), dt)
                 .and_then(|p| p.with_link_radii(&link_radii(arm, *radius)))
                 .map_err(run_error(0))?;
-            drive::<3>(name, &mut planner, &setups, progress)?
+            drive::<3>(name, &mut planner, &setups, dir, progress)?
         }
         (ScenarioArm::Spatial(arm, radius), PlannerChoice::SteepestDescent(gains, options)) => {
             let mut planner = SteepestDescentPlanner::new(arm, *gains, *options, dt)
                 .and_then(|p| p.with_link_radii(&link_radii(arm, *radius)))
                 .map_err(run_error(0))?;
-            drive::<3>(name, &mut planner, &setups, progress)?
+            drive::<3>(name, &mut planner, &setups, dir, progress)?
         }
     };
     Ok(runs.remove(0))
 }
 
-fn run_dual(scenario: &Scenario, progress: &Progress<'_>) -> Result<Vec<ArmRun>, ScenarioError> {
+fn run_dual(
+    scenario: &Scenario,
+    dir: Option<&Path>,
+    progress: &Progress<'_>,
+) -> Result<Vec<ArmRun>, ScenarioError> {
     let mut planners = Vec::new();
     for setup in &scenario.arms {
         let (ScenarioArm::Planar(arm), PlannerChoice::PseudoInverse(gains, options)) =
@@ -291,5 +379,5 @@ fn run_dual(scenario: &Scenario, progress: &Progress<'_>) -> Result<Vec<ArmRun>,
         .map_err(|_| ScenarioError::invalid("arms", "a dual-arm scenario has exactly 2 arms"))?;
     let mut dual = DualArmPlanner::new(pair, scenario.points_per_link).map_err(run_error(0))?;
     let setups: Vec<&ArmSetup> = scenario.arms.iter().collect();
-    drive::<2>(&scenario.name, &mut dual, &setups, progress)
+    drive::<2>(&scenario.name, &mut dual, &setups, dir, progress)
 }

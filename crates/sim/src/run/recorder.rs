@@ -1,9 +1,14 @@
 //! Recording a run: the trajectory rows and the summary's running extremes,
 //! step by step.
 
+use std::path::Path;
+
 use manip_planning::{PlannerState, PseudoInverseOptions, StepReport, TaskResolver};
 
 use super::Trajectory;
+use super::thinning::{FIGURE_ROWS, Thinning, drop_odd_rows};
+use crate::error::ScenarioError;
+use crate::output::{CsvFile, push_trajectory_row};
 use crate::scenario::{ArmSetup, PlannerChoice, ScenarioArm};
 
 /// The summary of one arm's run (docs/scenario-format.md `summary.json`).
@@ -40,12 +45,22 @@ pub struct ArmRun {
     pub summary: Summary,
 }
 
-/// Accumulates the summary while recording.
+/// Records one arm: every row to its CSV file when the run is streamed,
+/// the rows that [`Thinning`] keeps in memory, and the summary's running
+/// extremes.
 pub(super) struct Recorder<'a> {
     progress: &'a Progress<'a>,
     /// Whether the trajectory has determinant columns.
     dets: bool,
     trajectory: Trajectory,
+    thinning: Thinning,
+    csv: Option<CsvFile>,
+    /// The row of the last step, built in place every step.
+    row: Vec<f64>,
+    /// Steps recorded so far.
+    step: usize,
+    /// Whether the last step's row is among the kept ones.
+    last_kept: bool,
     min_goal: f64,
     min_clearance: f64,
     max_rate: f64,
@@ -54,7 +69,13 @@ pub(super) struct Recorder<'a> {
 }
 
 impl<'a> Recorder<'a> {
-    pub(super) fn new(setup: &ArmSetup, progress: &'a Progress<'a>) -> Recorder<'a> {
+    /// A recorder of `setup`'s arm that keeps every row in memory, or with
+    /// `file` writes every row there and keeps at most [`FIGURE_ROWS`].
+    pub(super) fn new(
+        setup: &ArmSetup,
+        progress: &'a Progress<'a>,
+        file: Option<&Path>,
+    ) -> Result<Recorder<'a>, ScenarioError> {
         let dets = matches!(
             &setup.planner,
             PlannerChoice::PseudoInverse(
@@ -65,16 +86,30 @@ impl<'a> Recorder<'a> {
                 }
             )
         );
-        Recorder {
+        let (thinning, rows) = match file {
+            None => (Thinning::every_step(), setup.steps),
+            Some(_) => (Thinning::at_most(FIGURE_ROWS), FIGURE_ROWS),
+        };
+        let trajectory = Trajectory::new(setup.arm.dof(), dets, rows);
+        let csv = match file {
+            None => None,
+            Some(path) => Some(CsvFile::create(path, &trajectory.header())?),
+        };
+        Ok(Recorder {
             progress,
             dets,
-            trajectory: Trajectory::new(setup.arm.dof(), dets, setup.steps),
+            row: Vec::with_capacity(trajectory.columns.len()),
+            trajectory,
+            thinning,
+            csv,
+            step: 0,
+            last_kept: false,
             min_goal: f64::INFINITY,
             min_clearance: f64::INFINITY,
             max_rate: 0.0,
             max_violation: 0.0,
             last_goal: f64::NAN,
-        }
+        })
     }
 
     pub(super) fn record(
@@ -83,9 +118,10 @@ impl<'a> Recorder<'a> {
         t: f64,
         state: &PlannerState,
         report: &StepReport,
-    ) {
+    ) -> Result<(), ScenarioError> {
         self.progress.advance(1);
-        let v = &mut self.trajectory.values;
+        let v = &mut self.row;
+        v.clear();
         v.push(t);
         v.extend_from_slice(&state.q);
         v.extend_from_slice(&state.dq);
@@ -99,15 +135,41 @@ impl<'a> Recorder<'a> {
         if let (true, Some(d)) = (self.dets, report.determinants) {
             v.extend_from_slice(&d);
         }
+        if let Some(csv) = &mut self.csv {
+            let link = self.trajectory.link_column();
+            csv.write_line(|line| push_trajectory_row(line, &self.row, link))?;
+        }
+        self.last_kept = self.thinning.keeps(self.step);
+        if self.last_kept {
+            self.trajectory.values.extend_from_slice(&self.row);
+            if self.thinning.full(self.trajectory.rows()) {
+                drop_odd_rows(&mut self.trajectory.values, self.trajectory.columns.len());
+                self.trajectory.stride = self.thinning.stride();
+                self.last_kept = false;
+            }
+        }
+        self.step += 1;
         self.min_goal = self.min_goal.min(report.goal_distance);
         self.min_clearance = self.min_clearance.min(report.clearance);
         self.max_rate = state.dq.iter().fold(self.max_rate, |m, x| m.max(x.abs()));
         self.max_violation = self.max_violation.max(arm.limit_violation(&state.q));
         self.last_goal = report.goal_distance;
+        Ok(())
     }
 
-    pub(super) fn finish(self, name: &str, steps: usize, seconds: f64) -> ArmRun {
-        ArmRun {
+    pub(super) fn finish(
+        mut self,
+        name: &str,
+        steps: usize,
+        seconds: f64,
+    ) -> Result<ArmRun, ScenarioError> {
+        if !self.last_kept && self.step > 0 {
+            self.trajectory.values.extend_from_slice(&self.row);
+        }
+        if let Some(csv) = self.csv {
+            csv.finish()?;
+        }
+        Ok(ArmRun {
             summary: Summary {
                 scenario: name.to_owned(),
                 steps,
@@ -121,7 +183,7 @@ impl<'a> Recorder<'a> {
                 wall_seconds: seconds,
             },
             trajectory: self.trajectory,
-        }
+        })
     }
 }
 

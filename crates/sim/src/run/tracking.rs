@@ -1,74 +1,111 @@
 //! The tracking part of a run: the controller on the plant, tracking a
 //! quintic or the planner's plan.
 
-use manip_control::{ActuatorUncertainty, Controller, TrackingRecord, TrackingSummary};
+use std::path::Path;
+
+use manip_control::{
+    ActuatorUncertainty, ControlError, Controller, Quintic, SampledTrajectory, TrackingRecord,
+    TrackingSummary,
+};
 
 use super::Trajectory;
+use super::plan_file::PlanFile;
+use super::tracking_recorder::TrackingRecorder;
 use crate::error::ScenarioError;
 use crate::scenario::tracking::{DesiredChoice, TrackingSetup, bad};
 
-/// Runs the tracking part; `plan` is the planner's trajectory for
-/// `desired = "plan"` (row-major q, dq, ddq per planner step, and its dt).
-pub(crate) fn run_tracking(
+/// Where the plan of a `desired = "plan"` run comes from.
+pub(super) enum PlanSource<'a> {
+    /// The planner's rows, all of them in memory, `dt` s apart.
+    Rows(&'a Trajectory, f64),
+    /// The planner's `trajectory.csv`, read back as the run goes: `steps`
+    /// rows, `dt` s apart.
+    File(&'a Path, f64, usize),
+}
+
+/// What a tracking run kept: its rows (every `stride`-th step and the last)
+/// and its error statistics.
+pub(super) struct Tracked {
+    pub(super) record: TrackingRecord,
+    pub(super) stride: usize,
+    pub(super) summary: TrackingSummary,
+}
+
+/// The desired trajectory as the tracking run samples it: the quintic, or
+/// the plan (the planner's `q, q̇, q̈` interpolated linearly in time, record
+/// `k` being the plan at `t = k·dt_plan`, held at its last `q` with zero
+/// rates after its end).
+enum Reference<'a> {
+    Quintic(&'a Quintic),
+    Rows(SampledTrajectory),
+    File(PlanFile),
+}
+
+impl Reference<'_> {
+    fn sample(&self, t: f64, q: &mut [f64], dq: &mut [f64], ddq: &mut [f64]) {
+        match self {
+            Reference::Quintic(quintic) => quintic.sample(t, q, dq, ddq),
+            Reference::Rows(rows) => rows.sample(t, q, dq, ddq),
+            Reference::File(file) => file.sample(t, q, dq, ddq),
+        }
+    }
+}
+
+/// Runs the tracking part. `plan` is the planner's trajectory for
+/// `desired = "plan"`; with `file`, every row goes to that CSV file and at
+/// most [`super::FIGURE_ROWS`] are kept.
+pub(super) fn run_tracking(
     setup: &TrackingSetup,
-    plan: Option<(&Trajectory, f64)>,
-) -> Result<(TrackingRecord, TrackingSummary), ScenarioError> {
+    plan: Option<PlanSource<'_>>,
+    file: Option<&Path>,
+) -> Result<Tracked, ScenarioError> {
     let n = setup.model.dof();
     let mut controller = Controller::new(setup.law.clone(), n, setup.lambda)
         .map_err(|e| bad("controller", e.to_string()))?;
     let mut uncertainty = ActuatorUncertainty::new(setup.noise, setup.noise_mode, setup.seed);
-    let quintic = match &setup.desired {
-        DesiredChoice::Quintic(q) => q.clone(),
-        DesiredChoice::Plan => {
-            let (trajectory, dt) = plan.ok_or_else(|| bad("desired", "no plan to track"))?;
-            return run_plan(setup, &mut controller, &mut uncertainty, trajectory, dt);
+    let reference = match (&setup.desired, plan) {
+        (DesiredChoice::Quintic(quintic), _) => Reference::Quintic(quintic),
+        (DesiredChoice::Plan, None) => return Err(bad("desired", "no plan to track")),
+        (DesiredChoice::Plan, Some(PlanSource::Rows(trajectory, dt))) => {
+            Reference::Rows(trajectory.sampled(dt, n)?)
+        }
+        (DesiredChoice::Plan, Some(PlanSource::File(path, dt, steps))) => {
+            Reference::File(PlanFile::open(path, n, dt, steps).map_err(|e| bad("desired", e))?)
         }
     };
-    let (mut q0, mut dq0, mut ddq0) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-    quintic.sample(0.0, &mut q0, &mut dq0, &mut ddq0);
-    let q0 = setup.q0.clone().unwrap_or(q0);
-    let dq0 = setup.dq0.clone().unwrap_or(dq0);
-    manip_control::run_tracking(
+    let desired = |t: f64, q: &mut [f64], dq: &mut [f64], ddq: &mut [f64]| {
+        reference.sample(t, q, dq, ddq);
+    };
+    let plan_file = match &reference {
+        Reference::File(f) => Some(f),
+        _ => None,
+    };
+    let mut recorder = TrackingRecorder::new(n, setup.settings.steps, file, plan_file)?;
+    let result = manip_control::run_tracking_into(
         &setup.model,
         &mut controller,
         &mut uncertainty,
-        &quintic,
-        &q0,
-        &dq0,
-        &setup.settings,
-    )
-    .map_err(tracking_failure)
-}
-
-/// Tracks the plan: the planner's `q, q̇, q̈` interpolated linearly in time
-/// (record `k` is the plan at `t = k·dt_plan`), held at its last `q` with
-/// zero rates after its end.
-fn run_plan(
-    setup: &TrackingSetup,
-    controller: &mut Controller,
-    uncertainty: &mut ActuatorUncertainty,
-    plan: &Trajectory,
-    plan_dt: f64,
-) -> Result<(TrackingRecord, TrackingSummary), ScenarioError> {
-    let plan = plan.sampled(plan_dt, setup.model.dof())?;
-    let sample = |t: f64, q: &mut [f64], dq: &mut [f64], ddq: &mut [f64]| {
-        plan.sample(t, q, dq, ddq);
-    };
-    manip_control::run_tracking_with(
-        &setup.model,
-        controller,
-        uncertainty,
-        &sample,
+        &desired,
         setup.q0.as_deref(),
         setup.dq0.as_deref(),
         &setup.settings,
-    )
-    .map_err(tracking_failure)
+        &mut recorder,
+    );
+    let summary = match result {
+        Ok(summary) => summary,
+        Err(error) => return Err(recorder.take_failure().unwrap_or_else(|| failure(error))),
+    };
+    let (record, stride) = recorder.finish()?;
+    Ok(Tracked {
+        record,
+        stride,
+        summary,
+    })
 }
 
 /// A failed tracking run: the control step it failed at (0 when it failed
 /// before the first).
-fn tracking_failure(error: manip_control::ControlError) -> ScenarioError {
+fn failure(error: ControlError) -> ScenarioError {
     ScenarioError::Run {
         step: error.step().unwrap_or(0),
         source: error.into(),

@@ -4,7 +4,9 @@ use manip_control::SampledTrajectory;
 
 use crate::error::ScenarioError;
 
-/// The recorded trajectory of one arm: one row per planner step.
+/// The recorded trajectory of one arm: one row per planner step, or for a
+/// run streamed to its files ([`crate::run_into`]) every `stride`-th step
+/// and the last.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trajectory {
     /// Column names (docs/scenario-format.md).
@@ -13,10 +15,13 @@ pub struct Trajectory {
     pub values: Vec<f64>,
     /// Number of coordinates.
     pub dof: usize,
+    /// Planner steps between consecutive rows (1: every step); the last row
+    /// is always the last step.
+    pub stride: usize,
 }
 
 impl Trajectory {
-    pub(super) fn new(dof: usize, dets: bool, steps: usize) -> Trajectory {
+    pub(super) fn new(dof: usize, dets: bool, rows: usize) -> Trajectory {
         let mut columns = vec!["t".to_owned()];
         for prefix in ["q", "dq", "ddq"] {
             columns.extend((0..dof).map(|i| format!("{prefix}{i}")));
@@ -31,9 +36,20 @@ impl Trajectory {
         Trajectory {
             columns,
             // Room for the first rows; a long run grows as it goes.
-            values: Vec::with_capacity(width * steps.min(100_000)),
+            values: Vec::with_capacity(width * rows.min(100_000)),
             dof,
+            stride: 1,
         }
+    }
+
+    /// The index of the `nearest_link` column (written as an integer).
+    pub(crate) fn link_column(&self) -> Option<usize> {
+        self.columns.iter().position(|c| c == "nearest_link")
+    }
+
+    /// The CSV header line.
+    pub(crate) fn header(&self) -> String {
+        self.columns.join(",") + "\n"
     }
 
     /// Number of rows.
@@ -58,9 +74,16 @@ impl Trajectory {
     ///
     /// # Errors
     /// [`ScenarioError::Invalid`] (key `tracking.desired`) when the plan is
-    /// empty or its arm has another number of coordinates.
+    /// empty, thinned (`stride` > 1) or its arm has another number of
+    /// coordinates.
     pub fn sampled(&self, dt: f64, dof: usize) -> Result<SampledTrajectory, ScenarioError> {
         let invalid = |message: String| ScenarioError::invalid("tracking.desired", message);
+        if self.stride != 1 {
+            return Err(invalid(format!(
+                "the plan keeps every {}th step only; track the full plan",
+                self.stride
+            )));
+        }
         if self.dof != dof {
             return Err(invalid(format!(
                 "the plan has {} coordinates, the tracking model {dof}",
