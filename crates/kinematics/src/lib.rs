@@ -14,6 +14,7 @@ mod math;
 mod planar_chain;
 mod planar_obstacle;
 mod point_clearance;
+mod segment_pair;
 mod segment_projection;
 mod sin_cos;
 mod spatial_chain;
@@ -45,6 +46,7 @@ pub use math::{Mat3, MatrixViewMut, Pose3, Real, UnitVec3, Vec2, Vec3, VecD};
 pub use planar_chain::{PlanarChain, PlanarWorkspace};
 pub use planar_obstacle::PlanarObstacle;
 pub use point_clearance::{PointClearance, distance_to_points, distance_to_polyline};
+pub use segment_pair::{SegmentPair, closest_points_of_segments};
 pub use segment_projection::{SegmentProjection, project_on_segment};
 #[doc(hidden)] // shared with manip-dynamics (the geared model); not part of the API
 pub use sin_cos::sin_cos;

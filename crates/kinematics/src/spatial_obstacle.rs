@@ -5,9 +5,10 @@ use parry3d_f64::query::{self, ClosestPoints};
 use parry3d_f64::shape::{Ball, Capsule, ConvexPolyhedron, Cuboid, Shape};
 
 use crate::clearance::unit_or_zero;
+use crate::segment_pair::touching_normal;
 use crate::{
     ArmModel, Clearance, KinematicsError, PointClearance, Pose3, ProximityWorkspace, Vec3,
-    project_on_segment,
+    closest_points_of_segments, project_on_segment,
 };
 
 /// The shape of a spatial obstacle, in its own frame.
@@ -152,8 +153,11 @@ impl SpatialObstacle {
     /// Closest points between the capsule of radius `radius` around the
     /// segment `a → b` and this obstacle.
     ///
-    /// Penetration (negative distance) is resolved by parry's EPA, which
-    /// allocates; separated shapes are handled without allocation. A
+    /// A capsule obstacle is handled in closed form (segment distance less
+    /// the radii, also when they overlap or their segments cross). For the
+    /// other shapes, penetration (negative distance) is resolved by parry's
+    /// EPA, which allocates; separated shapes are handled without
+    /// allocation. A
     /// segment end or radius that is not finite gives a NaN distance (and
     /// no query), which the planners refuse as a non-finite result.
     pub fn clearance_to_capsule(
@@ -173,6 +177,9 @@ impl SpatialObstacle {
                 direction: Vec3::zeros(),
                 obstacle: None,
             };
+        }
+        if let SpatialShape::Capsule(obstacle) = &self.shape {
+            return self.capsule_pair(link, a, b, radius, obstacle);
         }
         let capsule = Capsule::new((*a).into(), (*b).into(), radius);
         let identity = Isometry3::identity();
@@ -212,6 +219,41 @@ impl SpatialObstacle {
 }
 
 impl SpatialObstacle {
+    /// Two capsules in closed form: the distance of their segments less
+    /// both radii (negative when they overlap, as deep as the radii reach
+    /// past the segments' distance), along the line of the segments'
+    /// closest points, or normal to both segments where they touch.
+    fn capsule_pair(
+        &self,
+        link: usize,
+        a: &Vec3,
+        b: &Vec3,
+        radius: f64,
+        obstacle: &Capsule,
+    ) -> Clearance<3> {
+        let (c, d) = (
+            (self.world_from_shape * obstacle.segment.a).coords,
+            (self.world_from_shape * obstacle.segment.b).coords,
+        );
+        let pair = closest_points_of_segments(a, b, &c, &d);
+        let between = pair.second - pair.first;
+        let gap = between.norm();
+        let direction = if gap > 0.0 {
+            between / gap
+        } else {
+            touching_normal(&(b - a), &(d - c))
+        };
+        Clearance {
+            distance: gap - radius - obstacle.radius,
+            link,
+            fraction: pair.s,
+            arm_point: pair.first + direction * radius,
+            obstacle_point: pair.second - direction * obstacle.radius,
+            direction,
+            obstacle: None,
+        }
+    }
+
     /// Distance from the point `p` to this solid (negative inside, as deep as
     /// the nearest surface point), with that surface point.
     pub fn clearance_to_point(&self, p: &Vec3) -> (f64, Vec3) {

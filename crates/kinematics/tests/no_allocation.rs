@@ -109,8 +109,8 @@ fn control_loop_queries_do_not_allocate() {
 }
 
 /// The one query that allocates: a link penetrating a box or hull
-/// (parry's EPA finds the penetration depth). A ball, and every separated
-/// shape, allocates nothing; the count per penetrating query is pinned here.
+/// (parry's EPA finds the penetration depth). A ball, a capsule, and every
+/// separated shape, allocate nothing; the count per penetrating query is pinned here.
 #[test]
 fn only_penetration_of_a_non_ball_solid_allocates() {
     let (a, b) = (Vec3::new(-0.5, 0.0, 0.0), Vec3::new(0.5, 0.0, 0.0));
@@ -138,6 +138,12 @@ fn only_penetration_of_a_non_ball_solid_allocates() {
     };
     let (made, distance) = count(&ball);
     assert!(distance < 0.0 && made == 0, "ball: {made} allocations");
+    // A capsule is in closed form, also when the segments cross.
+    let crossing =
+        SpatialObstacle::capsule(Vec3::new(0.0, -0.5, 0.0), Vec3::new(0.0, 0.5, 0.0), 0.05)
+            .unwrap();
+    let (made, distance) = count(&crossing);
+    assert!(distance < 0.0 && made == 0, "capsule: {made} allocations");
     let (made, distance) = count(&apart);
     assert!(
         distance > 0.0 && made == 0,

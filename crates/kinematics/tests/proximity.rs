@@ -5,7 +5,8 @@ mod common;
 use common::strategies::planar_chain_and_q;
 use manip_kinematics::{
     ArmModel, PlanarObstacle, Pose3, ProximityWorkspace, SpatialObstacle, Vec2, Vec3,
-    compute_link_clearances, compute_spatial_link_clearances, project_on_segment,
+    closest_points_of_segments, compute_link_clearances, compute_spatial_link_clearances,
+    project_on_segment,
 };
 use nalgebra::{Rotation3, Translation3};
 use proptest::prelude::*;
@@ -472,5 +473,83 @@ proptest! {
         manip_kinematics::compute_link_clearances_to_points(&arm, &ws, &points, &mut whole);
         prop_assert_eq!(split.clearances(), whole.clearances());
         prop_assert_eq!(split.order(), whole.order());
+    }
+}
+
+fn vec3() -> impl Strategy<Value = Vec3> {
+    (-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64).prop_map(|(x, y, z)| Vec3::new(x, y, z))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    /// A capsule obstacle in closed form: apart, parry's distance and
+    /// witness points on both surfaces; overlapping, the segments' distance less both radii
+    /// and a unit direction.
+    #[test]
+    fn capsule_obstacles_match_parry_apart_and_stay_signed_when_overlapping(
+        (a, b, c, d) in (vec3(), vec3(), vec3(), vec3()),
+        (r, big_r) in (0.0..0.2f64, 0.0..0.3f64),
+    ) {
+        use parry3d_f64::query::{ClosestPoints, closest_points};
+        use parry3d_f64::shape::Capsule;
+        let obstacle = SpatialObstacle::capsule(c, d, big_r).unwrap();
+        let got = obstacle.clearance_to_capsule(2, &a, &b, r);
+        let pair = closest_points_of_segments(&a, &b, &c, &d);
+        let expected = (pair.second - pair.first).norm() - r - big_r;
+        prop_assert!((got.distance - expected).abs() < 1e-12);
+        // The segments' distance: convex along the first segment, so a
+        // ternary search of the point-to-segment distance finds it.
+        let along = |x: f64| project_on_segment(&(a + (b - a) * x), &c, &d).distance;
+        let (mut lo, mut hi) = (0.0, 1.0);
+        for _ in 0..200 {
+            let (m1, m2) = (lo + (hi - lo) / 3.0, hi - (hi - lo) / 3.0);
+            if along(m1) <= along(m2) { hi = m2 } else { lo = m1 }
+        }
+        prop_assert!((along(lo) - (pair.second - pair.first).norm()).abs() < 1e-9);
+        prop_assert!((got.direction.norm() - 1.0).abs() < 1e-12);
+        prop_assert_eq!(got.link, 2);
+        if expected > 1e-6 {
+            let identity = nalgebra::Isometry3::identity();
+            let (arm, other) = (Capsule::new(a.into(), b.into(), r), Capsule::new(c.into(), d.into(), big_r));
+            let Ok(ClosestPoints::WithinMargin(p1, p2)) = closest_points(&identity, &arm, &identity, &other, f64::MAX) else {
+                return Err(TestCaseError::fail("parry: not apart"));
+            };
+            // parry's GJK stops within about 1e-6 m of the true distance
+            // (observed 1.02e-6).
+            prop_assert!(((p2 - p1).norm() - got.distance).abs() < 1e-5);
+            prop_assert!(((got.obstacle_point - got.arm_point).norm() - got.distance).abs() < 1e-12);
+            prop_assert!(((got.arm_point - pair.first).norm() - r).abs() < 1e-12);
+        }
+    }
+}
+
+#[test]
+fn capsules_whose_segments_cross_or_overlap_are_as_deep_as_both_radii() {
+    let (a, b) = (Vec3::new(0.0, -1.0, 0.0), Vec3::new(0.0, 1.0, 0.0));
+    let crossing =
+        SpatialObstacle::capsule(Vec3::new(-1.0, 0.0, 0.0), Vec3::new(1.0, 0.0, 0.0), 0.05)
+            .unwrap();
+    let along = SpatialObstacle::capsule(Vec3::new(0.0, -0.5, 0.0), Vec3::new(0.0, 0.5, 0.0), 0.05)
+        .unwrap();
+    for (obstacle, normal) in [(&crossing, Vec3::z()), (&along, Vec3::zeros())] {
+        let c = obstacle.clearance_to_capsule(0, &a, &b, 0.02);
+        assert!((c.distance + 0.07).abs() < 1e-15, "{}", c.distance);
+        assert!((c.direction.norm() - 1.0).abs() < 1e-15 && c.direction.y.abs() < 1e-15);
+        if normal != Vec3::zeros() {
+            assert!(
+                (c.direction.cross(&normal)).norm() < 1e-15,
+                "{:?}",
+                c.direction
+            );
+        }
+        // Moving the arm by the depth along the direction's opposite separates them.
+        let shift = -c.direction * (0.07 + 1e-9);
+        let apart = obstacle.clearance_to_capsule(0, &(a + shift), &(b + shift), 0.02);
+        assert!(
+            apart.distance > 0.0 && apart.distance < 1e-8,
+            "{}",
+            apart.distance
+        );
     }
 }
