@@ -1,6 +1,7 @@
 #![doc = include_str!("../README.md")]
 #![warn(missing_docs)]
 
+mod active_set;
 mod avoidance_task;
 mod dense;
 mod dual_arm;
@@ -31,6 +32,9 @@ mod task_priority;
 #[cfg(test)]
 mod test_random;
 
+pub use active_set::{
+    HierarchicalQp, HqpLevel, HqpLevelReport, HqpRelaxation, HqpReport, HqpSettings,
+};
 pub use avoidance_task::AvoidanceTask;
 pub use dual_arm::{
     DualArmPlanner, MAX_POINTS_PER_LINK, arm_as_obstacle_points, obstacle_point_count,
