@@ -3,19 +3,45 @@
 //! - `planar8/qp_two_levels`: the thesis 8-link arm mid-run (limits-qp
 //!   scenario), end-effector level + avoidance level, joint position and
 //!   velocity limits, velocity dampers on the three nearest links; one whole
-//!   planner step.
+//!   planner step, active-set backend (the default).
 //! - `panda/qp_two_levels`: the Panda reaching beside a ball, the same
-//!   levels and limits; one whole planner step.
+//!   levels and limits; one whole planner step, active-set backend.
+//! - `…/qp_two_levels_clarabel`: the same steps with the clarabel backend.
+//! - `panda/qp_four_levels`: the Panda's kinematics, clearances, tasks and
+//!   limits and one active-set solve of four levels: tip pose (6 rows),
+//!   avoidance (3), posture (7), joint centring (7), under joint position and
+//!   velocity limits and dampers on the three nearest links.
 #![allow(missing_docs)]
 
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use manip_kinematics::{JointLimits, PlanarChain, SpatialObstacle, Vec2, Vec3};
-use manip_planning::{
-    InverseMethod, PlannerState, PseudoInverseGains, PseudoInverseOptions, PseudoInversePlanner,
-    QpOptions, TaskResolver,
+use manip_kinematics::{
+    ArmModel, JointLimits, PlanarChain, Pose3, ProximityWorkspace, SpatialObstacle, Vec2, Vec3,
+    compute_spatial_link_clearances,
 };
+use manip_planning::{
+    AvoidanceTask, CollisionDampers, FrameTask, InverseMethod, JointCenteringTask, JointLimitRates,
+    LimitRows, PlannerState, PostureTask, PseudoInverseGains, PseudoInverseOptions,
+    PseudoInversePlanner, QpBackend, QpOptions, QpResolver, QpSettings, RateIntegration, Task,
+    TaskResolver, TaskRows,
+};
+use nalgebra::{DMatrix, Rotation3, Translation3};
+
+fn with_backend(backend: QpBackend) -> QpOptions {
+    QpOptions {
+        resolver: QpSettings {
+            backend,
+            ..QpSettings::default()
+        },
+        ..QpOptions::default()
+    }
+}
+
+const BACKENDS: [(&str, QpBackend); 2] = [
+    ("", QpBackend::ActiveSet),
+    ("_clarabel", QpBackend::Clarabel),
+];
 
 const GAINS: PseudoInverseGains = PseudoInverseGains::THESIS_REFERENCE;
 
@@ -35,33 +61,35 @@ fn limited_8link() -> PlanarChain {
 
 fn planar8(c: &mut Criterion) {
     let arm = limited_8link();
-    let mut planner = PseudoInversePlanner::new(
-        &arm,
-        GAINS,
-        PseudoInverseOptions {
-            resolver: TaskResolver::Qp(QpOptions::default()),
-            ..PseudoInverseOptions::default()
-        },
-        0.01,
-    )
-    .unwrap();
-    let goal = Vec2::new(0.545, 0.94);
-    let obstacles = [Vec2::new(0.865, 0.692), Vec2::new(0.325, 0.797)];
-    let mut state = PlannerState::at_rest(&manip_models::THESIS_8LINK_Q0);
-    for _ in 0..200 {
-        planner
-            .step_among_points(&mut state, &goal, &obstacles)
-            .unwrap();
-    }
-    let mid = state.clone();
-    c.bench_function("planar8/qp_two_levels", |b| {
-        b.iter(|| {
-            state.clone_from(&mid);
+    for (suffix, backend) in BACKENDS {
+        let mut planner = PseudoInversePlanner::new(
+            &arm,
+            GAINS,
+            PseudoInverseOptions {
+                resolver: TaskResolver::Qp(with_backend(backend)),
+                ..PseudoInverseOptions::default()
+            },
+            0.01,
+        )
+        .unwrap();
+        let goal = Vec2::new(0.545, 0.94);
+        let obstacles = [Vec2::new(0.865, 0.692), Vec2::new(0.325, 0.797)];
+        let mut state = PlannerState::at_rest(&manip_models::THESIS_8LINK_Q0);
+        for _ in 0..200 {
             planner
-                .step_among_points(&mut state, black_box(&goal), black_box(&obstacles))
+                .step_among_points(&mut state, &goal, &obstacles)
                 .unwrap();
+        }
+        let mid = state.clone();
+        c.bench_function(&format!("planar8/qp_two_levels{suffix}"), |b| {
+            b.iter(|| {
+                state.clone_from(&mid);
+                planner
+                    .step_among_points(&mut state, black_box(&goal), black_box(&obstacles))
+                    .unwrap();
+            });
         });
-    });
+    }
 }
 
 fn panda(c: &mut Criterion) {
@@ -77,35 +105,106 @@ fn panda(c: &mut Criterion) {
         dug: 0.2,
         ..GAINS
     };
-    let qp = QpOptions {
-        influence_distance: 0.2,
-        safety_distance: 0.02,
-        ..QpOptions::default()
-    };
     let arm = manip_models::panda();
-    let options = PseudoInverseOptions {
-        resolver: TaskResolver::Qp(qp),
-        ..options
-    };
-    let mut planner = PseudoInversePlanner::new(&arm, gains, options, 0.01).unwrap();
-    let ball = [SpatialObstacle::ball(Vec3::new(0.55, 0.0, 0.3), 0.08).unwrap()];
-    let goal = Vec3::new(0.45, -0.25, 0.35);
-    let mut state = PlannerState::at_rest(&[0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.8]);
-    for _ in 0..100 {
-        planner
-            .step_among_solids(&mut state, &goal, &ball, &[0.04; 7])
-            .unwrap();
-    }
-    let mid = state.clone();
-    c.bench_function("panda/qp_two_levels", |b| {
-        b.iter(|| {
-            state.clone_from(&mid);
+    for (suffix, backend) in BACKENDS {
+        let qp = QpOptions {
+            influence_distance: 0.2,
+            safety_distance: 0.02,
+            ..with_backend(backend)
+        };
+        let options = PseudoInverseOptions {
+            resolver: TaskResolver::Qp(qp),
+            ..options.clone()
+        };
+        let mut planner = PseudoInversePlanner::new(&arm, gains, options, 0.01).unwrap();
+        let ball = [SpatialObstacle::ball(Vec3::new(0.55, 0.0, 0.3), 0.08).unwrap()];
+        let goal = Vec3::new(0.45, -0.25, 0.35);
+        let mut state = PlannerState::at_rest(&[0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.8]);
+        for _ in 0..100 {
             planner
-                .step_among_solids(&mut state, black_box(&goal), black_box(&ball), &[0.04; 7])
+                .step_among_solids(&mut state, &goal, &ball, &[0.04; 7])
                 .unwrap();
+        }
+        let mid = state.clone();
+        c.bench_function(&format!("panda/qp_two_levels{suffix}"), |b| {
+            b.iter(|| {
+                state.clone_from(&mid);
+                planner
+                    .step_among_solids(&mut state, black_box(&goal), black_box(&ball), &[0.04; 7])
+                    .unwrap();
+            });
+        });
+    }
+}
+
+fn panda_four_levels(c: &mut Criterion) {
+    let arm = manip_models::panda();
+    let n = arm.dof();
+    let mut ws = arm.new_workspace();
+    let q = [0.1, -0.4, 0.3, -2.0, 0.2, 1.6, 0.7];
+    let frame = FrameTask {
+        target: Pose3::from_parts(
+            Translation3::new(0.45, 0.1, 0.4),
+            Rotation3::from_euler_angles(std::f64::consts::PI, 0.0, 0.3),
+        ),
+        linear_gain: 1.0,
+        angular_gain: 1.0,
+    };
+    let posture = PostureTask {
+        reference: vec![0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.8],
+        gain: 0.5,
+    };
+    let centring = JointCenteringTask { gain: 0.2 };
+    let ball = [SpatialObstacle::ball(Vec3::new(0.3, -0.2, 0.5), 0.08).unwrap()];
+    let radii = [0.05; 7];
+    let mut proximity = ProximityWorkspace::new(7);
+    let mut tasks = [
+        TaskRows::new(6, n),
+        TaskRows::new(3, n),
+        TaskRows::new(n, n),
+        TaskRows::new(n, n),
+    ];
+    let mut limits = LimitRows::new(n, 3);
+    let rates = JointLimitRates {
+        gain: 0.5,
+        dt: 0.01,
+        integration: RateIntegration::Euler,
+    };
+    let dampers = CollisionDampers {
+        influence: 0.25,
+        safety: 0.02,
+        gain: 1.0,
+    };
+    let mut scratch = DMatrix::zeros(3, n);
+    let mut resolver =
+        QpResolver::new(n, &[6, 3, n, n], &limits.kinds, QpSettings::default()).unwrap();
+    c.bench_function("panda/qp_four_levels", |b| {
+        b.iter(|| {
+            arm.update(&mut ws, black_box(&q)).unwrap();
+            compute_spatial_link_clearances(&arm, &ws, &radii, &ball, &mut proximity);
+            frame.write(&arm, &ws, &q, &mut tasks[0]);
+            let avoid = AvoidanceTask {
+                clearance: *proximity.nearest(0),
+                vmax: 0.2,
+                dta: 0.08,
+                dug: 0.25,
+            };
+            avoid.write(&arm, &ws, &q, &mut tasks[1]);
+            posture.write(&arm, &ws, &q, &mut tasks[2]);
+            centring.write(&arm, &ws, &q, &mut tasks[3]);
+            rates.write(&arm, &q, &mut limits);
+            dampers.write(
+                &arm,
+                &ws,
+                (0..3).map(|k| proximity.nearest(k)),
+                &|_| Vec3::zeros(),
+                &mut scratch,
+                &mut limits,
+            );
+            black_box(resolver.solve(&tasks, &limits).unwrap()[0])
         });
     });
 }
 
-criterion_group!(benches, planar8, panda);
+criterion_group!(benches, planar8, panda, panda_four_levels);
 criterion_main!(benches);

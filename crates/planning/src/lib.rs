@@ -63,7 +63,7 @@ pub use pseudo_inverse_options::{
 };
 pub use pseudo_inverse_planner::{PseudoInversePlanner, PseudoInverseReport};
 #[cfg(feature = "qp")]
-pub use qp::{QpLevelReport, QpReport, QpResolver, QpSettings};
+pub use qp::{QpBackend, QpLevelReport, QpReport, QpResolver, QpSettings, QpStatus};
 #[cfg(feature = "qp")]
 pub use qp_planner::{QpLevel, QpOptions};
 pub use steepest_descent::{

@@ -233,19 +233,45 @@ fn spatial_pseudo_inverse_steps_do_not_allocate() {
     assert!(report.clearance > 0.0 && report.ee_clearance > 0.0);
 }
 
-/// What a QP planner step allocates after warm-up: our side nothing;
-/// clarabel's `solve` allocates once per QP (measured: 2 per step of two
-/// levels, documented in docs/qp.md). A change in that count shows up here.
+/// What a QP planner step allocates after warm-up: nothing with the
+/// active-set backend; with clarabel, our side nothing and clarabel's
+/// `solve` once per QP (2 per step of two levels, documented in
+/// docs/qp.md). A change in either count shows up here.
 #[cfg(feature = "qp")]
 #[test]
 fn qp_planner_steps_allocate_once_per_level() {
-    use manip_planning::{QpOptions, TaskResolver};
+    for (backend, expected) in BACKENDS {
+        assert_eq!(
+            planar_qp_step_allocations(backend),
+            vec![expected; 100],
+            "{backend:?}"
+        );
+    }
+}
+
+/// `(backend, allocations per two-level QP step)`.
+#[cfg(feature = "qp")]
+const BACKENDS: [(manip_planning::QpBackend, usize); 2] = [
+    (manip_planning::QpBackend::ActiveSet, 0),
+    (manip_planning::QpBackend::Clarabel, 2),
+];
+
+#[cfg(feature = "qp")]
+fn planar_qp_step_allocations(backend: manip_planning::QpBackend) -> Vec<usize> {
+    use manip_planning::{QpOptions, QpSettings, TaskResolver};
     let arm = manip_models::thesis_8link();
+    let qp = QpOptions {
+        resolver: QpSettings {
+            backend,
+            ..QpSettings::default()
+        },
+        ..QpOptions::default()
+    };
     let mut planner = PseudoInversePlanner::new(
         &arm,
         GAINS,
         PseudoInverseOptions {
-            resolver: TaskResolver::Qp(QpOptions::default()),
+            resolver: TaskResolver::Qp(qp),
             ..PseudoInverseOptions::default()
         },
         0.01,
@@ -259,13 +285,11 @@ fn qp_planner_steps_allocate_once_per_level() {
             .step_among_points(&mut state, &goal, &obstacles)
             .unwrap();
     }
-    let counts = allocations_per_call(0, 100, || {
+    allocations_per_call(0, 100, || {
         planner
             .step_among_points(&mut state, &goal, &obstacles)
             .unwrap();
-    });
-    // One per QP level (clarabel's solve), at every step.
-    assert!(counts.iter().all(|&c| c == 2), "{counts:?}");
+    })
 }
 
 /// The allocations of each of `steps` calls of `step` after `warm_up` calls.
@@ -289,7 +313,7 @@ fn allocations_per_call(warm_up: usize, steps: usize, mut step: impl FnMut()) ->
 #[cfg(feature = "qp")]
 #[test]
 fn qp_solves_allocate_once_per_qp_they_run() {
-    use manip_planning::{LimitRows, QpResolver, QpSettings};
+    use manip_planning::{LimitRows, QpBackend, QpResolver, QpSettings};
     let n = 7;
     let mut first = TaskRows::new(3, n);
     let mut second = TaskRows::new(2, n);
@@ -320,29 +344,43 @@ fn qp_solves_allocate_once_per_qp_they_run() {
         l
     };
     let rows = [3, 2];
-    let plain = QpSettings::default();
-    let minimum_norm = QpSettings {
-        minimum_norm: true,
-        ..plain
-    };
-    for (what, settings, limits, qps) in [
-        ("two levels", plain, &limits, 2),
-        ("two levels and the minimum norm", minimum_norm, &limits, 3),
-        // The first level finds the limits infeasible, the relaxation finds
-        // the least violation, then both levels run on the relaxed limits.
-        ("two levels after a relaxation", plain, &conflicting, 4),
-    ] {
-        let mut resolver = QpResolver::new(n, &rows, &limits.kinds, settings).unwrap();
+    for backend in [QpBackend::ActiveSet, QpBackend::Clarabel] {
+        // clarabel allocates once per QP it runs; the active-set backend never.
+        let per_qp = usize::from(backend == QpBackend::Clarabel);
+        let plain = QpSettings {
+            backend,
+            ..QpSettings::default()
+        };
+        let minimum_norm = QpSettings {
+            minimum_norm: true,
+            ..plain
+        };
+        for (what, settings, limits, qps) in [
+            ("two levels", plain, &limits, 2),
+            ("two levels and the minimum norm", minimum_norm, &limits, 3),
+            // The first level finds the limits infeasible, the relaxation finds
+            // the least violation, then both levels run on the relaxed limits.
+            ("two levels after a relaxation", plain, &conflicting, 4),
+        ] {
+            let mut resolver = QpResolver::new(n, &rows, &limits.kinds, settings).unwrap();
+            let counts = allocations_per_call(3, 20, || {
+                resolver.solve(&tasks, limits).unwrap();
+            });
+            assert!(
+                counts.iter().all(|&c| c == qps * per_qp),
+                "{backend:?}, {what}: {counts:?}"
+            );
+        }
+        let mut weighted =
+            QpResolver::weighted(n, &rows, &[1.0, 0.1], &limits.kinds, plain).unwrap();
         let counts = allocations_per_call(3, 20, || {
-            resolver.solve(&tasks, limits).unwrap();
+            weighted.solve(&tasks, &limits).unwrap();
         });
-        assert!(counts.iter().all(|&c| c == qps), "{what}: {counts:?}");
+        assert!(
+            counts.iter().all(|&c| c == per_qp),
+            "{backend:?}, weighted: {counts:?}"
+        );
     }
-    let mut weighted = QpResolver::weighted(n, &rows, &[1.0, 0.1], &limits.kinds, plain).unwrap();
-    let counts = allocations_per_call(3, 20, || {
-        weighted.solve(&tasks, &limits).unwrap();
-    });
-    assert!(counts.iter().all(|&c| c == 1), "weighted: {counts:?}");
 }
 
 #[test]
@@ -371,19 +409,36 @@ fn pseudo_inverse_steps_on_a_relative_angle_arm_do_not_allocate() {
     }
 }
 
-/// The Panda's QP planner step: one allocation per level, as on the planar
-/// arm.
+/// The Panda's QP planner step: as on the planar arm.
 #[cfg(feature = "qp")]
 #[test]
 fn panda_qp_planner_steps_allocate_once_per_level() {
-    use manip_planning::{QpOptions, TaskResolver};
+    for (backend, expected) in BACKENDS {
+        assert_eq!(
+            panda_qp_step_allocations(backend),
+            vec![expected; 100],
+            "{backend:?}"
+        );
+    }
+}
+
+#[cfg(feature = "qp")]
+fn panda_qp_step_allocations(backend: manip_planning::QpBackend) -> Vec<usize> {
+    use manip_planning::{QpOptions, QpSettings, TaskResolver};
     let arm = manip_models::panda();
+    let qp = QpOptions {
+        resolver: QpSettings {
+            backend,
+            ..QpSettings::default()
+        },
+        ..QpOptions::default()
+    };
     let options = PseudoInverseOptions {
         inverse: InverseMethod::Adaptive {
             max_damping: 0.05,
             threshold: 0.05,
         },
-        resolver: TaskResolver::Qp(QpOptions::default()),
+        resolver: TaskResolver::Qp(qp),
         ..PseudoInverseOptions::default()
     };
     let gains = PseudoInverseGains {
@@ -395,10 +450,9 @@ fn panda_qp_planner_steps_allocate_once_per_level() {
     let ball = [SpatialObstacle::ball(Vec3::new(0.55, 0.0, 0.3), 0.08).unwrap()];
     let goal = Vec3::new(0.45, -0.25, 0.35);
     let mut state = PlannerState::at_rest(&[0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.8]);
-    let counts = allocations_per_call(5, 100, || {
+    allocations_per_call(5, 100, || {
         planner
             .step_among_solids(&mut state, &goal, &ball, &[0.04; 7])
             .unwrap();
-    });
-    assert!(counts.iter().all(|&c| c == 2), "{counts:?}");
+    })
 }

@@ -4,9 +4,11 @@
 #![cfg(feature = "qp")]
 
 use manip_planning::{
-    InverseMethod, LimitKind, LimitRows, NullSpaceUpdate, QpResolver, QpSettings, TaskPriority,
-    TaskPrioritySettings, TaskRows,
+    InverseMethod, LimitKind, LimitRows, NullSpaceUpdate, QpBackend, QpResolver, QpSettings,
+    TaskPriority, TaskPrioritySettings, TaskRows,
 };
+
+const BACKENDS: [QpBackend; 2] = [QpBackend::ActiveSet, QpBackend::Clarabel];
 use nalgebra::{DMatrix, DVector};
 use proptest::prelude::*;
 
@@ -44,8 +46,9 @@ fn tasks_strategy() -> impl Strategy<Value = (usize, Vec<TaskRows>)> {
 /// Damping small enough that its bias on the tasks stays below 1e-6
 /// (σ ≥ 0.05 on every level); the freedom left is resolved as the
 /// pseudo-inverses resolve it, by the minimum-norm level.
-fn settings() -> QpSettings {
+fn settings(backend: QpBackend) -> QpSettings {
     QpSettings {
+        backend,
         damping: 1e-11,
         tolerance: 1e-10,
         max_iterations: 200,
@@ -83,13 +86,15 @@ proptest! {
         }).unwrap();
         let expected = reference.solve(&tasks).to_vec();
         let limits = LimitRows::new(n, 0);
-        let mut qp = QpResolver::new(n, &rows, &limits.kinds, settings()).unwrap();
-        let got = qp.solve(&tasks, &limits).unwrap().to_vec();
-        prop_assert_eq!(got.len(), expected.len());
-        for (a, b) in got.iter().zip(&expected) {
-            prop_assert!((a - b).abs() <= 1e-6, "{got:?} vs {expected:?} {:?}", qp.report());
+        for backend in BACKENDS {
+            let mut qp = QpResolver::new(n, &rows, &limits.kinds, settings(backend)).unwrap();
+            let got = qp.solve(&tasks, &limits).unwrap().to_vec();
+            prop_assert_eq!(got.len(), expected.len());
+            for (a, b) in got.iter().zip(&expected) {
+                prop_assert!((a - b).abs() <= 1e-6, "{backend:?}: {got:?} vs {expected:?} {:?}", qp.report());
+            }
+            prop_assert!(qp.report().relaxed_rows.is_empty());
         }
-        prop_assert!(qp.report().relaxed_rows.is_empty());
     }
 
     #[test]
@@ -110,11 +115,13 @@ proptest! {
             limits.h[n + i] = bounds[i];
         }
         let rows: Vec<usize> = tasks.iter().map(TaskRows::rows).collect();
-        let tight = QpSettings { damping: 1e-10, ..QpSettings::default() };
-        let mut qp = QpResolver::new(n, &rows, &limits.kinds, tight).unwrap();
-        let dq = qp.solve(&tasks, &limits).unwrap().to_vec();
-        prop_assert!(limits.violation(&dq) <= 1e-7, "violation {}", limits.violation(&dq));
-        prop_assert!(qp.report().levels[0].residual <= 1e-6, "{:?}", qp.report());
+        for backend in BACKENDS {
+            let tight = QpSettings { backend, damping: 1e-10, ..QpSettings::default() };
+            let mut qp = QpResolver::new(n, &rows, &limits.kinds, tight).unwrap();
+            let dq = qp.solve(&tasks, &limits).unwrap().to_vec();
+            prop_assert!(limits.violation(&dq) <= 1e-7, "{backend:?}: violation {}", limits.violation(&dq));
+            prop_assert!(qp.report().levels[0].residual <= 1e-6, "{backend:?}: {:?}", qp.report());
+        }
     }
 }
 

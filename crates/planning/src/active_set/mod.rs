@@ -339,7 +339,20 @@ impl HierarchicalQp {
         levels: &[HqpLevel<'_>],
         bounds: Option<(&[f64], &[f64])>,
     ) -> Result<&[f64], PlanningError> {
-        self.load(levels, bounds)?;
+        if levels.len() != self.shapes.len() {
+            return Err(shape_error("HQP levels", self.shapes.len(), levels.len()));
+        }
+        self.solve_by(|k| levels[k], bounds)
+    }
+
+    /// [`HierarchicalQp::solve`] with level `k` given by `level(k)`, for a
+    /// caller that builds the levels from its own buffers without a slice.
+    pub(crate) fn solve_by<'a>(
+        &mut self,
+        level: impl Fn(usize) -> HqpLevel<'a>,
+        bounds: Option<(&[f64], &[f64])>,
+    ) -> Result<&[f64], PlanningError> {
+        self.load(&level, bounds)?;
         let count = self.shapes.len();
         let mut unchecked = 0;
         for k in 0..count {
@@ -348,13 +361,13 @@ impl HierarchicalQp {
                 // Held (or relaxed) by the next level's QP.
                 continue;
             }
-            self.objective(levels[k].equalities);
+            self.objective(level(k).equalities);
             let (iterations, held) = self.stage(k, unchecked)?;
             self.x.copy_from_slice(self.dual.x());
             for skipped in unchecked..k {
                 self.push_level_report(skipped, 0.0, 0, false);
             }
-            let residual = self.fix_level(k, levels[k].equalities);
+            let residual = self.fix_level(k, level(k).equalities);
             self.push_level_report(k, residual, iterations, held);
             unchecked = k + 1;
         }
@@ -388,16 +401,14 @@ impl HierarchicalQp {
     }
 
     /// Checks the shapes and copies the rows and bounds in.
-    fn load(
+    fn load<'a>(
         &mut self,
-        levels: &[HqpLevel<'_>],
+        levels: &impl Fn(usize) -> HqpLevel<'a>,
         bounds: Option<(&[f64], &[f64])>,
     ) -> Result<(), PlanningError> {
         let n = self.n;
-        if levels.len() != self.shapes.len() {
-            return Err(shape_error("HQP levels", self.shapes.len(), levels.len()));
-        }
-        for (k, level) in levels.iter().enumerate() {
+        for k in 0..self.shapes.len() {
+            let level = levels(k);
             let (me, mi) = self.shapes[k];
             if level.shape() != (me, mi) {
                 return Err(shape_error("HQP level rows", me + mi, {

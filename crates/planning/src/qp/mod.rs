@@ -18,8 +18,10 @@
 //! the minimum-norm QP and the relaxation) and their settings and reports,
 //! which share its state; one level's problem is in `level_problem.rs`.
 
+mod active_set_backend;
 mod level_problem;
 
+use active_set_backend::ActiveSetBackend;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSolver, SolverStatus};
 
@@ -32,14 +34,36 @@ use level_problem::{
 /// A limit row counts as relaxed when it needs more than this (rad/s or m/s).
 const RELAXED: f64 = 1e-7;
 
+/// Which solver resolves the levels.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum QpBackend {
+    /// The warm-started dual active-set solver ([`crate::HierarchicalQp`]):
+    /// exact active sets, joint limits as bounds, a few microseconds a step.
+    #[default]
+    ActiveSet,
+    /// clarabel's interior-point method, one QP per level: the reference.
+    Clarabel,
+}
+
+/// How a level's QP ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum QpStatus {
+    /// Solved to the solver's tolerance.
+    Solved,
+    /// Solved to a reduced accuracy (clarabel's `AlmostSolved`).
+    AlmostSolved,
+}
+
 /// Settings of the QP resolver.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct QpSettings {
+    /// The solver.
+    pub backend: QpBackend,
     /// `λ`, the damping of every level (> 0; it makes each QP strictly convex).
     pub damping: f64,
-    /// Solver tolerance on the duality gap and feasibility.
+    /// clarabel: tolerance on the duality gap and feasibility.
     pub tolerance: f64,
-    /// Interior-point iterations per QP.
+    /// clarabel: interior-point iterations per QP.
     pub max_iterations: u32,
     /// Resolve the freedom left after the last level exactly as the
     /// pseudo-inverse resolution does, by one more QP for the minimum-norm
@@ -71,6 +95,7 @@ impl QpSettings {
 impl Default for QpSettings {
     fn default() -> QpSettings {
         QpSettings {
+            backend: QpBackend::ActiveSet,
             damping: 1e-6,
             tolerance: 1e-8,
             max_iterations: 100,
@@ -82,9 +107,9 @@ impl Default for QpSettings {
 /// How one level's QP ended.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct QpLevelReport {
-    /// clarabel's status (`Solved`, or `AlmostSolved` at reduced accuracy).
-    pub status: SolverStatus,
-    /// Interior-point iterations.
+    /// `Solved`, or `AlmostSolved` at reduced accuracy (clarabel).
+    pub status: QpStatus,
+    /// Interior-point iterations (clarabel) or active-set changes.
     pub iterations: u32,
     /// `‖J_k q̇ − ṗ_k‖` at the level's solution.
     pub residual: f64,
@@ -124,13 +149,16 @@ pub struct QpResolver {
     /// rows), or `None` (any).
     single: Vec<Option<usize>>,
     settings: QpSettings,
+    /// clarabel: one problem per level (empty with the active-set backend).
     levels: Vec<LevelProblem>,
     /// The single-level weighted form: one QP with these level weights.
     weights: Option<Vec<f64>>,
-    /// The minimum-norm problem under every level (when enabled).
+    /// clarabel: the minimum-norm problem under every level (when enabled).
     minimum_norm: Option<LevelProblem>,
-    /// The least-violation problem over `[q̇, t]`.
-    relaxation: LevelProblem,
+    /// clarabel: the least-violation problem over `[q̇, t]`.
+    relaxation: Option<LevelProblem>,
+    /// The active-set backend.
+    active_set: Option<ActiveSetBackend>,
     h: Vec<f64>,
     x: Vec<f64>,
     report: QpReport,
@@ -186,6 +214,29 @@ impl QpResolver {
             });
         }
         settings.validate()?;
+        if settings.backend == QpBackend::ActiveSet {
+            return Ok(QpResolver {
+                n,
+                level_rows: level_rows.to_vec(),
+                limit_rows,
+                active_set: Some(ActiveSetBackend::new(
+                    n, level_rows, &single, false, &settings,
+                )?),
+                single,
+                settings,
+                levels: Vec::new(),
+                weights: None,
+                minimum_norm: None,
+                relaxation: None,
+                h: vec![0.0; limit_rows],
+                x: vec![0.0; n],
+                report: QpReport {
+                    levels: Vec::with_capacity(level_rows.len()),
+                    relaxed_rows: Vec::with_capacity(limit_rows),
+                    max_relaxation: 0.0,
+                },
+            });
+        }
         let mut levels = Vec::with_capacity(level_rows.len());
         let mut eq = 0;
         for &m in level_rows {
@@ -247,7 +298,8 @@ impl QpResolver {
             levels,
             weights: None,
             minimum_norm,
-            relaxation,
+            relaxation: Some(relaxation),
+            active_set: None,
             h: vec![0.0; limit_rows],
             x: vec![0.0; n],
             report: QpReport {
@@ -290,6 +342,15 @@ impl QpResolver {
         let mut resolver = QpResolver::new(n, &[total.max(1)], limit_kinds, single_level)?;
         resolver.level_rows = level_rows.to_vec();
         resolver.weights = Some(weights.to_vec());
+        if settings.backend == QpBackend::ActiveSet {
+            resolver.active_set = Some(ActiveSetBackend::new(
+                n,
+                level_rows,
+                &resolver.single,
+                true,
+                &single_level,
+            )?);
+        }
         Ok(resolver)
     }
 
@@ -347,6 +408,17 @@ impl QpResolver {
         self.report.levels.clear();
         self.report.relaxed_rows.clear();
         self.report.max_relaxation = 0.0;
+        if let Some(backend) = &mut self.active_set {
+            backend.solve(
+                tasks,
+                limits,
+                &self.single,
+                self.weights.as_deref(),
+                &mut self.x,
+                &mut self.report,
+            )?;
+            return Ok(&self.x);
+        }
         self.h.copy_from_slice(&limits.h);
         let passes = if self.weights.is_some() {
             1
@@ -389,7 +461,11 @@ impl QpResolver {
                 None => squared(&tasks[level], &self.x).sqrt(),
             };
             self.report.levels.push(QpLevelReport {
-                status,
+                status: if status == SolverStatus::Solved {
+                    QpStatus::Solved
+                } else {
+                    QpStatus::AlmostSolved
+                },
                 iterations: solution.iterations,
                 residual,
             });
@@ -507,7 +583,9 @@ impl QpResolver {
     /// and reports the relaxed rows.
     fn relax(&mut self, limits: &LimitRows) -> Result<(), PlanningError> {
         let (n, m) = (self.n, self.limit_rows);
-        let problem = &mut self.relaxation;
+        let Some(problem) = self.relaxation.as_mut() else {
+            return Ok(());
+        };
         // min ½ ε‖q̇‖² + ½‖t‖² + Σ t: the linear term pins the rows that need
         // no relaxation at t = 0 (to the solver's tolerance).
         for (i, p) in problem.p.iter_mut().enumerate() {

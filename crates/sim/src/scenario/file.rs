@@ -163,6 +163,8 @@ pub struct PlannerSpec {
 #[derive(Debug, Clone, Deserialize, PartialEq, Default)]
 #[serde(deny_unknown_fields)]
 pub struct QpSpec {
+    /// The solver, default `active-set`.
+    pub backend: Option<QpBackendSpec>,
     /// Priority order of the task groups, default `["goal", "avoidance"]`.
     pub levels: Option<Vec<QpLevelSpec>>,
     /// Damping of every level, default 1e-6.
@@ -177,6 +179,16 @@ pub struct QpSpec {
     pub damper_gain: Option<f64>,
     /// Dampers on this many nearest links, default 3.
     pub dampers: Option<usize>,
+}
+
+/// `[planner.qp] backend`.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum QpBackendSpec {
+    /// The warm-started dual active-set solver.
+    ActiveSet,
+    /// clarabel's interior-point method.
+    Clarabel,
 }
 
 /// A level of `[planner.qp]`.

@@ -3,14 +3,14 @@
 use manip_planning::{
     EndEffectorAvoidLaw, EndEffectorObstacleModel, Fig213Variant, GoalLaw, InverseMethod,
     NullSpaceUpdate, ObstaclePotential, ObstacleTerms, Preset, PseudoInverseGains,
-    PseudoInverseOptions, QpLevel, QpOptions, QpSettings, SteepestDescentGains,
+    PseudoInverseOptions, QpBackend, QpLevel, QpOptions, QpSettings, SteepestDescentGains,
     SteepestDescentOptions, TaskResolver,
 };
 
 use super::PlannerChoice;
 use super::file::{
     EeAvoidLawSpec, EeModelSpec, GoalLawSpec, MethodSpec, NullUpdateSpec, ObstaclePotentialSpec,
-    ObstacleTermsSpec, PinvSpec, PlannerSpec, PresetSpec, QpLevelSpec, QpSpec,
+    ObstacleTermsSpec, PinvSpec, PlannerSpec, PresetSpec, QpBackendSpec, QpLevelSpec, QpSpec,
 };
 use crate::error::ScenarioError;
 
@@ -171,6 +171,11 @@ pub(super) fn build_planner(pk: &str, spec: &PlannerSpec) -> Result<PlannerChoic
                     Some(levels) => levels.iter().map(|&l| l.into()).collect(),
                 },
                 resolver: QpSettings {
+                    backend: match q.backend {
+                        None => defaults.resolver.backend,
+                        Some(QpBackendSpec::ActiveSet) => QpBackend::ActiveSet,
+                        Some(QpBackendSpec::Clarabel) => QpBackend::Clarabel,
+                    },
                     damping: q.damping.unwrap_or(defaults.resolver.damping),
                     ..defaults.resolver
                 },
