@@ -44,8 +44,11 @@ TABLES = {
         ("panda/step", "the same on the Panda with a ball"),
     ],
     "qp": [
-        ("planar8/qp_two_levels", "a QP planner step on the 8-link arm with limits"),
-        ("panda/qp_two_levels", "a QP planner step on the Panda"),
+        ("planar8/qp_two_levels", "a QP planner step on the 8-link arm with limits, active set"),
+        ("planar8/qp_two_levels_clarabel", "the same step, clarabel"),
+        ("panda/qp_two_levels", "a QP planner step on the Panda, active set"),
+        ("panda/qp_two_levels_clarabel", "the same step, clarabel"),
+        ("panda/qp_four_levels", "Panda: pose, avoidance, posture, centring under limits and dampers"),
     ],
     "dynamics": [
         ("panda/crba", "mass matrix (CRBA)"),

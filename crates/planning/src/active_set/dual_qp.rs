@@ -126,13 +126,24 @@ pub(crate) struct DualQp {
     step: Vec<f64>,
     /// Active-set changes of the last solve.
     iterations: usize,
-    /// Constraints violated by rounding only, along the active ones: left
-    /// out for the rest of the solve.
-    ignored: Vec<Constraint>,
+    /// Per general row and per variable: which sides are active
+    /// ([`ACTIVE_LOWER`], [`ACTIVE_UPPER`]) or left out for the rest of the
+    /// solve, violated by rounding only along the active ones
+    /// ([`IGNORED_LOWER`], [`IGNORED_UPPER`]).
+    row_flags: Vec<u8>,
+    bound_flags: Vec<u8>,
+    /// The norms of the general rows of the problem being solved.
+    row_norms: Vec<f64>,
 }
 
+const ACTIVE_LOWER: u8 = 1;
+const ACTIVE_UPPER: u8 = 2;
+const IGNORED_LOWER: u8 = 4;
+const IGNORED_UPPER: u8 = 8;
+
 impl DualQp {
-    pub(crate) fn new(capacity: usize) -> DualQp {
+    /// A workspace for up to `capacity` variables and `rows` general rows.
+    pub(crate) fn new(capacity: usize, rows: usize) -> DualQp {
         let square = vec![0.0; capacity * capacity];
         DualQp {
             capacity,
@@ -148,7 +159,47 @@ impl DualQp {
             z: vec![0.0; capacity],
             step: vec![0.0; capacity],
             iterations: 0,
-            ignored: Vec::with_capacity(4 * capacity),
+            row_flags: vec![0; rows],
+            bound_flags: vec![0; capacity],
+            row_norms: vec![0.0; rows],
+        }
+    }
+
+    /// The flag slot and bit of constraint `k` (`None` for an equality).
+    fn slot(&mut self, k: Constraint, ignored: bool) -> Option<(&mut u8, u8)> {
+        let (flags, index, lower) = match k {
+            Constraint::Equality(_) => return None,
+            Constraint::Lower(i) => (&mut self.row_flags, i, true),
+            Constraint::Upper(i) => (&mut self.row_flags, i, false),
+            Constraint::LowerBound(j) => (&mut self.bound_flags, j, true),
+            Constraint::UpperBound(j) => (&mut self.bound_flags, j, false),
+        };
+        let bit = match (lower, ignored) {
+            (true, false) => ACTIVE_LOWER,
+            (false, false) => ACTIVE_UPPER,
+            (true, true) => IGNORED_LOWER,
+            (false, true) => IGNORED_UPPER,
+        };
+        Some((&mut flags[index], bit))
+    }
+
+    fn set_flag(&mut self, k: Constraint, ignored: bool, on: bool) {
+        if let Some((flag, bit)) = self.slot(k, ignored) {
+            if on {
+                *flag |= bit;
+            } else {
+                *flag &= !bit;
+            }
+        }
+    }
+
+    fn is_active(&self, k: Constraint) -> bool {
+        match k {
+            Constraint::Equality(i) => self.active.contains(&Constraint::Equality(i)),
+            Constraint::Lower(i) => self.row_flags[i] & ACTIVE_LOWER != 0,
+            Constraint::Upper(i) => self.row_flags[i] & ACTIVE_UPPER != 0,
+            Constraint::LowerBound(j) => self.bound_flags[j] & ACTIVE_LOWER != 0,
+            Constraint::UpperBound(j) => self.bound_flags[j] & ACTIVE_UPPER != 0,
         }
     }
 
@@ -254,7 +305,8 @@ impl DualQp {
         self.x[..n].copy_from_slice(&self.x0[..n]);
         self.active.clear();
         self.u.clear();
-        self.ignored.clear();
+        self.row_flags.fill(0);
+        self.bound_flags.fill(0);
     }
 
     /// Makes every equality active (each a full step). A dependent equality
@@ -289,7 +341,7 @@ impl DualQp {
                 Constraint::LowerBound(j) => j < n && data.x_lo[j].is_finite(),
                 Constraint::UpperBound(j) => j < n && data.x_hi[j].is_finite(),
             };
-            if !exists || self.active.contains(&k) {
+            if !exists || self.is_active(k) {
                 continue;
             }
             let s = data.slack(k, &self.x);
@@ -313,9 +365,12 @@ impl DualQp {
         let n = data.n;
         let mut worst: Option<(Constraint, f64)> = None;
         let mut worst_scaled = 0.0;
-        let mut consider = |k: Constraint, norm: f64| {
+        let mut consider = |k: Constraint, skip: bool, norm: f64| {
+            if skip {
+                return;
+            }
             let s = data.slack(k, &self.x);
-            if s < -data.tolerance(k) && !self.active.contains(&k) && !self.ignored.contains(&k) {
+            if s < -data.tolerance(k) {
                 let scaled = s / norm;
                 if scaled < worst_scaled {
                     worst_scaled = scaled;
@@ -324,25 +379,31 @@ impl DualQp {
             }
         };
         for i in 0..data.general_rows() {
-            let norm = data.c[i * n..(i + 1) * n]
-                .iter()
-                .map(|v| v * v)
-                .sum::<f64>()
-                .sqrt()
-                .max(f64::MIN_POSITIVE);
+            let (flags, norm) = (self.row_flags[i], self.row_norms[i]);
             if data.lo[i].is_finite() {
-                consider(Constraint::Lower(i), norm);
+                let skip = flags & (ACTIVE_LOWER | IGNORED_LOWER) != 0;
+                consider(Constraint::Lower(i), skip, norm);
             }
             if data.hi[i].is_finite() {
-                consider(Constraint::Upper(i), norm);
+                let skip = flags & (ACTIVE_UPPER | IGNORED_UPPER) != 0;
+                consider(Constraint::Upper(i), skip, norm);
             }
         }
         for j in 0..n {
+            let flags = self.bound_flags[j];
             if data.x_lo[j].is_finite() {
-                consider(Constraint::LowerBound(j), 1.0);
+                consider(
+                    Constraint::LowerBound(j),
+                    flags & (ACTIVE_LOWER | IGNORED_LOWER) != 0,
+                    1.0,
+                );
             }
             if data.x_hi[j].is_finite() {
-                consider(Constraint::UpperBound(j), 1.0);
+                consider(
+                    Constraint::UpperBound(j),
+                    flags & (ACTIVE_UPPER | IGNORED_UPPER) != 0,
+                    1.0,
+                );
             }
         }
         worst
@@ -380,7 +441,7 @@ impl DualQp {
                     // Parallel to the active constraints and no multiplier
                     // to trade: infeasible, unless the violation is rounding.
                     if s >= -1e3 * data.tolerance(p) {
-                        self.ignored.push(p);
+                        self.set_flag(p, true, true);
                         break;
                     }
                     return Err(QpFailure::Infeasible);
@@ -509,6 +570,7 @@ impl DualQp {
         }
         self.active.push(k);
         self.u.push(0.0);
+        self.set_flag(k, false, true);
     }
 
     /// Drops the active constraint at position `l`: removes `R`'s column and
@@ -536,7 +598,8 @@ impl DualQp {
             self.r[c + 1 + c * n] = 0.0;
             rotate_columns(&mut self.j, n, c, c + 1, cos, sin);
         }
-        self.active.remove(l);
+        let k = self.active.remove(l);
+        self.set_flag(k, false, false);
         self.u.remove(l);
     }
 }

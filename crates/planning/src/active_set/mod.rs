@@ -285,9 +285,9 @@ impl HierarchicalQp {
             g: vec![0.0; n],
             damping_h,
             zeros: vec![0.0; n],
-            dual: DualQp::new(n),
+            dual: DualQp::new(n, total_ineq),
             relaxation: Relaxation {
-                dual: DualQp::new(wide),
+                dual: DualQp::new(wide, total_ineq + widest),
                 h: vec![0.0; wide * wide],
                 g: vec![0.0; wide],
                 e: vec![0.0; total_eq * wide],
