@@ -49,6 +49,8 @@ TABLES = {
         ("panda/qp_two_levels", "a QP planner step on the Panda, active set"),
         ("panda/qp_two_levels_clarabel", "the same step, clarabel"),
         ("panda/qp_four_levels", "Panda: pose, avoidance, posture, centring under limits and dampers"),
+        ("tree30/qp_three_levels", "the solver alone: 30 coordinates, 120 rows, 3 levels, warm"),
+        ("tree30/qp_three_levels_cold", "the same from a cold start"),
     ],
     "dynamics": [
         ("panda/crba", "mass matrix (CRBA)"),

@@ -11,6 +11,11 @@
 //!   limits and one active-set solve of four levels: tip pose (6 rows),
 //!   avoidance (3), posture (7), joint centring (7), under joint position and
 //!   velocity limits and dampers on the three nearest links.
+//! - `tree30/qp_three_levels`: `HierarchicalQp` alone at the scale of a
+//!   30-coordinate tree: 120 inequality rows above three levels of 12, 12
+//!   and 6 rows, bounds on every coordinate (seeded data, about a tenth of
+//!   the rows active), warm-started as in a control loop;
+//!   `tree30/qp_three_levels_cold` the same from a cold start.
 #![allow(missing_docs)]
 
 use std::hint::black_box;
@@ -206,5 +211,55 @@ fn panda_four_levels(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, planar8, panda, panda_four_levels);
+/// Seeded values in [−1, 1].
+fn values(count: usize, seed: u64) -> Vec<f64> {
+    let mut state = seed;
+    (0..count)
+        .map(|_| {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            ((state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        })
+        .collect()
+}
+
+fn tree30(c: &mut Criterion) {
+    use manip_planning::{HierarchicalQp, HqpLevel, HqpSettings};
+    let n = 30;
+    let rows = [12, 12, 6];
+    let limits = DMatrix::from_row_slice(120, n, &values(120 * n, 1));
+    // Rows at least as tight as the unconstrained optimum in some cases.
+    let hi: Vec<f64> = values(120, 2).iter().map(|v| 0.6 + 0.5 * v).collect();
+    let lo = vec![f64::NEG_INFINITY; 120];
+    let tasks: Vec<(DMatrix<f64>, Vec<f64>)> = rows
+        .iter()
+        .enumerate()
+        .map(|(k, &m)| {
+            let a = DMatrix::from_row_slice(m, n, &values(m * n, 10 + k as u64));
+            let b = values(m, 20 + k as u64).iter().map(|v| 3.0 * v).collect();
+            (a, b)
+        })
+        .collect();
+    let (x_lo, x_hi) = (vec![-0.4; n], vec![0.4; n]);
+    let mut levels = vec![HqpLevel::inequalities(&limits, &lo, &hi)];
+    levels.extend(tasks.iter().map(|(a, b)| HqpLevel::equalities(a, b)));
+    let shapes = [(0, 120), (12, 0), (12, 0), (6, 0)];
+    let mut hqp = HierarchicalQp::new(n, &shapes, HqpSettings::default()).unwrap();
+    hqp.solve(&levels, Some((&x_lo, &x_hi))).unwrap();
+    let active: Vec<usize> = hqp.report().levels.iter().map(|l| l.active).collect();
+    assert!(active.iter().all(|&a| a > 0), "active constraints per level: {active:?}");
+    eprintln!("tree30: active constraints per level {active:?}");
+    c.bench_function("tree30/qp_three_levels", |b| {
+        b.iter(|| black_box(hqp.solve(black_box(&levels), Some((&x_lo, &x_hi))).unwrap()[0]));
+    });
+    c.bench_function("tree30/qp_three_levels_cold", |b| {
+        b.iter(|| {
+            hqp.reset_warm_start();
+            black_box(hqp.solve(black_box(&levels), Some((&x_lo, &x_hi))).unwrap()[0])
+        });
+    });
+}
+
+criterion_group!(benches, planar8, panda, panda_four_levels, tree30);
 criterion_main!(benches);

@@ -98,13 +98,10 @@ fn level(n: usize) -> impl Strategy<Value = Level> {
                     0 => (f64::NEG_INFINITY, centre),
                     1 => (centre, f64::INFINITY),
                     2 => (centre, centre),
-                    // A crossed pair: infeasible on its own.
+                    // A crossed interval (lo > hi): infeasible on its own.
                     3 => (centre + 0.5, centre - 0.5),
                     _ => (centre - width, centre + width),
                 };
-                // A crossed row is refused as input: split it over two rows
-                // would change the shape, so keep it as an interval the
-                // solver must relax (lo > hi cannot hold).
                 lo.push(l);
                 hi.push(h);
             }
