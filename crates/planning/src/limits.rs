@@ -90,7 +90,10 @@ pub enum RateIntegration<'a> {
 /// with Euler integration `gain (q_min − q)/dt ≤ q̇ ≤ gain (q_max − q)/dt`;
 /// with the thesis' advance the bounds account for its acceleration term.
 /// Velocity: `|q̇| ≤ v_max`. Each joint gets one upper and one lower row,
-/// the tighter of the two limits; infinite bounds give inactive rows.
+/// the tighter of the two limits; infinite bounds give inactive rows. A
+/// joint so far outside its position range that its share of the way back
+/// exceeds the speed limit goes back at the speed limit (both rows at
+/// `∓v_max`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct JointLimitRates<'a> {
     /// The position-limit gain, in (0, 1].
@@ -116,10 +119,18 @@ impl JointLimitRates<'_> {
             let carried = previous.map_or(0.0, |p| 0.5 * p[i]);
             let upper = (self.gain * (l.upper - q[i]) / self.dt + carried) / a;
             let lower = (self.gain * (l.lower - q[i]) / self.dt + carried) / a;
-            let rows = [
-                (i, 1.0, upper.min(l.velocity)),
-                (n + i, -1.0, (-lower).min(l.velocity)),
-            ];
+            let (mut upper, mut lower) = (upper.min(l.velocity), lower.max(-l.velocity));
+            if upper < lower {
+                // Outside the position range by more than the speed limit
+                // can return in one step: back at the speed limit.
+                let back = if q[i] > l.upper {
+                    -l.velocity
+                } else {
+                    l.velocity
+                };
+                (upper, lower) = (back, back);
+            }
+            let rows = [(i, 1.0, upper), (n + i, -1.0, -lower)];
             for (row, sign, bound) in rows {
                 for j in 0..n {
                     out.g[(row, j)] = 0.0;

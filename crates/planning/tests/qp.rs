@@ -256,3 +256,64 @@ fn the_weighted_form_is_a_damped_least_squares_under_the_limits() {
     assert!(QpResolver::weighted(n, &[2, 2], &[1.0], &limits.kinds, settings).is_err());
     assert!(QpResolver::weighted(n, &[2, 2], &[1.0, -1.0], &limits.kinds, settings).is_err());
 }
+
+/// An arm that starts past a position limit: both backends step it back
+/// towards its range at the joint's speed limit instead of failing.
+#[test]
+fn a_start_outside_the_limits_recovers_towards_them() {
+    use manip_kinematics::{AngleConvention, JointLimits, PlanarChain, Vec2};
+    use manip_planning::{
+        PlannerState, PseudoInverseGains, PseudoInverseOptions, PseudoInversePlanner, QpOptions,
+        TaskResolver,
+    };
+    let lengths = [0.4, 0.3, 0.3];
+    let limits = [JointLimits {
+        lower: -1.0,
+        upper: 1.0,
+        velocity: 0.5,
+        effort: f64::INFINITY,
+    }; 3];
+    let arm = PlanarChain::new(&lengths, Vec2::zeros(), AngleConvention::Relative)
+        .unwrap()
+        .with_limits(&limits)
+        .unwrap();
+    let gains = PseudoInverseGains {
+        k1: 0.3,
+        k2: 0.2,
+        k3: 0.2,
+        k4: 0.2,
+        dta: 0.05,
+        dug: 0.2,
+        dsoi: 0.4,
+    };
+    for backend in BACKENDS {
+        let qp = QpOptions {
+            resolver: QpSettings {
+                backend,
+                ..QpSettings::default()
+            },
+            ..QpOptions::default()
+        };
+        let options = PseudoInverseOptions {
+            resolver: TaskResolver::Qp(qp),
+            ..PseudoInverseOptions::default()
+        };
+        let mut planner = PseudoInversePlanner::new(&arm, gains, options, 0.01).unwrap();
+        // Joint 0 is 0.3 rad past its upper limit: closing half the gap in one
+        // step needs 15 rad/s, the speed limit allows 0.5.
+        let mut state = PlannerState::at_rest(&[1.3, 0.2, 0.1]);
+        let goal = Vec2::new(0.3, 0.6);
+        planner.step_among_points(&mut state, &goal, &[]).unwrap();
+        let report = planner.qp_report().unwrap();
+        assert!(report.relaxed_rows.is_empty(), "{backend:?}: {report:?}");
+        assert!(
+            (state.dq[0] + 0.5).abs() < 1e-6,
+            "{backend:?}: {:?}",
+            state.dq
+        );
+        for _ in 0..200 {
+            planner.step_among_points(&mut state, &goal, &[]).unwrap();
+        }
+        assert!(state.q[0] <= 1.0 + 1e-9, "{backend:?}: {:?}", state.q);
+    }
+}
