@@ -104,6 +104,23 @@ impl TrackingRecord {
         self.v.reserve(steps);
     }
 
+    /// Removes every row, keeping the room reserved.
+    pub fn clear(&mut self) {
+        for v in [
+            &mut self.t,
+            &mut self.q_des,
+            &mut self.q,
+            &mut self.dq,
+            &mut self.s,
+            &mut self.u,
+            &mut self.u_applied,
+            &mut self.phi,
+            &mut self.v,
+        ] {
+            v.clear();
+        }
+    }
+
     /// Number of rows.
     pub fn len(&self) -> usize {
         self.t.len()

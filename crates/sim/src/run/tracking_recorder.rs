@@ -83,22 +83,6 @@ impl<'p> TrackingRecorder<'p> {
     }
 }
 
-fn clear(record: &mut TrackingRecord) {
-    for v in [
-        &mut record.t,
-        &mut record.q_des,
-        &mut record.q,
-        &mut record.dq,
-        &mut record.s,
-        &mut record.u,
-        &mut record.u_applied,
-        &mut record.phi,
-        &mut record.v,
-    ] {
-        v.clear();
-    }
-}
-
 impl TrackingSink for TrackingRecorder<'_> {
     fn record(&mut self, step: usize, row: &TrackingRow<'_>) -> Result<(), String> {
         if let Some(message) = self.plan.and_then(PlanFile::error) {
@@ -111,7 +95,7 @@ impl TrackingSink for TrackingRecorder<'_> {
             self.failure = Some(e);
             return Err(message);
         }
-        clear(&mut self.last);
+        self.last.clear();
         self.last.push(row);
         self.last_kept = self.thinning.keeps(step);
         if self.last_kept {
