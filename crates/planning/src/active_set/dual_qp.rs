@@ -59,7 +59,7 @@ impl QpData<'_> {
     /// dot product with `x`.
     fn evaluate(&self, k: Constraint, x: &[f64]) -> (f64, f64) {
         let n = self.n;
-        let dot = |row: &[f64]| row.iter().zip(x).map(|(a, b)| a * b).sum::<f64>();
+        let dot = |row: &[f64]| dot(row, x);
         match k {
             Constraint::Equality(i) => (self.f[i], dot(&self.e[i * n..(i + 1) * n])),
             Constraint::Lower(i) => (self.lo[i], dot(&self.c[i * n..(i + 1) * n])),
@@ -256,7 +256,7 @@ impl DualQp {
         for j in 0..n {
             for i in 0..=j {
                 // L[j][i] = (H[j][i] − Σ_{k<i} L[j][k] L[i][k]) / L[i][i].
-                let dot: f64 = (0..i).map(|k| u[k + j * n] * u[k + i * n]).sum();
+                let dot = dot(&u[j * n..j * n + i], &u[i * n..i * n + i]);
                 let v = data.h[j + i * n] - dot;
                 if i == j {
                     if !(v > 0.0 && v.is_finite()) {
@@ -285,7 +285,7 @@ impl DualQp {
         // x0 = −H⁻¹ g: Uᵀ y = −g, then U x0 = y.
         let y = &mut self.step;
         for i in 0..n {
-            let dot: f64 = (0..i).map(|k| u[k + i * n] * y[k]).sum();
+            let dot = dot(&u[i * n..i * n + i], &y[..i]);
             y[i] = (-data.g[i] - dot) / u[i + i * n];
         }
         let x0 = &mut self.x0;
@@ -484,7 +484,7 @@ impl DualQp {
         let row_dot = |row: &[f64], sign: f64, d: &mut [f64]| {
             for (i, di) in d.iter_mut().enumerate().take(n) {
                 let col = &j[i * n..(i + 1) * n];
-                *di = sign * col.iter().zip(row).map(|(a, b)| a * b).sum::<f64>();
+                *di = sign * dot(col, row);
             }
         };
         match k {
@@ -604,6 +604,26 @@ impl DualQp {
         self.set_flag(k, false, false);
         self.u.remove(l);
     }
+}
+
+/// `aᵀ b` over the shorter of the two, in four running sums (which lets the
+/// compiler use vector registers).
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let len = a.len().min(b.len());
+    let (a, b) = (&a[..len], &b[..len]);
+    let mut sums = [0.0; 4];
+    let (chunks_a, chunks_b) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (rest_a, rest_b) = (chunks_a.remainder(), chunks_b.remainder());
+    for (x, y) in chunks_a.zip(chunks_b) {
+        for k in 0..4 {
+            sums[k] += x[k] * y[k];
+        }
+    }
+    let mut total = (sums[0] + sums[2]) + (sums[1] + sums[3]);
+    for (x, y) in rest_a.iter().zip(rest_b) {
+        total += x * y;
+    }
+    total
 }
 
 /// Columns `a`, `b` of the column-major `n × n` matrix `m` become

@@ -196,6 +196,8 @@ pub struct HierarchicalQp {
     /// The active inequalities and bounds of each level's last QP (and of
     /// the minimum-norm QP after them).
     warm: Vec<Vec<Constraint>>,
+    /// The stage solved last in the current solve.
+    previous_stage: Option<usize>,
     x: Vec<f64>,
     report: HqpReport,
 }
@@ -300,6 +302,7 @@ impl HierarchicalQp {
             warm: (0..=shapes.len())
                 .map(|_| Vec::with_capacity(2 * n))
                 .collect(),
+            previous_stage: None,
             x: vec![0.0; n],
             report: HqpReport {
                 levels: Vec::with_capacity(shapes.len()),
@@ -462,6 +465,7 @@ impl HierarchicalQp {
         self.report.levels.clear();
         self.report.relaxed.clear();
         self.relaxed_levels.fill(false);
+        self.previous_stage = None;
         match bounds {
             None => {
                 self.x_lo.fill(f64::NEG_INFINITY);
@@ -562,9 +566,17 @@ impl HierarchicalQp {
                 x_lo: &self.x_lo,
                 x_hi: &self.x_hi,
             };
-            let warm = self.settings.warm_start.then_some(self.warm[k].as_slice());
+            // This level's active set of the last solve; before there is
+            // one, the level above's of this solve (its constraints are a
+            // subset of this level's, under the same indices).
+            let guess = match (self.warm[k].is_empty(), self.previous_stage) {
+                (true, Some(above)) => &self.warm[above],
+                _ => &self.warm[k],
+            };
+            let warm = self.settings.warm_start.then_some(guess.as_slice());
             match self.dual.solve(&data, warm) {
                 Ok(held) => {
+                    self.previous_stage = Some(k);
                     let warm = &mut self.warm[k];
                     warm.clear();
                     warm.extend(
