@@ -317,3 +317,64 @@ fn a_start_outside_the_limits_recovers_towards_them() {
         assert!(state.q[0] <= 1.0 + 1e-9, "{backend:?}: {:?}", state.q);
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// Random tasks under random joint bounds and damper-like rows (any
+    /// joints): both backends hold every limit they do not report relaxed,
+    /// and reach the same level residuals (clarabel at a tight tolerance;
+    /// the damping of 1e-3 keeps the levels well posed).
+    #[test]
+    fn both_backends_agree_under_joint_and_collision_rows(
+        (n, tasks) in tasks_strategy(),
+        bounds in prop::collection::vec(0.1..1.0f64, 7),
+        rows in prop::collection::vec(-1.0..1.0f64, 3 * 7),
+        margins in prop::collection::vec(0.05..0.6f64, 3),
+    ) {
+        let mut limits = LimitRows::new(n, 3);
+        for i in 0..n {
+            limits.g[(i, i)] = 1.0;
+            limits.h[i] = bounds[i];
+            limits.g[(n + i, i)] = -1.0;
+            limits.h[n + i] = bounds[i];
+        }
+        for k in 0..3 {
+            for c in 0..n {
+                limits.g[(2 * n + k, c)] = rows[k * 7 + c];
+            }
+            limits.h[2 * n + k] = margins[k] - 0.3;
+        }
+        let level_rows: Vec<usize> = tasks.iter().map(TaskRows::rows).collect();
+        let mut residuals = Vec::new();
+        for backend in BACKENDS {
+            let settings = QpSettings {
+                backend,
+                damping: 1e-3,
+                tolerance: 1e-12,
+                max_iterations: 400,
+                minimum_norm: false,
+            };
+            let mut qp = QpResolver::new(n, &level_rows, &limits.kinds, settings).unwrap();
+            let Ok(dq) = qp.solve(&tasks, &limits).map(<[f64]>::to_vec) else {
+                // clarabel may stop short at this tolerance; the active set may not.
+                prop_assert!(backend == QpBackend::Clarabel, "active set failed");
+                return Ok(());
+            };
+            let report = qp.report().clone();
+            for r in 0..limits.rows() {
+                let value: f64 = (0..n).map(|c| limits.g[(r, c)] * dq[c]).sum();
+                if !report.relaxed_rows.contains(&r) {
+                    prop_assert!(value <= limits.h[r] + 1e-7, "{backend:?}: row {r} {value} > {}", limits.h[r]);
+                }
+            }
+            residuals.push((report.relaxed_rows.is_empty(), report.levels.iter().map(|l| l.residual).collect::<Vec<_>>()));
+        }
+        // Where neither relaxed anything, the levels' residuals agree.
+        if residuals[0].0 && residuals[1].0 {
+            for (a, c) in residuals[0].1.iter().zip(&residuals[1].1) {
+                prop_assert!((a * a - c * c).abs() <= 1e-6 * (1.0 + c * c), "residuals {:?} vs {:?}", residuals[0].1, residuals[1].1);
+            }
+        }
+    }
+}
