@@ -606,11 +606,15 @@ impl DualQp {
     }
 }
 
-/// `aᵀ b` over the shorter of the two, in four running sums (which lets the
-/// compiler use vector registers).
+/// `aᵀ b` over the shorter of the two: a plain sum for an arm's few
+/// coordinates, four running sums (which let the compiler use vector
+/// registers) for longer rows.
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     let len = a.len().min(b.len());
     let (a, b) = (&a[..len], &b[..len]);
+    if len < 16 {
+        return a.iter().zip(b).map(|(x, y)| x * y).sum();
+    }
     let mut sums = [0.0; 4];
     let (chunks_a, chunks_b) = (a.chunks_exact(4), b.chunks_exact(4));
     let (rest_a, rest_b) = (chunks_a.remainder(), chunks_b.remainder());
