@@ -247,55 +247,53 @@ impl DualQp {
         Ok(false)
     }
 
-    /// `H = L Lᵀ`, `L⁻ᵀ` and the unconstrained minimum `−H⁻¹ g`. The
-    /// factor is kept as `U = Lᵀ` (column-major), so that every inner loop
-    /// runs along a column.
+    /// `H = L Lᵀ`, `L⁻ᵀ` and the unconstrained minimum `−H⁻¹ g`.
     fn factor(&mut self, data: &QpData<'_>) -> Result<(), QpFailure> {
         let n = data.n;
-        let u = &mut self.j;
-        for j in 0..n {
-            for i in 0..=j {
-                // L[j][i] = (H[j][i] − Σ_{k<i} L[j][k] L[i][k]) / L[i][i].
-                let dot = dot(&u[j * n..j * n + i], &u[i * n..i * n + i]);
-                let v = data.h[j + i * n] - dot;
-                if i == j {
+        // Cholesky into `j` (lower triangle, column-major).
+        let l = &mut self.j;
+        for col in 0..n {
+            for row in col..n {
+                let mut v = data.h[row + col * n];
+                for k in 0..col {
+                    v -= l[row + k * n] * l[col + k * n];
+                }
+                if row == col {
                     if !(v > 0.0 && v.is_finite()) {
                         return Err(QpFailure::NotConvex);
                     }
-                    u[j + j * n] = v.sqrt();
+                    l[col + col * n] = v.sqrt();
                 } else {
-                    u[i + j * n] = v / u[i + i * n];
+                    l[row + col * n] = v / l[col + col * n];
                 }
             }
         }
-        // L⁻ᵀ = U⁻¹ (upper triangular), a column at a time.
+        // L⁻ᵀ is upper triangular: solve Lᵀ X = I column by column.
         let t = &mut self.l_inv_t;
         t[..n * n].fill(0.0);
         for col in 0..n {
-            let column = &mut t[col * n..(col + 1) * n];
-            column[col] = 1.0;
-            for k in (0..=col).rev() {
-                column[k] /= u[k + k * n];
-                let factor = column[k];
-                for i in 0..k {
-                    column[i] -= factor * u[i + k * n];
+            for row in (0..=col).rev() {
+                let mut v = if row == col { 1.0 } else { 0.0 };
+                for k in row + 1..=col {
+                    v -= l[k + row * n] * t[k + col * n];
                 }
+                t[row + col * n] = v / l[row + row * n];
             }
         }
-        // x0 = −H⁻¹ g: Uᵀ y = −g, then U x0 = y.
-        let y = &mut self.step;
+        // x0 = −H⁻¹ g = −L⁻ᵀ L⁻¹ g.
         for i in 0..n {
-            let dot = dot(&u[i * n..i * n + i], &y[..i]);
-            y[i] = (-data.g[i] - dot) / u[i + i * n];
-        }
-        let x0 = &mut self.x0;
-        x0[..n].copy_from_slice(&y[..n]);
-        for k in (0..n).rev() {
-            x0[k] /= u[k + k * n];
-            let factor = x0[k];
-            for i in 0..k {
-                x0[i] -= factor * u[i + k * n];
+            let mut v = -data.g[i];
+            for k in 0..i {
+                v -= l[i + k * n] * self.step[k];
             }
+            self.step[i] = v / l[i + i * n];
+        }
+        for i in (0..n).rev() {
+            let mut v = self.step[i];
+            for k in i + 1..n {
+                v -= l[k + i * n] * self.x0[k];
+            }
+            self.x0[i] = v / l[i + i * n];
         }
         Ok(())
     }
