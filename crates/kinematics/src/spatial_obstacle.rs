@@ -2,7 +2,7 @@
 
 use nalgebra::{Isometry3, Point3, UnitQuaternion};
 use parry3d_f64::query::{self, ClosestPoints};
-use parry3d_f64::shape::{Ball, Capsule, ConvexPolyhedron, Cuboid, Shape};
+use parry3d_f64::shape::{Ball, Capsule, ConvexPolyhedron, Cuboid, Cylinder, HalfSpace, Shape};
 
 use crate::clearance::unit_or_zero;
 use crate::segment_pair::touching_normal;
@@ -22,6 +22,11 @@ pub enum SpatialShape {
     Capsule(Capsule),
     /// The convex hull of points.
     ConvexHull(ConvexPolyhedron),
+    /// A cylinder along the frame's y axis, centred at its origin.
+    Cylinder(Cylinder),
+    /// The half-space behind a plane through the frame origin (a table
+    /// top, a wall), its outward normal in the frame.
+    HalfSpace(HalfSpace),
 }
 
 /// A solid obstacle: a shape at a pose.
@@ -93,6 +98,61 @@ impl SpatialObstacle {
         })
     }
 
+    /// A cylinder of `radius` (m) around the segment `a → b` (world
+    /// coordinates, m), flat at both ends.
+    ///
+    /// # Errors
+    /// Non-finite points or ends that coincide, negative or non-finite
+    /// radius.
+    pub fn cylinder(a: Vec3, b: Vec3, radius: f64) -> Result<SpatialObstacle, KinematicsError> {
+        check_point("cylinder end", &a)?;
+        check_point("cylinder end", &b)?;
+        check_positive("cylinder radius", radius)?;
+        let axis = b - a;
+        let length = axis.norm();
+        if !(length > 0.0 && length.is_finite()) {
+            return Err(KinematicsError::InvalidParameter {
+                what: "cylinder length",
+                index: 0,
+                value: length,
+                reason: "the two ends must differ",
+            });
+        }
+        // parry's cylinder runs along its local y axis.
+        let rotation = UnitQuaternion::rotation_between(&Vec3::y(), &(axis / length))
+            .unwrap_or_else(|| {
+                UnitQuaternion::from_axis_angle(&Vec3::x_axis(), std::f64::consts::PI)
+            });
+        let middle = (a + b) / 2.0;
+        Ok(SpatialObstacle {
+            shape: SpatialShape::Cylinder(Cylinder::new(length / 2.0, radius)),
+            world_from_shape: Isometry3::from_parts(middle.into(), rotation),
+        })
+    }
+
+    /// The half-space behind the plane through `point` with the outward
+    /// `normal` (world coordinates; the normal need not be unit): a table
+    /// top is `half_space(top_centre, Vec3::z())`.
+    ///
+    /// # Errors
+    /// A non-finite point or normal, or a zero normal.
+    pub fn half_space(point: Vec3, normal: Vec3) -> Result<SpatialObstacle, KinematicsError> {
+        check_point("half-space point", &point)?;
+        check_point("half-space normal", &normal)?;
+        let Some(normal) = nalgebra::Unit::try_new(normal, 0.0) else {
+            return Err(KinematicsError::InvalidParameter {
+                what: "half-space normal",
+                index: 0,
+                value: 0.0,
+                reason: "must not be zero",
+            });
+        };
+        Ok(SpatialObstacle {
+            shape: SpatialShape::HalfSpace(HalfSpace::new(normal)),
+            world_from_shape: Isometry3::translation(point.x, point.y, point.z),
+        })
+    }
+
     /// The convex hull of `points` (world coordinates, m).
     ///
     /// # Errors
@@ -147,15 +207,16 @@ impl SpatialObstacle {
             SpatialShape::Cuboid(s) => s,
             SpatialShape::Capsule(s) => s,
             SpatialShape::ConvexHull(s) => s,
+            SpatialShape::Cylinder(s) => s,
+            SpatialShape::HalfSpace(s) => s,
         }
     }
 
     /// Closest points between the capsule of radius `radius` around the
     /// segment `a → b` and this obstacle.
     ///
-    /// A capsule obstacle is handled in closed form (segment distance less
-    /// the radii, also when they overlap or their segments cross). For the
-    /// other shapes, penetration (negative distance) is resolved by parry's
+    /// Capsule and half-space obstacles are handled in closed form (also when
+    /// they overlap the link or a segment crosses). For the other shapes, penetration (negative distance) is resolved by parry's
     /// EPA, which allocates; separated shapes are handled without
     /// allocation. A
     /// segment end or radius that is not finite gives a NaN distance (and
@@ -181,6 +242,9 @@ impl SpatialObstacle {
         if let SpatialShape::Capsule(obstacle) = &self.shape {
             return self.capsule_pair(link, a, b, radius, obstacle);
         }
+        if let SpatialShape::HalfSpace(plane) = &self.shape {
+            return self.capsule_plane(link, a, b, radius, plane);
+        }
         let capsule = Capsule::new((*a).into(), (*b).into(), radius);
         let identity = Isometry3::identity();
         let shape = self.parry_shape();
@@ -196,6 +260,14 @@ impl SpatialObstacle {
                 (p1, p2, (p2 - p1).norm(), unit_or_zero(p2 - p1))
             }
             _ => match query::contact(&identity, &capsule, &self.world_from_shape, shape, 0.0) {
+                // EPA can stop at once when the origin lies on a face of its
+                // first simplex (a link through a cylinder's axis), with no
+                // depth: take the overlap along its normal instead.
+                Ok(Some(c)) if c.dist >= 0.0 => {
+                    let n = c.normal1.into_inner();
+                    let depth = self.overlap_along(&n, a, b, radius);
+                    (c.point1.coords, c.point1.coords + n * -depth, -depth, n)
+                }
                 Ok(Some(c)) => (
                     c.point1.coords,
                     c.point2.coords,
@@ -250,6 +322,56 @@ impl SpatialObstacle {
             arm_point: pair.first + direction * radius,
             obstacle_point: pair.second - direction * obstacle.radius,
             direction,
+            obstacle: None,
+        }
+    }
+
+    /// How far the capsule around `a → b` and this solid overlap along the
+    /// unit `n` (from the capsule towards the solid): the support of the
+    /// capsule along `n` plus the solid's along `−n`, the shift along `−n`
+    /// that separates them.
+    fn overlap_along(&self, n: &Vec3, a: &Vec3, b: &Vec3, radius: f64) -> f64 {
+        let capsule = a.dot(n).max(b.dot(n)) + radius;
+        let solid = self.parry_shape().as_support_map().map_or(0.0, |s| {
+            let back = -*n;
+            s.support_point(&self.world_from_shape, &back)
+                .coords
+                .dot(&back)
+        });
+        capsule + solid
+    }
+
+    /// A capsule and a half-space in closed form: the height above the plane
+    /// of the segment's lower end, less the radius (negative below), along
+    /// the inward normal. A segment parallel to the plane touches it at its
+    /// middle.
+    fn capsule_plane(
+        &self,
+        link: usize,
+        a: &Vec3,
+        b: &Vec3,
+        radius: f64,
+        plane: &HalfSpace,
+    ) -> Clearance<3> {
+        let normal = self.world_from_shape.rotation * plane.normal.into_inner();
+        let origin = self.world_from_shape.translation.vector;
+        let (ha, hb) = (normal.dot(&(a - origin)), normal.dot(&(b - origin)));
+        let fraction = if ha < hb {
+            0.0
+        } else if hb < ha {
+            1.0
+        } else {
+            0.5
+        };
+        let nearest = a + (b - a) * fraction;
+        let height = ha.min(hb);
+        Clearance {
+            distance: height - radius,
+            link,
+            fraction,
+            arm_point: nearest - normal * radius,
+            obstacle_point: nearest - normal * height,
+            direction: -normal,
             obstacle: None,
         }
     }

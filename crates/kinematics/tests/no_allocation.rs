@@ -109,10 +109,11 @@ fn control_loop_queries_do_not_allocate() {
 }
 
 /// The one query that allocates: a link penetrating a box or hull
-/// (parry's EPA finds the penetration depth). A ball, a capsule, and every
-/// separated shape, allocate nothing; the count per penetrating query is pinned here.
+/// or a cylinder (parry's EPA finds the penetration depth). A ball, a
+/// capsule, a half-space and every separated shape allocate nothing; the
+/// count per penetrating query is pinned here.
 #[test]
-fn only_penetration_of_a_non_ball_solid_allocates() {
+fn only_penetration_of_a_box_hull_or_cylinder_allocates() {
     let (a, b) = (Vec3::new(-0.5, 0.0, 0.0), Vec3::new(0.5, 0.0, 0.0));
     let pose = Pose3::identity();
     let inside = [
@@ -124,6 +125,8 @@ fn only_penetration_of_a_non_ball_solid_allocates() {
             Vec3::new(0.0, 0.0, 0.1),
         ])
         .unwrap(),
+        SpatialObstacle::cylinder(Vec3::new(0.0, 0.0, -0.2), Vec3::new(0.0, 0.0, 0.2), 0.1)
+            .unwrap(),
     ];
     let ball = SpatialObstacle::ball(Vec3::zeros(), 0.1).unwrap();
     let apart = SpatialObstacle::cuboid(
@@ -144,6 +147,13 @@ fn only_penetration_of_a_non_ball_solid_allocates() {
             .unwrap();
     let (made, distance) = count(&crossing);
     assert!(distance < 0.0 && made == 0, "capsule: {made} allocations");
+    // So is a half-space.
+    let floor = SpatialObstacle::half_space(Vec3::new(0.0, 0.0, 0.01), Vec3::z()).unwrap();
+    let (made, distance) = count(&floor);
+    assert!(
+        distance < 0.0 && made == 0,
+        "half-space: {made} allocations"
+    );
     let (made, distance) = count(&apart);
     assert!(
         distance > 0.0 && made == 0,
@@ -160,6 +170,10 @@ fn only_penetration_of_a_non_ball_solid_allocates() {
     eprintln!("{made:?}");
     // Measured with parry3d 0.25; the same query again allocates as much
     // (EPA keeps no state between queries).
-    assert_eq!(made, [17, 14], "allocations of a penetrating box and hull");
+    assert_eq!(
+        made,
+        [17, 14, 15],
+        "allocations of a penetrating box, hull and cylinder"
+    );
     assert_eq!(count(&inside[0]).0, 17);
 }

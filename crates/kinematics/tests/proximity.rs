@@ -553,3 +553,115 @@ fn capsules_whose_segments_cross_or_overlap_are_as_deep_as_both_radii() {
         );
     }
 }
+
+/// The exact distance from `p` to a cylinder of `radius` around `a → b`
+/// (0 inside).
+fn point_to_cylinder(p: &Vec3, a: &Vec3, b: &Vec3, radius: f64) -> f64 {
+    let axis = b - a;
+    let length = axis.norm();
+    let u = axis / length;
+    let along = (p - a).dot(&u);
+    let radial = ((p - a) - u * along).norm();
+    let outside_axially = (-along).max(along - length).max(0.0);
+    let outside_radially = (radial - radius).max(0.0);
+    outside_axially.hypot(outside_radially)
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    /// A half-space in closed form: the lower end's height less the radius,
+    /// along the inward normal, and the witness points on both surfaces.
+    #[test]
+    fn half_spaces_are_as_far_as_the_lower_end(
+        (a, b, point, normal) in (vec3(), vec3(), vec3(), vec3()),
+        r in 0.0..0.2f64,
+    ) {
+        prop_assume!(normal.norm() > 0.1);
+        let plane = SpatialObstacle::half_space(point, normal).unwrap();
+        let c = plane.clearance_to_capsule(1, &a, &b, r);
+        let u = normal.normalize();
+        let expected = u.dot(&(a - point)).min(u.dot(&(b - point))) - r;
+        prop_assert!((c.distance - expected).abs() < 1e-12);
+        prop_assert!((c.direction + u).norm() < 1e-12);
+        prop_assert!(u.dot(&(c.obstacle_point - point)).abs() < 1e-12, "on the plane");
+        prop_assert!(((c.obstacle_point - c.arm_point).dot(&u) + c.distance).abs() < 1e-12);
+        // The point query agrees at the witness on the axis.
+        let axis_point = a + (b - a) * c.fraction;
+        let (d, _) = plane.clearance_to_point(&axis_point);
+        prop_assert!((d - (c.distance + r)).abs() < 1e-12);
+    }
+
+    /// A cylinder through parry: apart, the distance of the link's axis to
+    /// the cylinder sampled finely, less the link's radius (GJK to 1e-5).
+    #[test]
+    fn cylinders_match_a_sampled_distance(
+        (a, b, c, d) in (vec3(), vec3(), vec3(), vec3()),
+        (r, big_r) in (0.0..0.1f64, 0.01..0.3f64),
+    ) {
+        prop_assume!((d - c).norm() > 0.1);
+        let cylinder = SpatialObstacle::cylinder(c, d, big_r).unwrap();
+        let got = cylinder.clearance_to_capsule(0, &a, &b, r);
+        let sampled = sample_segment(&a, &b, 4000)
+            .map(|p| point_to_cylinder(&p, &c, &d, big_r))
+            .fold(f64::INFINITY, f64::min)
+            - r;
+        if sampled > 1e-3 {
+            let step = (b - a).norm() / 4000.0;
+            prop_assert!(got.distance <= sampled + 1e-5 && got.distance >= sampled - step - 1e-5,
+                "{} vs sampled {sampled}", got.distance);
+            prop_assert!((got.direction.norm() - 1.0).abs() < 1e-9);
+        }
+        // Point queries: outside, the exact distance; on the axis, inside.
+        let (outside, _) = cylinder.clearance_to_point(&a);
+        prop_assert!((outside.max(0.0) - point_to_cylinder(&a, &c, &d, big_r)).abs() < 1e-9);
+        let (inside, _) = cylinder.clearance_to_point(&((c + d) / 2.0));
+        prop_assert!(inside < 0.0);
+    }
+}
+
+#[test]
+fn cylinders_and_half_spaces_refuse_degenerate_input() {
+    let p = Vec3::new(0.1, 0.2, 0.3);
+    assert!(SpatialObstacle::cylinder(p, p, 0.1).is_err());
+    assert!(SpatialObstacle::cylinder(p, Vec3::zeros(), -0.1).is_err());
+    assert!(SpatialObstacle::cylinder(p, Vec3::new(f64::NAN, 0.0, 0.0), 0.1).is_err());
+    assert!(SpatialObstacle::half_space(p, Vec3::zeros()).is_err());
+    assert!(SpatialObstacle::half_space(p, Vec3::new(0.0, f64::INFINITY, 0.0)).is_err());
+    // A cylinder along −y (the rotation of y onto its opposite).
+    let down = SpatialObstacle::cylinder(Vec3::new(0.0, 1.0, 0.0), Vec3::zeros(), 0.1).unwrap();
+    let (d, _) = down.clearance_to_point(&Vec3::new(0.0, 1.5, 0.0));
+    assert!((d - 0.5).abs() < 1e-12, "{d}");
+}
+
+#[test]
+fn a_link_resting_on_a_table_touches_it_along_its_length() {
+    let table = SpatialObstacle::half_space(Vec3::zeros(), Vec3::z()).unwrap();
+    let (a, b) = (Vec3::new(0.0, 0.0, 0.05), Vec3::new(0.4, 0.0, 0.05));
+    let c = table.clearance_to_capsule(0, &a, &b, 0.05);
+    assert_eq!((c.distance, c.fraction), (0.0, 0.5));
+    assert_eq!(c.direction, -Vec3::z());
+    let sunk = table.clearance_to_capsule(0, &(a - Vec3::z() * 0.2), &b, 0.05);
+    assert!((sunk.distance + 0.2).abs() < 1e-15 && sunk.fraction == 0.0);
+}
+
+#[test]
+fn a_link_through_a_cylinders_axis_is_as_deep_as_the_way_out() {
+    // The link crosses the axis: parry's EPA stops at once there; the depth
+    // is the overlap along its normal.
+    let cylinder =
+        SpatialObstacle::cylinder(Vec3::new(0.0, 0.0, -0.2), Vec3::new(0.0, 0.0, 0.2), 0.1)
+            .unwrap();
+    let (a, b) = (Vec3::new(-0.5, 0.0, 0.0), Vec3::new(0.5, 0.0, 0.0));
+    let c = cylinder.clearance_to_capsule(0, &a, &b, 0.02);
+    assert!((c.distance + 0.12).abs() < 1e-9, "{}", c.distance);
+    assert!((c.direction.norm() - 1.0).abs() < 1e-12 && c.direction.x.abs() < 1e-9);
+    // Moving the link by the depth against the direction frees it.
+    let shift = -c.direction * (0.12 + 1e-6);
+    let free = cylinder.clearance_to_capsule(0, &(a + shift), &(b + shift), 0.02);
+    assert!(
+        free.distance > 0.0 && free.distance < 1e-5,
+        "{}",
+        free.distance
+    );
+}
