@@ -1,5 +1,6 @@
 //! Task priority with inequality constraints, solved level by level as
-//! quadratic programs by clarabel (feature `qp`).
+//! quadratic programs (feature `qp`), by the active-set `HierarchicalQp`
+//! (the default backend, `active_set_backend.rs`) or by clarabel.
 //!
 //! Level `k` minimises `½‖J_k q̇ − ṗ_k‖² + ½ λ‖q̇‖²` subject to every limit
 //! `G q̇ ≤ h` and to `J_j q̇ = J_j q̇*_{k−1}` for the levels `j < k` above it
@@ -10,13 +11,14 @@
 //! relaxes are reported and the hierarchy runs on `h + t`, so the resolver
 //! returns the least-violating rate instead of failing.
 //!
-//! Every problem keeps one dense sparsity pattern, built once; each solve
-//! overwrites its values in place (presolve, equilibration and zero-dropping
-//! off, as clarabel's data updates require).
+//! With clarabel, every problem keeps one dense sparsity pattern, built
+//! once; each solve overwrites its values in place (presolve, equilibration
+//! and zero-dropping off, as clarabel's data updates require).
 //!
-//! This file holds the resolver with its three problem forms (the levels,
-//! the minimum-norm QP and the relaxation) and their settings and reports,
-//! which share its state; one level's problem is in `level_problem.rs`.
+//! This file holds the resolver with its settings and reports and, for
+//! clarabel, its three problem forms (the levels, the minimum-norm QP and
+//! the relaxation), which share its state; one clarabel level's problem is
+//! in `level_problem.rs`.
 
 mod active_set_backend;
 mod level_problem;
@@ -128,7 +130,9 @@ pub struct QpReport {
 }
 
 /// Strict task priority with inequality constraints, solved level by level
-/// as quadratic programs by clarabel (feature `qp`).
+/// as quadratic programs (feature `qp`) by the backend of
+/// [`QpSettings::backend`]: the active-set [`crate::HierarchicalQp`] (the
+/// default) or clarabel.
 ///
 /// Level `k` minimises `½‖J_k q̇ − ṗ_k‖² + ½ λ‖q̇‖²` subject to every limit
 /// `G q̇ ≤ h` and to `J_j q̇ = J_j q̇*_{k−1}` for the levels `j < k` above it:
@@ -140,7 +144,8 @@ pub struct QpReport {
 /// the resolver returns the least-violating rate instead of failing.
 ///
 /// Made once for a stack of levels and limit rows; every solve overwrites
-/// the problems' values in place.
+/// the problems' values in place (docs/qp.md says where the two backends
+/// differ on infeasible limits).
 pub struct QpResolver {
     n: usize,
     level_rows: Vec<usize>,
