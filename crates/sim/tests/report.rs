@@ -59,5 +59,5 @@ fn report_embeds_every_figure_as_complete_svg() {
                 == html.matches("xmlns=\"http://www.w3.org/2000/svg\"").count(),
         "no external resources"
     );
-    assert!(html.contains("thesis-track-sliding-60") && html.contains("max_tracking_error"));
+    assert!(html.contains("thesis-track-sliding-60") && html.contains("max tracking error (rad)"));
 }

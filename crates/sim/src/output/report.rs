@@ -319,13 +319,25 @@ pub struct ReportEntry {
     pub figures: Vec<Figure>,
 }
 
+/// A table cell: integers as they are, other numbers to four significant
+/// digits (plain between 0.001 and 10⁴, else scientific), `—` for none.
 fn cell(v: &serde_json::Value) -> String {
     match v {
-        serde_json::Value::Number(n) => n
-            .as_f64()
-            .map_or_else(|| n.to_string(), |x| format!("{x:.4e}")),
+        serde_json::Value::Number(n) if n.is_u64() || n.is_i64() => n.to_string(),
+        serde_json::Value::Number(n) => n.as_f64().map_or_else(|| n.to_string(), significant),
         serde_json::Value::Null => "—".into(),
         other => other.to_string(),
+    }
+}
+
+fn significant(x: f64) -> String {
+    if x == 0.0 {
+        "0".into()
+    } else if (1e-3..1e4).contains(&x.abs()) {
+        let decimals = (3 - x.abs().log10().floor() as i32).max(0) as usize;
+        format!("{x:.decimals$}")
+    } else {
+        format!("{x:.3e}")
     }
 }
 
@@ -333,27 +345,28 @@ fn cell(v: &serde_json::Value) -> String {
 /// and every figure.
 pub fn html_report(entries: &[ReportEntry]) -> String {
     let mut out = String::from(
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>manip demo</title>\n<style>body{font-family:sans-serif;max-width:1400px;margin:auto;padding:1em}table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:3px 8px;text-align:right}td:first-child{text-align:left}figure{display:inline-block;margin:4px}figcaption{font-size:12px;color:#444}</style></head><body>\n<h1>manip demo: the thesis scenarios</h1>\n",
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>manip demo</title>\n<style>body{font-family:sans-serif;max-width:1400px;margin:auto;padding:1em}table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:3px 8px;text-align:right}td:first-child{text-align:left}figure{display:inline-block;margin:4px}figcaption{font-size:12px;color:#444}</style></head><body>\n<h1>manip demo: the bundled scenarios</h1>\n",
     );
+    // summary.json key, column header with its unit.
     let keys = [
-        "steps",
-        "final_goal_distance",
-        "min_clearance",
-        "max_joint_rate",
-        "max_limit_violation",
-        "reached",
-        "collided",
-        "max_tracking_error",
-        "rms_tracking_error",
+        ("steps", "steps"),
+        ("final_goal_distance", "final goal distance (m)"),
+        ("min_clearance", "min clearance (m)"),
+        ("max_joint_rate", "max joint rate (rad/s)"),
+        ("max_limit_violation", "max limit violation (rad)"),
+        ("reached", "reached"),
+        ("collided", "collided"),
+        ("max_tracking_error", "max tracking error (rad)"),
+        ("rms_tracking_error", "rms tracking error (rad)"),
     ];
     out.push_str("<table><tr><th>scenario</th>");
-    for k in keys {
-        let _ = write!(out, "<th>{k}</th>");
+    for (_, header) in keys {
+        let _ = write!(out, "<th>{header}</th>");
     }
     out.push_str("</tr>\n");
     for e in entries {
         let _ = write!(out, "<tr><td><a href=\"#{0}\">{0}</a></td>", e.name);
-        for k in keys {
+        for (k, _) in keys {
             let _ = write!(out, "<td>{}</td>", cell(&e.summary[k]));
         }
         out.push_str("</tr>\n");
@@ -376,4 +389,27 @@ pub fn html_report(entries: &[ReportEntry]) -> String {
     }
     out.push_str("</body></html>\n");
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::cell;
+
+    #[test]
+    fn cells_read_as_numbers_a_person_writes() {
+        let cases = [
+            (serde_json::json!(600), "600"),
+            (serde_json::json!(0.0), "0"),
+            (serde_json::json!(0.184943553), "0.1849"),
+            (serde_json::json!(1.06297), "1.063"),
+            (serde_json::json!(-0.5), "-0.5000"),
+            (serde_json::json!(8.99998e-6), "9.000e-6"),
+            (serde_json::json!(123456.0), "1.235e5"),
+            (serde_json::json!(true), "true"),
+            (serde_json::Value::Null, "—"),
+        ];
+        for (value, text) in cases {
+            assert_eq!(cell(&value), text, "{value}");
+        }
+    }
 }

@@ -37,6 +37,10 @@ const LEFT: f64 = 70.0;
 const RIGHT: f64 = 150.0;
 const TOP: f64 = 36.0;
 const BOTTOM: f64 = 48.0;
+/// Where a legend entry's text starts right of the plot, and the width of a
+/// character of it (12 px sans-serif, generously) (px).
+const LEGEND_INSET: f64 = 36.0;
+const LEGEND_CHAR: f64 = 7.0;
 
 fn nice_ticks(lo: f64, hi: f64) -> Vec<f64> {
     let span = (hi - lo).max(1e-300);
@@ -90,14 +94,21 @@ pub fn line_chart(chart: &Chart<'_>, series: &[Series<'_>]) -> String {
     let pad = 0.05 * (ys.1 - ys.0);
     let ys = (ys.0 - pad, ys.1 + pad);
     let (pw, ph) = (W - LEFT - RIGHT, H - TOP - BOTTOM);
+    // The legend beside the plot, as wide as its longest entry needs.
+    let longest = series
+        .iter()
+        .map(|s| s.name.chars().count())
+        .max()
+        .unwrap_or(0);
+    let w = LEFT + pw + RIGHT.max(LEGEND_INSET + LEGEND_CHAR * longest as f64 + 8.0);
     let px = |x: f64| LEFT + (x - xs.0) / (xs.1 - xs.0) * pw;
     let py = |y: f64| TOP + ph - (y - ys.0) / (ys.1 - ys.0) * ph;
     let mut out = String::new();
     let _ = writeln!(
         out,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" viewBox="0 0 {W} {H}" font-family="sans-serif" font-size="12">"#
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{H}" viewBox="0 0 {w} {H}" font-family="sans-serif" font-size="12">"#
     );
-    let _ = writeln!(out, r##"<rect width="{W}" height="{H}" fill="#ffffff"/>"##);
+    let _ = writeln!(out, r##"<rect width="{w}" height="{H}" fill="#ffffff"/>"##);
     let _ = writeln!(
         out,
         r#"<text x="{}" y="20" font-size="14" text-anchor="middle">{}</text>"#,
@@ -176,9 +187,9 @@ pub fn line_chart(chart: &Chart<'_>, series: &[Series<'_>]) -> String {
         let _ = writeln!(
             out,
             r#"<line x1="{:.1}" y1="{ly:.1}" x2="{:.1}" y2="{ly:.1}" stroke="{color}" stroke-width="2"/><text x="{:.1}" y="{:.1}">{}</text>"#,
-            W - RIGHT + 10.0,
-            W - RIGHT + 30.0,
-            W - RIGHT + 36.0,
+            LEFT + pw + 10.0,
+            LEFT + pw + 30.0,
+            LEFT + pw + LEGEND_INSET,
             ly + 4.0,
             escape(s.name)
         );
@@ -237,7 +248,46 @@ fn envelope(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
 
 #[cfg(test)]
 mod tests {
-    use super::envelope;
+    use super::{Chart, LEGEND_CHAR, Series, envelope, line_chart};
+
+    #[test]
+    fn the_canvas_is_wide_enough_for_every_legend_entry() {
+        let x = [0.0, 1.0];
+        for name in [
+            "q0",
+            "end-effector clearance",
+            "a much longer legend entry than any",
+        ] {
+            let chart = Chart {
+                title: "t",
+                x_label: "x",
+                y_label: "y",
+                log_y: false,
+            };
+            let svg = line_chart(&chart, &[Series { name, x: &x, y: &x }]);
+            let width: f64 = svg
+                .split("width=\"")
+                .nth(1)
+                .unwrap()
+                .split('"')
+                .next()
+                .unwrap()
+                .parse()
+                .unwrap();
+            let text_x: f64 = svg
+                .lines()
+                .find(|l| l.contains(name))
+                .and_then(|l| l.split("<text x=\"").nth(1))
+                .and_then(|t| t.split('"').next())
+                .unwrap()
+                .parse()
+                .unwrap();
+            assert!(
+                text_x + LEGEND_CHAR * name.len() as f64 <= width,
+                "{name}: {text_x} + text > {width}"
+            );
+        }
+    }
 
     #[test]
     fn envelope_keeps_extremes_and_order_per_pixel_column() {
