@@ -85,6 +85,7 @@ pub fn line_chart(chart: &Chart<'_>, series: &[Series<'_>]) -> String {
         xs = (0.0, 1.0);
         ys = (0.0, 1.0);
     }
+    let (mut ys, note) = robust_range(chart, series, ys);
     if ys.1 - ys.0 < 1e-12 * (1.0 + ys.1.abs()) {
         ys = (ys.0 - 0.5, ys.1 + 0.5);
     }
@@ -94,6 +95,11 @@ pub fn line_chart(chart: &Chart<'_>, series: &[Series<'_>]) -> String {
     let pad = 0.05 * (ys.1 - ys.0);
     let ys = (ys.0 - pad, ys.1 + pad);
     let (pw, ph) = (W - LEFT - RIGHT, H - TOP - BOTTOM);
+    // Points beyond a clipped range are drawn on the plot's edge.
+    let py_clamped = |y: f64| {
+        let y = TOP + ph - (y - ys.0) / (ys.1 - ys.0) * ph;
+        y.clamp(TOP, TOP + ph)
+    };
     // The legend beside the plot, as wide as its longest entry needs.
     let longest = series
         .iter()
@@ -166,13 +172,21 @@ pub fn line_chart(chart: &Chart<'_>, series: &[Series<'_>]) -> String {
         TOP + ph / 2.0,
         escape(chart.y_label)
     );
+    if let Some(note) = note {
+        let _ = writeln!(
+            out,
+            r##"<text x="{:.1}" y="{:.1}" font-size="10" fill="#666" text-anchor="end">{note}</text>"##,
+            LEFT + pw - 4.0,
+            TOP + 12.0
+        );
+    }
     for (i, s) in series.iter().enumerate() {
         let color = COLORS[i % COLORS.len()];
         let pixels: Vec<(f64, f64)> =
             s.x.iter()
                 .zip(s.y)
                 .filter(|(x, y)| x.is_finite() && valid(**y))
-                .map(|(&x, &y)| (px(x), py(transform(y))))
+                .map(|(&x, &y)| (px(x), py_clamped(transform(y))))
                 .collect();
         let mut points = String::new();
         for (x, y) in envelope(&pixels) {
@@ -196,6 +210,50 @@ pub fn line_chart(chart: &Chart<'_>, series: &[Series<'_>]) -> String {
     }
     out.push_str("</svg>\n");
     out
+}
+
+/// The y range to draw (in the axis' units, log10 for a log axis), and a
+/// note when it is narrower than the data: a linear axis whose extremes
+/// reach more than five times past the bulk of the data (a start-up spike)
+/// shows the 1st to 99th percentile; a log axis shows at most twelve
+/// decades below its largest value.
+fn robust_range(
+    chart: &Chart<'_>,
+    series: &[Series<'_>],
+    full: (f64, f64),
+) -> ((f64, f64), Option<&'static str>) {
+    if chart.log_y {
+        let floor = full.1 - 12.0;
+        return if full.0 < floor {
+            (
+                (floor, full.1),
+                Some("axis floored 12 decades below the largest value"),
+            )
+        } else {
+            (full, None)
+        };
+    }
+    let mut values: Vec<f64> = series
+        .iter()
+        .flat_map(|s| s.x.iter().zip(s.y))
+        .filter(|(x, y)| x.is_finite() && y.is_finite())
+        .map(|(_, y)| *y)
+        .collect();
+    if values.len() < 100 {
+        return (full, None);
+    }
+    values.sort_unstable_by(f64::total_cmp);
+    let (low, high) = (values[values.len() / 100], values[values.len() * 99 / 100]);
+    let bulk = high - low;
+    if bulk > 0.0 && full.1 - full.0 > 5.0 * bulk {
+        let margin = 0.1 * bulk;
+        (
+            (low - margin, high + margin),
+            Some("y range: 1st–99th percentile; extremes drawn on the edge"),
+        )
+    } else {
+        (full, None)
+    }
 }
 
 fn format_tick(t: f64) -> String {
@@ -249,6 +307,55 @@ fn envelope(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
 #[cfg(test)]
 mod tests {
     use super::{Chart, LEGEND_CHAR, Series, envelope, line_chart};
+
+    #[test]
+    fn a_start_up_spike_does_not_set_the_range_and_the_plot_says_so() {
+        let x: Vec<f64> = (0..1000).map(f64::from).collect();
+        let mut y: Vec<f64> = x.iter().map(|t| (t * 0.01).sin()).collect();
+        y[0] = -60.0;
+        let chart = Chart {
+            title: "a",
+            x_label: "t (s)",
+            y_label: "q (rad)",
+            log_y: false,
+        };
+        let svg = line_chart(
+            &chart,
+            &[Series {
+                name: "ddq0",
+                x: &x,
+                y: &y,
+            }],
+        );
+        assert!(svg.contains("1st–99th percentile"));
+        assert!(
+            !svg.contains(">-60<") && !svg.contains(">-50<"),
+            "the spike sets no tick"
+        );
+        let smooth = line_chart(
+            &chart,
+            &[Series {
+                name: "q0",
+                x: &x,
+                y: &x,
+            }],
+        );
+        assert!(!smooth.contains("percentile"));
+        let tiny: Vec<f64> = x.iter().map(|t| 10f64.powf(-t / 10.0)).collect();
+        let log = Chart {
+            log_y: true,
+            ..chart
+        };
+        let svg = line_chart(
+            &log,
+            &[Series {
+                name: "det",
+                x: &x,
+                y: &tiny,
+            }],
+        );
+        assert!(svg.contains("floored") && !svg.contains(">1e-50<"));
+    }
 
     #[test]
     fn the_canvas_is_wide_enough_for_every_legend_entry() {
