@@ -319,6 +319,25 @@ pub struct ReportEntry {
     pub figures: Vec<Figure>,
 }
 
+/// What a reader must not miss in a run's row: a limit violated (beyond
+/// 1e-6 rad), a collision, a goal not reached.
+fn flags(summary: &serde_json::Value) -> Vec<&'static str> {
+    let mut out = Vec::new();
+    if summary["max_limit_violation"]
+        .as_f64()
+        .is_some_and(|v| v > 1e-6)
+    {
+        out.push("limit violated");
+    }
+    if summary["collided"].as_bool() == Some(true) {
+        out.push("collided");
+    }
+    if summary["reached"].as_bool() == Some(false) {
+        out.push("goal not reached");
+    }
+    out
+}
+
 /// A table cell: integers as they are, other numbers to four significant
 /// digits (plain between 0.001 and 10⁴, else scientific), `—` for none.
 fn cell(v: &serde_json::Value) -> String {
@@ -363,12 +382,14 @@ pub fn html_report(entries: &[ReportEntry]) -> String {
     for (_, header) in keys {
         let _ = write!(out, "<th>{header}</th>");
     }
+    out.push_str("<th>flags</th>");
     out.push_str("</tr>\n");
     for e in entries {
         let _ = write!(out, "<tr><td><a href=\"#{0}\">{0}</a></td>", e.name);
         for (k, _) in keys {
             let _ = write!(out, "<td>{}</td>", cell(&e.summary[k]));
         }
+        let _ = write!(out, "<td>{}</td>", flags(&e.summary).join(", "));
         out.push_str("</tr>\n");
     }
     out.push_str("</table>\n");
@@ -393,7 +414,24 @@ pub fn html_report(entries: &[ReportEntry]) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::cell;
+    use super::{cell, flags};
+
+    #[test]
+    fn a_violated_limit_a_collision_and_a_missed_goal_are_flagged() {
+        let clean =
+            serde_json::json!({"max_limit_violation": 0.0, "collided": false, "reached": true});
+        assert!(flags(&clean).is_empty());
+        let bad =
+            serde_json::json!({"max_limit_violation": 0.343, "collided": true, "reached": false});
+        assert_eq!(
+            flags(&bad),
+            ["limit violated", "collided", "goal not reached"]
+        );
+        // Tracking-only runs have no goal: nothing to flag.
+        let tracking =
+            serde_json::json!({"max_limit_violation": 0.0, "collided": false, "reached": null});
+        assert!(flags(&tracking).is_empty());
+    }
 
     #[test]
     fn cells_read_as_numbers_a_person_writes() {
