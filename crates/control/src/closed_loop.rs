@@ -89,25 +89,17 @@ impl TrackingRecord {
     /// Reserves room for `steps` more rows.
     pub fn reserve(&mut self, steps: usize) {
         let n = self.dof;
-        for v in [
-            &mut self.q_des,
-            &mut self.q,
-            &mut self.dq,
-            &mut self.s,
-            &mut self.u,
-            &mut self.u_applied,
-            &mut self.phi,
-        ] {
+        for v in self.per_joint_mut() {
             v.reserve(steps.saturating_mul(n));
         }
         self.t.reserve(steps);
         self.v.reserve(steps);
     }
 
-    /// Removes every row, keeping the room reserved.
-    pub fn clear(&mut self) {
-        for v in [
-            &mut self.t,
+    /// The quantities with one value per joint and row (`q_des` … `phi`),
+    /// each flattened `rows × dof`.
+    pub fn per_joint_mut(&mut self) -> [&mut Vec<f64>; 7] {
+        [
             &mut self.q_des,
             &mut self.q,
             &mut self.dq,
@@ -115,10 +107,16 @@ impl TrackingRecord {
             &mut self.u,
             &mut self.u_applied,
             &mut self.phi,
-            &mut self.v,
-        ] {
+        ]
+    }
+
+    /// Removes every row, keeping the room reserved.
+    pub fn clear(&mut self) {
+        for v in self.per_joint_mut() {
             v.clear();
         }
+        self.t.clear();
+        self.v.clear();
     }
 
     /// Number of rows.

@@ -129,6 +129,18 @@ pub struct QpReport {
     pub max_relaxation: f64,
 }
 
+impl QpReport {
+    /// An empty report with room for `levels` levels and `rows` relaxed
+    /// rows, so that filling it in a solve allocates nothing.
+    fn with_room(levels: usize, rows: usize) -> QpReport {
+        QpReport {
+            levels: Vec::with_capacity(levels),
+            relaxed_rows: Vec::with_capacity(rows),
+            max_relaxation: 0.0,
+        }
+    }
+}
+
 /// Strict task priority with inequality constraints, solved level by level
 /// as quadratic programs (feature `qp`) by the backend of
 /// [`QpSettings::backend`]: the active-set [`crate::HierarchicalQp`] (the
@@ -235,11 +247,7 @@ impl QpResolver {
                 relaxation: None,
                 h: vec![0.0; limit_rows],
                 x: vec![0.0; n],
-                report: QpReport {
-                    levels: Vec::with_capacity(level_rows.len()),
-                    relaxed_rows: Vec::with_capacity(limit_rows),
-                    max_relaxation: 0.0,
-                },
+                report: QpReport::with_room(level_rows.len(), limit_rows),
             });
         }
         let mut levels = Vec::with_capacity(level_rows.len());
@@ -307,11 +315,7 @@ impl QpResolver {
             active_set: None,
             h: vec![0.0; limit_rows],
             x: vec![0.0; n],
-            report: QpReport {
-                levels: Vec::with_capacity(level_rows.len()),
-                relaxed_rows: Vec::with_capacity(limit_rows),
-                max_relaxation: 0.0,
-            },
+            report: QpReport::with_room(level_rows.len(), limit_rows),
         })
     }
 

@@ -55,6 +55,8 @@ pub(super) struct Recorder<'a> {
     trajectory: Trajectory,
     thinning: Thinning,
     csv: Option<CsvFile>,
+    /// The index of the `nearest_link` column (written as an integer).
+    link_column: Option<usize>,
     /// The row of the last step, built in place every step.
     row: Vec<f64>,
     /// Steps recorded so far.
@@ -98,6 +100,7 @@ impl<'a> Recorder<'a> {
         Ok(Recorder {
             progress,
             dets,
+            link_column: trajectory.link_column(),
             row: Vec::with_capacity(trajectory.columns.len()),
             trajectory,
             thinning,
@@ -136,7 +139,7 @@ impl<'a> Recorder<'a> {
             v.extend_from_slice(&d);
         }
         if let Some(csv) = &mut self.csv {
-            let link = self.trajectory.link_column();
+            let link = self.link_column;
             csv.write_line(|line| push_trajectory_row(line, &self.row, link))?;
         }
         self.last_kept = self.thinning.keeps(self.step);

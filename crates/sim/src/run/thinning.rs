@@ -68,15 +68,7 @@ pub(super) fn drop_odd_rows(values: &mut Vec<f64>, width: usize) {
 /// [`drop_odd_rows`] for every quantity of a tracking record.
 pub(super) fn drop_odd_tracking_rows(record: &mut TrackingRecord) {
     let n = record.dof;
-    for v in [
-        &mut record.q_des,
-        &mut record.q,
-        &mut record.dq,
-        &mut record.s,
-        &mut record.u,
-        &mut record.u_applied,
-        &mut record.phi,
-    ] {
+    for v in record.per_joint_mut() {
         drop_odd_rows(v, n);
     }
     drop_odd_rows(&mut record.t, 1);
