@@ -25,7 +25,7 @@ fn panda_plan() -> Vec<PlannerState> {
         },
         ..PseudoInverseOptions::default()
     };
-    let arm = manip::models::panda();
+    let arm = manip::models::panda_chain();
     let mut planner = PseudoInversePlanner::new(&arm, gains, options, 0.01).unwrap();
     let ball = [SpatialObstacle::ball(Vec3::new(0.55, 0.0, 0.3), 0.08).unwrap()];
     let mut state = PlannerState::at_rest(&[0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.8]);

@@ -45,7 +45,7 @@ fn planar8(c: &mut Criterion) {
 }
 
 fn panda(c: &mut Criterion) {
-    let arm = manip_models::panda();
+    let arm = manip_models::panda_chain();
     let mut ws = arm.new_workspace();
     let q = [0.1, -0.4, 0.3, -2.0, 0.2, 1.6, 0.7];
     c.bench_function("panda/forward", |b| {

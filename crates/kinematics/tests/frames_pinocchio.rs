@@ -90,12 +90,12 @@ fn panda_urdf_frames_equal_pinocchios() {
 
 #[test]
 fn ur5_frames_equal_pinocchios() {
-    compare("ur5", &manip_models::ur5());
+    compare("ur5", &manip_models::ur5_chain());
 }
 
 #[test]
 fn iiwa14_frames_equal_pinocchios() {
-    compare("iiwa14", &manip_models::iiwa14());
+    compare("iiwa14", &manip_models::iiwa14_chain());
 }
 
 #[test]
@@ -106,7 +106,7 @@ fn frames_added_by_the_user_follow_their_parent() {
         Translation3::new(0.0, 0.0, 0.1034),
         Rotation3::from_euler_angles(0.0, 0.0, -std::f64::consts::FRAC_PI_4),
     );
-    let chain = manip_models::panda()
+    let chain = manip_models::panda_chain()
         .with_frame("tcp", "tip", tool)
         .unwrap()
         .with_frame(

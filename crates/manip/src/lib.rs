@@ -143,6 +143,29 @@
 //! # Ok::<(), manip::sim::ScenarioError>(())
 //! ```
 //!
+//! ## 6. Velocity IK on any arm in ten lines
+//!
+//! [`robot::Robot`] holds an arm's kinematics, dynamics, link capsules and
+//! limits; [`planning::Ik`] takes tasks by priority level, obstacles by
+//! name, and keeps the limits (docs/ik.md in the repository is the guide).
+//!
+//! ```rust
+//! use manip::{kinematics::{SpatialObstacle, Vec3}, planning::{Ik, IkTask}};
+//!
+//! let robot = manip::models::panda(); // kinematics, dynamics, link capsules, limits
+//! let mut ik = Ik::new(&robot)?; // hierarchical QP; position, speed and acceleration limits
+//! ik.add_task(0, IkTask::position("tip", Vec3::new(0.5, -0.2, 0.3)))?;
+//! ik.add_obstacle("ball", SpatialObstacle::ball(Vec3::new(0.35, -0.25, 0.45), 0.06)?)?;
+//! let (mut ws, mut q) = (robot.new_workspace(), vec![0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.8]);
+//! for _ in 0..500 {
+//!     let report = ik.step(&mut ws, &q, 0.01)?; // joint rates for one 10 ms step
+//!     assert!(report.clearance > 0.0 && robot.within_limits(&q));
+//!     ik.integrate(&mut q, 0.01)?; // q += dt q̇, within the position limits
+//! }
+//! assert!(ik.step(&mut ws, &q, 0.01)?.position_error < 1e-6);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
 //! See also `docs/` in the repository: conventions, each planner, dynamics,
 //! tracking control and the thesis reproduction.
 #![warn(missing_docs)]
@@ -162,6 +185,8 @@ mod guides {
     struct TrackingControl;
     #[doc = include_str!("../../../docs/conventions.md")]
     struct Conventions;
+    #[doc = include_str!("../../../docs/ik.md")]
+    struct Ik;
 }
 
 pub use manip_control as control;
@@ -169,4 +194,10 @@ pub use manip_dynamics as dynamics;
 pub use manip_kinematics as kinematics;
 pub use manip_models as models;
 pub use manip_planning as planning;
+pub use manip_robot as robot;
 pub use manip_sim as sim;
+
+/// The repository README's examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+struct ReadmeDoctests;

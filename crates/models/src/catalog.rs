@@ -96,9 +96,9 @@ pub fn load(name: &str) -> Result<BundledArm, ModelError> {
         "thesis-8link" => BundledArm::Planar(crate::thesis_8link()),
         "thesis-4link" => BundledArm::Planar(crate::thesis_4link()),
         "planar3-urdf" => BundledArm::Spatial(crate::planar3_urdf().chain),
-        "ur5" => BundledArm::Spatial(crate::ur5()),
-        "panda" => BundledArm::Spatial(crate::panda()),
-        "iiwa14" => BundledArm::Spatial(crate::iiwa14()),
+        "ur5" => BundledArm::Spatial(crate::ur5_chain()),
+        "panda" => BundledArm::Spatial(crate::panda_chain()),
+        "iiwa14" => BundledArm::Spatial(crate::iiwa14_chain()),
         _ => {
             return Err(ModelError::Unknown {
                 name: name.to_owned(),

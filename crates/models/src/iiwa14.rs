@@ -11,7 +11,7 @@ use manip_kinematics::{DhConvention, DhRow, JointLimits, Pose3, SpatialChain};
 ///
 /// # Panics
 /// Never: the bundled parameters are valid.
-pub fn iiwa14() -> SpatialChain {
+pub fn iiwa14_chain() -> SpatialChain {
     let deg = std::f64::consts::PI / 180.0;
     #[rustfmt::skip]
     let rows = [
@@ -41,7 +41,7 @@ pub fn iiwa14() -> SpatialChain {
     .expect("bundled parameters are valid")
 }
 
-/// The iiwa 14's rigid-body model: [`iiwa14`] with the link masses, centres
+/// The iiwa 14's rigid-body model: [`iiwa14_chain`] with the link masses, centres
 /// of mass and principal moments of inertia tabulated by the Explicit
 /// robotics library (Lachner et al.) for the arm standing straight up
 /// (6.404, 7.89, 2.54, 4.82, 1.76, 2.5, 0.42 kg; principal axes along the
@@ -66,7 +66,7 @@ pub fn iiwa14_dynamics() -> manip_dynamics::SpatialDynamics {
         (2.5,   [0.0, -0.002, 1.196],   [0.007, 0.006, 0.005]),
         (0.42,  [0.0, 0.0, 1.2706],     [0.0003, 0.0003, 0.0005]),
     ];
-    let chain = iiwa14();
+    let chain = iiwa14_chain();
     let mut ws = chain.new_workspace();
     chain
         .update(&mut ws, &[0.0; 7])
@@ -85,4 +85,14 @@ pub fn iiwa14_dynamics() -> manip_dynamics::SpatialDynamics {
         })
         .collect();
     manip_dynamics::SpatialDynamics::new(chain, bodies).expect("bundled parameters are valid")
+}
+
+/// The iiwa 14 as one [`manip_robot::Robot`]: the kinematics of [`iiwa14_chain`], the rigid-body model of [`iiwa14_dynamics`], links as capsules of 0.07 m, no acceleration limits (KUKA publishes none).
+///
+/// # Panics
+/// Never: the bundled parameters are valid.
+pub fn iiwa14() -> manip_robot::Robot {
+    manip_robot::Robot::from_dynamics("iiwa14", iiwa14_dynamics())
+        .with_link_radii(&[0.07; 7])
+        .expect("bundled parameters are valid")
 }

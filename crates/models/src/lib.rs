@@ -28,16 +28,11 @@ mod thesis_8link;
 mod ur5;
 
 pub use catalog::{BundledArm, MODELS, ModelError, ModelInfo, load};
-pub use iiwa14::{iiwa14, iiwa14_dynamics};
-pub use panda::{PANDA_URDF, panda, panda_dynamics};
+pub use iiwa14::{iiwa14, iiwa14_chain, iiwa14_dynamics};
+pub use panda::{PANDA_URDF, panda, panda_chain, panda_dynamics};
 pub use planar3_urdf::{PLANAR3_URDF, planar3_urdf};
 pub use thesis_4link::{
     GearedPlanarArmData, thesis_4link, thesis_4link_data, thesis_4link_dynamics,
 };
 pub use thesis_8link::{THESIS_8LINK_LENGTHS, THESIS_8LINK_Q0, thesis_8link};
-pub use ur5::{ur5, ur5_dynamics};
-
-/// The repository README's examples, compiled and run as doctests.
-#[cfg(doctest)]
-#[doc = include_str!("../../../README.md")]
-struct ReadmeDoctests;
+pub use ur5::{ur5, ur5_chain, ur5_dynamics};

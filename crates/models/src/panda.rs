@@ -7,7 +7,7 @@ use manip_kinematics::{DhConvention, DhRow, JointLimits, Pose3, SpatialChain};
 
 /// The Panda arm as URDF (Franka's joint frames and limits, the inertials
 /// of [`panda_dynamics`], tip link `panda_link8` at the flange): the same arm
-/// as [`panda`] through the URDF loader, and a test file for `manip eval`.
+/// as [`panda_chain`] through the URDF loader, and a test file for `manip eval`.
 pub const PANDA_URDF: &str = include_str!("../urdf/panda.urdf");
 
 /// The Panda from Franka's published modified-DH parameters, tip at the
@@ -16,7 +16,7 @@ pub const PANDA_URDF: &str = include_str!("../urdf/panda.urdf");
 ///
 /// # Panics
 /// Never: the bundled parameters are valid.
-pub fn panda() -> SpatialChain {
+pub fn panda_chain() -> SpatialChain {
     #[rustfmt::skip]
     let rows = [
         // name, a, alpha, d, lower, upper, velocity, effort
@@ -44,7 +44,7 @@ pub fn panda() -> SpatialChain {
         .expect("bundled parameters are valid")
 }
 
-/// The Panda's rigid-body model: [`panda`] with the link masses, centres of
+/// The Panda's rigid-body model: [`panda_chain`] with the link masses, centres of
 /// mass and inertia tensors published in Franka's `franka_description`
 /// (identified by Gaz et al., 2019; link frames are the modified-DH frames),
 /// no hand, no armature, standard gravity along −z.
@@ -79,5 +79,19 @@ pub fn panda_dynamics() -> manip_dynamics::SpatialDynamics {
             .expect("bundled parameters are valid")
         })
         .collect();
-    manip_dynamics::SpatialDynamics::new(panda(), bodies).expect("bundled parameters are valid")
+    manip_dynamics::SpatialDynamics::new(panda_chain(), bodies)
+        .expect("bundled parameters are valid")
+}
+
+/// The Panda as one [`manip_robot::Robot`]: the kinematics of [`panda_chain`] (frames `tip` and the joints' names), the rigid-body model of [`panda_dynamics`], links as capsules of 0.06 m and Franka's acceleration limits (15, 7.5, 10, 12.5, 15, 20, 20 rad/s²).
+///
+/// # Panics
+/// Never: the bundled parameters are valid.
+pub fn panda() -> manip_robot::Robot {
+    let robot = manip_robot::Robot::from_dynamics("panda", panda_dynamics())
+        .with_link_radii(&[0.06; 7])
+        .expect("bundled parameters are valid");
+    robot
+        .with_acceleration_limits(&[15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0])
+        .expect("bundled parameters are valid")
 }

@@ -9,7 +9,7 @@ use manip_kinematics::{DhConvention, DhRow, JointLimits, Pose3, SpatialChain};
 ///
 /// # Panics
 /// Never: the bundled parameters are valid.
-pub fn ur5() -> SpatialChain {
+pub fn ur5_chain() -> SpatialChain {
     #[rustfmt::skip]
     let rows = [
         // name, a, alpha, d, effort
@@ -37,7 +37,7 @@ pub fn ur5() -> SpatialChain {
     .expect("bundled parameters are valid")
 }
 
-/// The UR5's rigid-body model: [`ur5`] with the link masses and centres of
+/// The UR5's rigid-body model: [`ur5_chain`] with the link masses and centres of
 /// mass Universal Robots publishes for its DH frames (3.7, 8.393, 2.33,
 /// 1.219, 1.219, 0.1879 kg), and rotational inertias of uniform solid
 /// cylinders of the links' sizes (radius 6 cm; the shoulder and wrist
@@ -91,5 +91,15 @@ pub fn ur5_dynamics() -> manip_dynamics::SpatialDynamics {
                 .expect("bundled parameters are valid")
         })
         .collect();
-    manip_dynamics::SpatialDynamics::new(ur5(), bodies).expect("bundled parameters are valid")
+    manip_dynamics::SpatialDynamics::new(ur5_chain(), bodies).expect("bundled parameters are valid")
+}
+
+/// The UR5 as one [`manip_robot::Robot`]: the kinematics of [`ur5_chain`], the rigid-body model of [`ur5_dynamics`], links as capsules of 0.06 m, no acceleration limits (Universal Robots publishes none per joint).
+///
+/// # Panics
+/// Never: the bundled parameters are valid.
+pub fn ur5() -> manip_robot::Robot {
+    manip_robot::Robot::from_dynamics("ur5", ur5_dynamics())
+        .with_link_radii(&[0.06; 6])
+        .expect("bundled parameters are valid")
 }

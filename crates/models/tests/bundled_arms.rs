@@ -5,7 +5,9 @@ use manip_kinematics::{
     AngleConvention, ArmModel, FrameReference, PlanarChain, SpatialChain, Vec2, Vec3,
     absolute_from_relative,
 };
-use manip_models::{BundledArm, MODELS, iiwa14, load, panda, planar3_urdf, thesis_4link_data, ur5};
+use manip_models::{
+    BundledArm, MODELS, iiwa14_chain, load, panda_chain, planar3_urdf, thesis_4link_data, ur5_chain,
+};
 use nalgebra::DMatrix;
 
 fn tip_at(arm: &SpatialChain, q: &[f64]) -> Vec3 {
@@ -17,12 +19,12 @@ fn tip_at(arm: &SpatialChain, q: &[f64]) -> Vec3 {
 #[test]
 fn zero_poses_match_the_published_geometry() {
     // Panda flange at q = 0: x = a4 + a5 + a7 = 0.088, z = 0.333 + 0.316 + 0.384 − 0.107.
-    assert!((tip_at(&panda(), &[0.0; 7]) - Vec3::new(0.088, 0.0, 0.926)).norm() < 1e-12);
+    assert!((tip_at(&panda_chain(), &[0.0; 7]) - Vec3::new(0.088, 0.0, 0.926)).norm() < 1e-12);
     // UR5 at q = 0: stretched along −x.
     let expected = Vec3::new(-0.425 - 0.392_25, -0.109_15 - 0.0823, 0.089_159 - 0.094_65);
-    assert!((tip_at(&ur5(), &[0.0; 6]) - expected).norm() < 1e-12);
+    assert!((tip_at(&ur5_chain(), &[0.0; 6]) - expected).norm() < 1e-12);
     // iiwa straight up.
-    assert!((tip_at(&iiwa14(), &[0.0; 7]) - Vec3::new(0.0, 0.0, 1.306)).norm() < 1e-12);
+    assert!((tip_at(&iiwa14_chain(), &[0.0; 7]) - Vec3::new(0.0, 0.0, 1.306)).norm() < 1e-12);
 }
 
 #[test]
@@ -31,7 +33,7 @@ fn panda_elbow_pose_matches_hand_computation() {
     // joint 5 sits at (0.0825 + 0.384, 0, 0.333 + 0.316 + 0.0825), joint 7
     // 0.088 below it, and the flange axis points along −x.
     let q = [0.0, 0.0, 0.0, -std::f64::consts::FRAC_PI_2, 0.0, 0.0, 0.0];
-    let tip = tip_at(&panda(), &q);
+    let tip = tip_at(&panda_chain(), &q);
     assert!(
         (tip - Vec3::new(0.4665 - 0.107, 0.0, 0.7315 - 0.088)).norm() < 1e-12,
         "{tip}"

@@ -110,7 +110,7 @@ fn panda(c: &mut Criterion) {
         dug: 0.2,
         ..GAINS
     };
-    let arm = manip_models::panda();
+    let arm = manip_models::panda_chain();
     for (suffix, backend) in BACKENDS {
         let qp = QpOptions {
             influence_distance: 0.2,
@@ -143,7 +143,7 @@ fn panda(c: &mut Criterion) {
 }
 
 fn panda_four_levels(c: &mut Criterion) {
-    let arm = manip_models::panda();
+    let arm = manip_models::panda_chain();
     let n = arm.dof();
     let mut ws = arm.new_workspace();
     let q = [0.1, -0.4, 0.3, -2.0, 0.2, 1.6, 0.7];

@@ -52,7 +52,7 @@ fn planar8(c: &mut Criterion) {
 }
 
 fn panda(c: &mut Criterion) {
-    let arm = manip_models::panda();
+    let arm = manip_models::panda_chain();
     let mut planner =
         SteepestDescentPlanner::new(&arm, GAINS, SteepestDescentOptions::default(), 0.01).unwrap();
     let mut state = PlannerState::at_rest(&[0.1, -0.4, 0.3, -2.0, 0.2, 1.6, 0.7]);

@@ -14,7 +14,7 @@ use crate::{Task, TaskRows};
 /// ```
 /// use manip_kinematics::{ArmModel, Pose3};
 /// use manip_planning::{FrameTask, Task, TaskRows};
-/// let arm = manip_models::panda();
+/// let arm = manip_models::panda_chain();
 /// let mut ws = arm.new_workspace();
 /// let q = [0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.8];
 /// arm.update(&mut ws, &q)?;

@@ -9,6 +9,8 @@ mod end_effector_task;
 mod environment;
 mod error;
 mod frame_task;
+#[cfg(feature = "qp")]
+mod ik;
 mod joint_tasks;
 mod limits;
 mod planar_descent;
@@ -26,6 +28,7 @@ mod qp;
 mod qp_planner;
 mod small_dense;
 mod sns;
+mod sns_priority;
 mod spatial_scene;
 mod steepest_descent;
 mod steepest_descent_planner;
@@ -45,6 +48,8 @@ pub use end_effector_task::{EndEffectorAvoidance, EndEffectorTask};
 pub use environment::{Environment, LinearMotion};
 pub use error::PlanningError;
 pub use frame_task::{FrameTask, RelativeFrameTask};
+#[cfg(feature = "qp")]
+pub use ik::{Ik, IkError, IkLimits, IkReport, IkResolver, IkSettings, IkTarget, IkTask, TaskId};
 pub use joint_tasks::{JointCenteringTask, PostureTask};
 pub use limits::{CollisionDampers, JointLimitRates, LimitKind, LimitRows, RateIntegration};
 pub use planner::{Planner, StepReport};
@@ -52,6 +57,7 @@ pub use planner_state::PlannerState;
 pub use point_position_task::PointPositionTask;
 pub use pose_ik::{PoseIk, PoseIkOptions, PoseIkReport};
 pub use sns::{SnsReport, SnsSolver};
+pub use sns_priority::{SnsPriority, SnsPriorityReport};
 // The thesis' primitives `sat` and `prox`, for the reference tests.
 pub use profiles::{
     EndEffectorAvoidLaw, GoalLaw, avoidance_speed, avoidance_velocity, end_effector_avoidance,

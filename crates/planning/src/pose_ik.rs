@@ -39,8 +39,8 @@ impl Default for PoseIkOptions {
         PoseIkOptions {
             position_tolerance: 1e-4,
             orientation_tolerance: 1e-3,
-            max_iterations: 200,
-            restarts: 20,
+            max_iterations: 40,
+            restarts: 100,
             damping: 1e-3,
             max_step: 0.3,
             seed: 1,

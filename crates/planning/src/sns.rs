@@ -249,6 +249,7 @@ impl SnsSolver {
     /// joint that bounds it.
     fn scaling(&self, lower: &[f64], upper: &[f64]) -> (f64, Option<usize>) {
         let (mut smax, mut smin, mut critical) = (f64::INFINITY, f64::NEG_INFINITY, None);
+        let mut pushed = None;
         for i in 0..self.n {
             if !self.free[i] {
                 continue;
@@ -265,7 +266,10 @@ impl SnsSolver {
                 smax = hi;
                 critical = Some(i);
             }
-            smin = smin.max(lo);
+            if lo > smin {
+                smin = lo;
+                pushed = Some(i);
+            }
         }
         // A free joint already past its limit (held joints pushing it) is
         // the critical one too.
@@ -274,7 +278,12 @@ impl SnsSolver {
         }) {
             return (0.0, Some(i));
         }
-        if smin > smax || smax < 0.0 {
+        if smin > smax.min(1.0) {
+            // No scale in [0, 1] keeps it within: the joint the others push
+            // out is held first.
+            return (0.0, pushed);
+        }
+        if smax < 0.0 {
             return (0.0, critical);
         }
         (smax.min(1.0), critical)

@@ -5,8 +5,8 @@ use manip_kinematics::nalgebra::{DMatrix, DVector, Rotation3, Translation3};
 use manip_kinematics::{ArmModel, Pose3, SpatialChain, Vec3};
 use manip_planning::{FrameTask, RelativeFrameTask, Task, TaskRows};
 
-fn panda() -> SpatialChain {
-    manip_models::panda()
+fn panda_chain() -> SpatialChain {
+    manip_models::panda_chain()
         .with_frame(
             "tcp",
             "tip",
@@ -27,7 +27,7 @@ fn rows(task: &impl Task<3, SpatialChain>, arm: &SpatialChain, q: &[f64]) -> Tas
 
 #[test]
 fn weights_pick_and_scale_rows() {
-    let arm = panda();
+    let arm = panda_chain();
     let target = Pose3::from_parts(Translation3::new(0.4, 0.1, 0.5), Rotation3::identity());
     let full = FrameTask::pose(target, 1.0, 1.0);
     assert_eq!(full.rows(&arm), 6);
@@ -54,7 +54,7 @@ fn position(arm: &SpatialChain, frame: &str, q: &[f64]) -> Vec3 {
 
 #[test]
 fn position_rows_are_the_derivative_of_the_frame_position() {
-    let arm = panda();
+    let arm = panda_chain();
     for frame in ["panda_joint4", "tcp"] {
         let task = FrameTask::pose(Pose3::identity(), 1.0, 1.0)
             .on(arm.frame_id(frame).unwrap())
@@ -74,7 +74,7 @@ fn position_rows_are_the_derivative_of_the_frame_position() {
 
 #[test]
 fn relative_rows_are_the_derivative_of_the_relative_pose() {
-    let arm = panda();
+    let arm = panda_chain();
     let (a, b) = (
         arm.frame_id("panda_joint4").unwrap(),
         arm.frame_id("tcp").unwrap(),
@@ -137,7 +137,7 @@ fn converge(arm: &SpatialChain, task: &impl Task<3, SpatialChain>, q: &mut [f64]
 
 #[test]
 fn a_position_task_on_the_tcp_and_a_relative_task_converge() {
-    let arm = panda();
+    let arm = panda_chain();
     let target = Pose3::from_parts(Translation3::new(0.45, -0.1, 0.35), Rotation3::identity());
     let tcp = arm.frame_id("tcp").unwrap();
     let task = FrameTask::pose(target, 2.0, 2.0).on(tcp).position_only();
@@ -183,7 +183,7 @@ fn a_position_task_on_the_tcp_and_a_relative_task_converge() {
 fn a_frame_on_its_target_asks_for_no_motion() {
     // The target is the frame's own pose: the orientation error is the log
     // of a rotation that rounds to the identity (finite, zero).
-    let arm = panda();
+    let arm = panda_chain();
     let mut ws = arm.new_workspace();
     for k in 0..50u32 {
         let q: Vec<f64> = (0..7)

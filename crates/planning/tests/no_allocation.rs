@@ -86,7 +86,7 @@ fn dual_arm_steps_do_not_allocate_after_the_first() {
 
 #[test]
 fn spatial_tasks_and_resolver_do_not_allocate() {
-    let arm = manip_models::panda();
+    let arm = manip_models::panda_chain();
     let mut ws = arm.new_workspace();
     let target = Pose3::from_parts(
         Translation3::new(0.45, 0.1, 0.4),
@@ -179,7 +179,7 @@ fn steepest_descent_steps_do_not_allocate() {
             }
         }
     }
-    let spatial_arm = manip_models::panda();
+    let spatial_arm = manip_models::panda_chain();
     let mut spatial =
         SteepestDescentPlanner::new(&spatial_arm, gains, SteepestDescentOptions::default(), 0.01)
             .unwrap();
@@ -208,7 +208,7 @@ fn spatial_pseudo_inverse_steps_do_not_allocate() {
         dug: 0.2,
         ..GAINS
     };
-    let arm = manip_models::panda();
+    let arm = manip_models::panda_chain();
     let mut planner = PseudoInversePlanner::new(&arm, gains, options, 0.01).unwrap();
     let ball = SpatialObstacle::ball(Vec3::new(0.55, 0.0, 0.3), 0.08).unwrap();
     let radii = [0.04; 7];
@@ -421,7 +421,7 @@ fn panda_qp_planner_steps_allocate_once_per_level() {
 #[cfg(feature = "qp")]
 fn panda_qp_step_allocations(backend: manip_planning::QpBackend) -> Vec<usize> {
     use manip_planning::{QpOptions, QpSettings, TaskResolver};
-    let arm = manip_models::panda();
+    let arm = manip_models::panda_chain();
     let qp = QpOptions {
         resolver: QpSettings {
             backend,

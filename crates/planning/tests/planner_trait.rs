@@ -105,7 +105,7 @@ fn planar_steepest_descent_through_the_trait_equals_the_direct_step() {
 
 #[test]
 fn spatial_planners_see_the_environment_as_balls() {
-    let arm = manip_models::panda();
+    let arm = manip_models::panda_chain();
     let radii = [0.04; 7];
     let center = LinearMotion {
         position: Vec3::new(0.55, 0.0, 0.3),
@@ -259,7 +259,7 @@ fn steps_through_the_trait_do_not_allocate() {
     let mut env = [planar_environment()];
     let mut states = [PlannerState::at_rest(&manip_models::THESIS_8LINK_Q0)];
     let mut sd_states = states.clone();
-    let panda = manip_models::panda();
+    let panda = manip_models::panda_chain();
     let mut spatial = PseudoInversePlanner::new(&panda, PI, PseudoInverseOptions::default(), 0.01)
         .unwrap()
         .with_link_radii(&[0.04; 7])

@@ -56,19 +56,19 @@ fn reaches_random_targets(chain: &SpatialChain, start: &[f64]) {
 
 #[test]
 fn the_panda_reaches_every_reachable_pose() {
-    let chain = manip_models::panda();
+    let chain = manip_models::panda_chain();
     reaches_random_targets(&chain, &[0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.8]);
 }
 
 #[test]
 fn the_iiwa_and_the_ur5_reach_them_too() {
-    reaches_random_targets(&manip_models::iiwa14(), &[0.0; 7]);
-    reaches_random_targets(&manip_models::ur5(), &[0.0, -1.0, 1.0, 0.0, 1.0, 0.0]);
+    reaches_random_targets(&manip_models::iiwa14_chain(), &[0.0; 7]);
+    reaches_random_targets(&manip_models::ur5_chain(), &[0.0, -1.0, 1.0, 0.0, 1.0, 0.0]);
 }
 
 #[test]
 fn an_unreachable_target_reports_its_best_residual() {
-    let chain = manip_models::panda();
+    let chain = manip_models::panda_chain();
     let frame = chain.frame_id("tip").unwrap();
     let far = Pose3::from_parts(Translation3::new(2.0, 0.0, 0.5), Default::default());
     let mut ik = PoseIk::new(&chain);
@@ -90,7 +90,7 @@ fn an_unreachable_target_reports_its_best_residual() {
 
 #[test]
 fn bad_input_names_what_is_wrong() {
-    let chain = manip_models::panda();
+    let chain = manip_models::panda_chain();
     let frame = chain.frame_id("tip").unwrap();
     let mut ik = PoseIk::new(&chain);
     let target = Pose3::identity();

@@ -98,7 +98,7 @@ proptest! {
         goal in (-0.6..0.6f64, -0.6..0.6f64, 0.2..1.0f64),
         ball in (-0.6..0.6f64, -0.6..0.6f64, 0.0..1.0f64),
     ) {
-        let arm = manip_models::panda();
+        let arm = manip_models::panda_chain();
         let goal = Vec3::new(goal.0, goal.1, goal.2);
         let obstacles = [SpatialObstacle::ball(Vec3::new(ball.0, ball.1, ball.2), 0.05).unwrap()];
         let radii = [0.0; 7];

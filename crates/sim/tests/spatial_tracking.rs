@@ -251,7 +251,7 @@ fn a_goal_drives_the_frame_it_names() {
     arm.update(&mut ws, q).unwrap();
     let goal = manip_kinematics::Vec3::from_column_slice(&scenario.arms[0].goal.position);
     assert!((arm.tip_position(&ws) - goal).norm() < 0.01);
-    let flange = manip_models::panda();
+    let flange = manip_models::panda_chain();
     let mut fws = flange.new_workspace();
     flange.update(&mut fws, q).unwrap();
     let gap = (flange.tip_position(&fws) - goal).norm();
