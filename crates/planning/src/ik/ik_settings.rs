@@ -7,7 +7,8 @@ pub enum IkResolver {
     /// Strict priorities by the task-priority recursion; joint limits by
     /// saturation in the null space ([`crate::SnsPriority`]), kept exactly;
     /// obstacle distances as top-priority rows, one at a time while the
-    /// rates would shrink them too fast. The fastest. The distances are an
+    /// rates would shrink them too fast. The fastest while no bound is
+    /// reached; each joint held costs two more stack solves. The distances are an
     /// active-set approximation: with several links near one obstacle they
     /// can dip below the safety distance by a part of it.
     TaskPriority,
