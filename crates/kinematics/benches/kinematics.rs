@@ -5,6 +5,13 @@
 //! - `planar8/closest_points`: per-link clearances to two obstacle points, sorted.
 //! - `panda/forward`: forward kinematics of the Panda (7 joints + flange).
 //! - `panda/frame_jacobian`: forward kinematics + 6×7 flange Jacobian (world aligned).
+//! - `panda/self_distances`: signed distance and witness points of every
+//!   checked pair of the Panda's collision capsules (URDF shapes, SRDF
+//!   pairs), forward kinematics included.
+//! - `panda/self_distances_near`: the same within 10 cm only, the pairs
+//!   picked by the bounding-volume tree (what the IK step uses).
+//! - `panda/obstacle_distances_10`: each link capsule's nearest point to ten
+//!   obstacles (balls, boxes, capsules, cylinders, a half-space), sorted.
 #![allow(missing_docs)]
 
 use std::hint::black_box;
@@ -64,5 +71,58 @@ fn panda(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, planar8, panda);
+fn collision(c: &mut Criterion) {
+    use manip_kinematics::{SpatialObstacle, Vec3, compute_spatial_link_clearances};
+    let chain = manip_models::panda_chain();
+    let model = manip_models::panda_collision();
+    let mut ws = chain.new_workspace();
+    let mut cws = model.new_workspace();
+    let q = [0.3, -0.6, 0.2, -2.3, 0.4, 1.4, -0.3];
+    c.bench_function("panda/self_distances", |b| {
+        b.iter(|| {
+            chain.update(&mut ws, black_box(&q)).unwrap();
+            let d = model
+                .self_distances_all_pairs(&chain, &ws, f64::MAX, &mut cws)
+                .unwrap();
+            black_box(d[0].distance)
+        });
+    });
+    c.bench_function("panda/self_distances_near", |b| {
+        b.iter(|| {
+            chain.update(&mut ws, black_box(&q)).unwrap();
+            let d = model.self_distances(&chain, &ws, 0.1, &mut cws).unwrap();
+            black_box(d.len())
+        });
+    });
+    let v = Vec3::new;
+    let at = |x, y, z| {
+        manip_kinematics::Pose3::from_parts(
+            nalgebra::Translation3::new(x, y, z),
+            nalgebra::Rotation3::from_euler_angles(0.1, 0.2, 0.3),
+        )
+    };
+    let obstacles = [
+        SpatialObstacle::ball(v(0.5, 0.2, 0.4), 0.05).unwrap(),
+        SpatialObstacle::ball(v(-0.3, 0.4, 0.6), 0.08).unwrap(),
+        SpatialObstacle::ball(v(0.2, -0.5, 0.2), 0.1).unwrap(),
+        SpatialObstacle::cuboid(&at(0.6, -0.2, 0.1), v(0.1, 0.1, 0.1)).unwrap(),
+        SpatialObstacle::cuboid(&at(-0.5, -0.4, 0.3), v(0.05, 0.2, 0.1)).unwrap(),
+        SpatialObstacle::capsule(v(0.4, 0.4, 0.0), v(0.4, 0.4, 0.8), 0.04).unwrap(),
+        SpatialObstacle::capsule(v(-0.4, 0.0, 0.9), v(0.4, 0.0, 0.9), 0.03).unwrap(),
+        SpatialObstacle::cylinder(v(0.0, 0.6, 0.0), v(0.0, 0.6, 0.5), 0.06).unwrap(),
+        SpatialObstacle::cylinder(v(0.7, 0.0, 0.0), v(0.7, 0.0, 0.3), 0.05).unwrap(),
+        SpatialObstacle::half_space(v(0.0, 0.0, -0.05), v(0.0, 0.0, 1.0)).unwrap(),
+    ];
+    let radii = [0.06; 7];
+    let mut prox = ProximityWorkspace::new(7);
+    c.bench_function("panda/obstacle_distances_10", |b| {
+        b.iter(|| {
+            chain.update(&mut ws, black_box(&q)).unwrap();
+            compute_spatial_link_clearances(&chain, &ws, &radii, &obstacles, &mut prox);
+            black_box(prox.nearest(0).distance)
+        });
+    });
+}
+
+criterion_group!(benches, planar8, panda, collision);
 criterion_main!(benches);

@@ -86,6 +86,33 @@ pub enum KinematicsError {
         /// The candidate joints.
         available: Vec<String>,
     },
+    /// A URDF link's collision geometry is a mesh, which this model does
+    /// not load.
+    #[error(
+        "link `{link}`: collision mesh `{file}` is not supported; give the link primitive shapes (sphere, box, cylinder, capsule) or use link capsules"
+    )]
+    UnsupportedCollision {
+        /// The link's name.
+        link: String,
+        /// The mesh file as the URDF names it.
+        file: String,
+    },
+    /// A URDF collision primitive with a size it cannot have.
+    #[error("link `{link}`: collision {what} = {value} must be finite and > 0")]
+    InvalidCollision {
+        /// The link's name.
+        link: String,
+        /// Which size.
+        what: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// An SRDF file that cannot be read.
+    #[error("SRDF: {message}")]
+    SrdfParse {
+        /// What is wrong, with the position.
+        message: String,
+    },
     /// No frame has this name.
     #[error("no frame `{name}`; frames are: {}", available.join(", "))]
     UnknownFrame {

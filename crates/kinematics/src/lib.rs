@@ -4,6 +4,8 @@
 mod angle_convention;
 mod arm_model;
 mod clearance;
+mod collision_distances;
+mod collision_model;
 mod dh;
 mod error;
 mod frame;
@@ -22,9 +24,14 @@ mod spatial_chain;
 mod spatial_joint;
 mod spatial_obstacle;
 #[cfg(feature = "urdf")]
+mod srdf;
+#[cfg(feature = "urdf")]
 mod urdf_chain;
+mod urdf_collision;
 #[cfg(feature = "urdf")]
 mod urdf_input;
+#[cfg(feature = "urdf")]
+mod urdf_shapes;
 #[cfg(feature = "urdf")]
 mod urdf_tree;
 mod validate;
@@ -35,6 +42,8 @@ pub use angle_convention::{
 };
 pub use arm_model::{ArmModel, PointForce};
 pub use clearance::Clearance;
+pub use collision_distances::{CollisionWorkspace, PairDistance};
+pub use collision_model::{CollisionModel, CollisionShape};
 pub use dh::{DhConvention, DhRow};
 pub use error::KinematicsError;
 pub use frame::{Frame, FrameId, FrameParent, TIP, rotation_vector};
@@ -59,9 +68,10 @@ pub use spatial_obstacle::{
 };
 #[cfg(feature = "urdf")]
 pub use urdf_chain::{AttachedLink, LockedJoint, UrdfChain, UrdfInertial, UrdfOptions};
+#[doc(hidden)] // shared with manip-planning (its input checks); not part of the API
+pub use urdf_collision::{UrdfCollision, UrdfGeometry};
 #[cfg(feature = "urdf")]
 pub use urdf_input::{MAX_URDF_BYTES, MAX_URDF_DEPTH};
-#[doc(hidden)] // shared with manip-planning (its input checks); not part of the API
 pub use validate::all_finite;
 
 /// Re-exported so users can name the matrix views of the Jacobian methods.

@@ -53,6 +53,8 @@ pub struct AttachedLink {
     pub body_from_link: Pose3,
     /// Its inertial data, if the URDF gives any.
     pub inertial: Option<UrdfInertial>,
+    /// Its `<collision>` elements.
+    pub collisions: Vec<crate::UrdfCollision>,
 }
 
 /// A movable joint off the path, frozen at a position.
@@ -200,6 +202,34 @@ fn inertial_of(link: &urdf_rs::Link) -> Option<UrdfInertial> {
             i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
         ),
     })
+}
+
+fn collisions_of(link: &urdf_rs::Link) -> Vec<crate::UrdfCollision> {
+    use crate::UrdfGeometry;
+    link.collision
+        .iter()
+        .map(|c| crate::UrdfCollision {
+            link_from_collision: pose_of(&c.origin),
+            geometry: match &c.geometry {
+                urdf_rs::Geometry::Sphere { radius } => UrdfGeometry::Sphere { radius: *radius },
+                urdf_rs::Geometry::Box { size } => UrdfGeometry::Box {
+                    size: Vec3::from(size.0),
+                },
+                urdf_rs::Geometry::Cylinder { radius, length } => UrdfGeometry::Cylinder {
+                    radius: *radius,
+                    length: *length,
+                },
+                urdf_rs::Geometry::Capsule { radius, length } => UrdfGeometry::Capsule {
+                    radius: *radius,
+                    length: *length,
+                },
+                urdf_rs::Geometry::Mesh { filename, scale } => UrdfGeometry::Mesh {
+                    filename: filename.clone(),
+                    scale: scale.map_or(Vec3::repeat(1.0), |s| Vec3::from(s.0)),
+                },
+            },
+        })
+        .collect()
 }
 
 impl UrdfChain {
@@ -419,6 +449,7 @@ impl UrdfChain {
                     name: robot.links[l].name.clone(),
                     body_from_link: body_from_l,
                     inertial: inertial_of(&robot.links[l]),
+                    collisions: collisions_of(&robot.links[l]),
                 };
                 match body {
                     Some(b) => bodies[b].push(attached),

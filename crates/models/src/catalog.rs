@@ -85,6 +85,49 @@ pub enum ModelError {
         /// The name asked for.
         name: String,
     },
+    /// A planar arm asked for as a [`manip_robot::Robot`].
+    #[error("model `{name}` is planar; robots are: panda, ur5, iiwa14, planar3-urdf")]
+    NotSpatial {
+        /// The name asked for.
+        name: String,
+    },
+}
+
+/// The bundled spatial arm called `name` as one [`manip_robot::Robot`]
+/// (kinematics, dynamics, link capsules and limits): `panda`, `ur5`,
+/// `iiwa14` or `planar3-urdf`.
+///
+/// ```
+/// let robot = manip_models::robot("iiwa14")?;
+/// assert_eq!((robot.name(), robot.dof()), ("iiwa14", 7));
+/// assert!(manip_models::robot("thesis-8link").is_err());
+/// # Ok::<(), manip_models::ModelError>(())
+/// ```
+///
+/// # Errors
+/// [`ModelError::Unknown`] listing the valid names;
+/// [`ModelError::NotSpatial`] for a planar arm.
+///
+/// # Panics
+/// Never: the bundled parameters are valid.
+pub fn robot(name: &str) -> Result<manip_robot::Robot, ModelError> {
+    Ok(match name {
+        "panda" => crate::panda(),
+        "ur5" => crate::ur5(),
+        "iiwa14" => crate::iiwa14(),
+        "planar3-urdf" => manip_robot::Robot::from_urdf_chain(name, &crate::planar3_urdf())
+            .expect("the bundled URDF is valid"),
+        "thesis-8link" | "thesis-4link" => {
+            return Err(ModelError::NotSpatial {
+                name: name.to_owned(),
+            });
+        }
+        _ => {
+            return Err(ModelError::Unknown {
+                name: name.to_owned(),
+            });
+        }
+    })
 }
 
 /// The bundled arm called `name` (see [`MODELS`]).

@@ -27,9 +27,9 @@ mod thesis_4link;
 mod thesis_8link;
 mod ur5;
 
-pub use catalog::{BundledArm, MODELS, ModelError, ModelInfo, load};
+pub use catalog::{BundledArm, MODELS, ModelError, ModelInfo, load, robot};
 pub use iiwa14::{iiwa14, iiwa14_chain, iiwa14_dynamics};
-pub use panda::{PANDA_URDF, panda, panda_chain, panda_dynamics};
+pub use panda::{PANDA_SRDF, PANDA_URDF, panda, panda_chain, panda_collision, panda_dynamics};
 pub use planar3_urdf::{PLANAR3_URDF, planar3_urdf};
 pub use thesis_4link::{
     GearedPlanarArmData, thesis_4link, thesis_4link_data, thesis_4link_dynamics,

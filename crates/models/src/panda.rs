@@ -83,15 +83,32 @@ pub fn panda_dynamics() -> manip_dynamics::SpatialDynamics {
         .expect("bundled parameters are valid")
 }
 
-/// The Panda as one [`manip_robot::Robot`]: the kinematics of [`panda_chain`] (frames `tip` and the joints' names), the rigid-body model of [`panda_dynamics`], links as capsules of 0.06 m and Franka's acceleration limits (15, 7.5, 10, 12.5, 15, 20, 20 rad/s²).
+/// The Panda as one [`manip_robot::Robot`]: the kinematics of [`panda_chain`] (frames `tip` and the joints' names), the rigid-body model of [`panda_dynamics`], links as capsules of 0.06 m for obstacles, the collision model of [`panda_collision`] for self-collision, and Franka's acceleration limits (15, 7.5, 10, 12.5, 15, 20, 20 rad/s²).
 ///
 /// # Panics
 /// Never: the bundled parameters are valid.
 pub fn panda() -> manip_robot::Robot {
-    let robot = manip_robot::Robot::from_dynamics("panda", panda_dynamics())
+    manip_robot::Robot::from_dynamics("panda", panda_dynamics())
         .with_link_radii(&[0.06; 7])
-        .expect("bundled parameters are valid");
-    robot
-        .with_acceleration_limits(&[15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0])
+        .and_then(|r| r.with_acceleration_limits(&[15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0]))
+        .and_then(|r| r.with_collision(panda_collision()))
         .expect("bundled parameters are valid")
+}
+
+/// The Panda's self-collision pairs that are not checked (SRDF): links two
+/// joints apart whose capsules are always within 1 cm.
+pub const PANDA_SRDF: &str = include_str!("../srdf/panda.srdf");
+
+/// The Panda's collision model: the capsules of [`PANDA_URDF`]'s
+/// `<collision>` elements (an approximation of the link shells: ten
+/// capsules, 5.5 to 9 cm in radius) less the pairs of [`PANDA_SRDF`].
+///
+/// # Panics
+/// Never: the bundled files are valid.
+pub fn panda_collision() -> manip_kinematics::CollisionModel {
+    let urdf = manip_kinematics::UrdfChain::from_urdf_str(PANDA_URDF, &Default::default())
+        .expect("bundled URDF is valid");
+    manip_kinematics::CollisionModel::from_urdf(&urdf)
+        .and_then(|m| m.with_srdf(PANDA_SRDF))
+        .expect("bundled files are valid")
 }

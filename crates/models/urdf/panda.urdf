@@ -3,13 +3,22 @@
      franka_description, link inertials as published there (Gaz et al. 2019).
      The flange is a fixed link 0.107 m along joint 7's axis. -->
 <robot name="panda">
-  <link name="panda_link0"/>
+  <link name="panda_link0">
+    <collision>
+      <origin xyz="0 0 0.095" rpy="0 0 0"/>
+      <geometry><capsule radius="0.09" length="0.13"/></geometry>
+    </collision>
+  </link>
   <link name="panda_link1">
     <inertial>
       <origin xyz="3.875e-03 2.081e-03 -0.1750" rpy="0 0 0"/>
       <mass value="4.970684"/>
       <inertia ixx="0.70337" ixy="-0.000139" ixz="0.006772" iyy="0.70661" iyz="0.019169" izz="0.009117"/>
     </inertial>
+    <collision>
+      <origin xyz="0 0 -0.095" rpy="0 0 0"/>
+      <geometry><capsule radius="0.075" length="0.19"/></geometry>
+    </collision>
   </link>
   <link name="panda_link2">
     <inertial>
@@ -17,6 +26,10 @@
       <mass value="0.646926"/>
       <inertia ixx="0.007962" ixy="-0.003925" ixz="0.010254" iyy="0.02811" iyz="0.000704" izz="0.025995"/>
     </inertial>
+    <collision>
+      <origin xyz="0 -0.1 0" rpy="0 1.5707963267949 -1.5707963267949"/>
+      <geometry><capsule radius="0.075" length="0.2"/></geometry>
+    </collision>
   </link>
   <link name="panda_link3">
     <inertial>
@@ -24,6 +37,14 @@
       <mass value="3.228604"/>
       <inertia ixx="0.037242" ixy="-0.004761" ixz="-0.011396" iyy="0.036155" iyz="-0.012805" izz="0.01083"/>
     </inertial>
+    <collision>
+      <origin xyz="0 0 -0.07" rpy="0 0 0"/>
+      <geometry><capsule radius="0.07" length="0.1"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0.04125 0 0" rpy="0 1.5707963267949 0"/>
+      <geometry><capsule radius="0.06" length="0.0825"/></geometry>
+    </collision>
   </link>
   <link name="panda_link4">
     <inertial>
@@ -31,6 +52,10 @@
       <mass value="3.587895"/>
       <inertia ixx="0.025853" ixy="0.007796" ixz="-0.001332" iyy="0.019552" iyz="0.008641" izz="0.028323"/>
     </inertial>
+    <collision>
+      <origin xyz="-0.04125 0.045 0" rpy="0 1.5707963267949 2.31274359480081"/>
+      <geometry><capsule radius="0.07" length="0.122091154470748"/></geometry>
+    </collision>
   </link>
   <link name="panda_link5">
     <inertial>
@@ -38,6 +63,14 @@
       <mass value="1.225946"/>
       <inertia ixx="0.035549" ixy="-0.002117" ixz="-0.004037" iyy="0.029474" iyz="0.000229" izz="0.008627"/>
     </inertial>
+    <collision>
+      <origin xyz="0 0.03 -0.18" rpy="0 0.124354994546762 -1.5707963267949"/>
+      <geometry><capsule radius="0.06" length="0.161245154965971"/></geometry>
+    </collision>
+    <collision>
+      <origin xyz="0 0 -0.025" rpy="0 0 0"/>
+      <geometry><capsule radius="0.065" length="0.05"/></geometry>
+    </collision>
   </link>
   <link name="panda_link6">
     <inertial>
@@ -45,6 +78,10 @@
       <mass value="1.666555"/>
       <inertia ixx="0.001964" ixy="0.000109" ixz="-0.001158" iyy="0.004354" iyz="0.000341" izz="0.005433"/>
     </inertial>
+    <collision>
+      <origin xyz="0.044 0 0" rpy="0 1.5707963267949 0"/>
+      <geometry><capsule radius="0.06" length="0.088"/></geometry>
+    </collision>
   </link>
   <link name="panda_link7">
     <inertial>
@@ -52,6 +89,10 @@
       <mass value="0.735522"/>
       <inertia ixx="0.012516" ixy="-0.000428" ixz="-0.001196" iyy="0.010027" iyz="-0.000741" izz="0.004815"/>
     </inertial>
+    <collision>
+      <origin xyz="0 0 0.03" rpy="0 0 0"/>
+      <geometry><capsule radius="0.055" length="0.1"/></geometry>
+    </collision>
   </link>
   <link name="panda_link8"/>
   <joint name="panda_joint1" type="revolute">

@@ -9,6 +9,9 @@
 //!   dampers, QP resolver) as the front end replaces it.
 //! - `panda/ik_step_task_priority`: the front-end step with the
 //!   task-priority resolver (SNS limits).
+//! - `panda/qp_self_collision`: the front-end step (QP) of the Panda
+//!   folding its tip towards its shoulder, with self-collision distance
+//!   constraints from its collision capsules (the tree query within 10 cm).
 //! - `panda/ik_solve_pose`: one converged pose solve (1e-5 m, 1e-4 rad) from
 //!   the middle of the joint ranges, cycling through 64 reachable targets.
 #![allow(missing_docs)]
@@ -64,6 +67,26 @@ fn front_end(c: &mut Criterion) {
             b.iter(|| black_box(ik.step(&mut ws, black_box(&q), DT).unwrap()));
         });
     }
+}
+
+fn self_collision(c: &mut Criterion) {
+    let robot = manip_models::panda();
+    let mut ik = Ik::new(&robot).unwrap();
+    ik.add_task(0, IkTask::position("tip", Vec3::new(0.15, 0.0, 0.2)))
+        .unwrap();
+    let mut ws = robot.new_workspace();
+    let mut q = START.to_vec();
+    // On until a self pair is within the influence distance.
+    for _ in 0..400 {
+        let report = ik.step(&mut ws, &q, DT).unwrap();
+        if report.self_clearance < 0.05 {
+            break;
+        }
+        ik.integrate(&mut q, DT).unwrap();
+    }
+    c.bench_function("panda/qp_self_collision", |b| {
+        b.iter(|| black_box(ik.step(&mut ws, black_box(&q), DT).unwrap()));
+    });
 }
 
 fn hand_wired(c: &mut Criterion) {
@@ -170,5 +193,5 @@ fn solve_pose(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, front_end, hand_wired, solve_pose);
+criterion_group!(benches, front_end, self_collision, hand_wired, solve_pose);
 criterion_main!(benches);

@@ -1,6 +1,7 @@
 //! The IK front end: the Panda reaches a pose past a ball within its limits
 //! with every resolver, bad input is a typed error, and a step allocates
 //! nothing.
+#![cfg(feature = "qp")]
 
 use manip_kinematics::nalgebra::{Rotation3, Translation3};
 use manip_kinematics::{JointLimits, Pose3, SpatialObstacle, Vec3};
@@ -241,4 +242,47 @@ fn a_start_outside_the_limits_goes_back_in() {
         }
     }
     panic!("still outside: {q:?}");
+}
+
+/// Runs the tip towards a point by the shoulder; returns the smallest self
+/// distance and the last position error.
+fn fold(self_collision: bool) -> (f64, f64) {
+    let robot = manip_models::panda();
+    let mut ik = Ik::new(&robot)
+        .unwrap()
+        .with_settings(IkSettings {
+            self_collision,
+            ..IkSettings::default()
+        })
+        .unwrap();
+    ik.add_task(0, IkTask::position("tip", Vec3::new(0.15, 0.0, 0.2)))
+        .unwrap();
+    let model = robot.collision().unwrap();
+    let mut cws = model.new_workspace();
+    let mut ws = robot.new_workspace();
+    let mut q = START.to_vec();
+    let mut closest = f64::INFINITY;
+    let mut last = 0.0;
+    for _ in 0..800 {
+        last = ik.step(&mut ws, &q, DT).unwrap().position_error;
+        ik.integrate(&mut q, DT).unwrap();
+        assert!(robot.within_limits(&q));
+        robot.update(&mut ws, &q).unwrap();
+        let d = model
+            .self_distances_all_pairs(robot.chain(), ws.kinematics(), 1.0, &mut cws)
+            .unwrap();
+        closest = closest.min(d.first().map_or(f64::INFINITY, |p| p.distance));
+    }
+    (closest, last)
+}
+
+#[test]
+fn the_panda_keeps_its_links_apart() {
+    let (free, _) = fold(false);
+    let (kept, error) = fold(true);
+    assert!(free < 0.0, "the target folds the arm into itself: {free}");
+    let safety = IkSettings::default().safety_distance;
+    assert!(kept >= safety - 1e-3, "{kept}");
+    // It still gets there, folded another way.
+    assert!(error < 1e-6, "{error}");
 }

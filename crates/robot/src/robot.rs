@@ -5,8 +5,8 @@ use std::path::Path;
 
 use manip_dynamics::{ArmDynamics, SpatialDynamics};
 use manip_kinematics::{
-    ArmModel, FrameId, FrameReference, JointLimits, MatrixViewMut, Pose3, SpatialChain, UrdfChain,
-    UrdfOptions,
+    ArmModel, CollisionModel, FrameId, FrameReference, JointLimits, MatrixViewMut, Pose3,
+    SpatialChain, UrdfChain, UrdfOptions,
 };
 
 use crate::names::nearest_names;
@@ -36,6 +36,7 @@ pub struct Robot {
     chain: SpatialChain,
     dynamics: Option<SpatialDynamics>,
     link_radii: Vec<f64>,
+    collision: Option<CollisionModel>,
     acceleration_limits: Vec<f64>,
 }
 
@@ -49,6 +50,7 @@ impl Robot {
             chain,
             dynamics: None,
             link_radii: vec![DEFAULT_LINK_RADIUS; n],
+            collision: None,
             acceleration_limits: vec![f64::INFINITY; n],
         }
     }
@@ -129,6 +131,33 @@ impl Robot {
         self.check_per_joint("link radii", radii, |r| r.is_finite() && r >= 0.0)?;
         self.link_radii = radii.to_vec();
         Ok(self)
+    }
+
+    /// The same robot with this collision model for self-collision checks
+    /// (its shapes on this robot's bodies: from the URDF with
+    /// [`CollisionModel::from_urdf`], or the link capsules with
+    /// [`CollisionModel::capsules`]).
+    ///
+    /// # Errors
+    /// [`RobotError::WrongLength`] when a shape sits on a body the robot
+    /// does not have.
+    pub fn with_collision(mut self, model: CollisionModel) -> Result<Robot, RobotError> {
+        if let Some(body) = model.shapes().iter().filter_map(|s| s.body).max()
+            && body >= self.dof()
+        {
+            return Err(RobotError::WrongLength {
+                what: "collision model bodies",
+                expected: self.dof(),
+                got: body + 1,
+            });
+        }
+        self.collision = Some(model);
+        Ok(self)
+    }
+
+    /// The collision model for self-collision checks, if the robot has one.
+    pub fn collision(&self) -> Option<&CollisionModel> {
+        self.collision.as_ref()
     }
 
     /// The same robot with acceleration limits, one per joint (rad/s² or

@@ -10,6 +10,9 @@ pub struct IkReport {
     pub orientation_error: f64,
     /// Smallest link clearance to an obstacle (m; `+∞` without obstacles).
     pub clearance: f64,
+    /// Smallest distance between the robot's own collision shapes of the
+    /// pairs checked (m; `+∞` when none is within the influence distance).
+    pub self_clearance: f64,
     /// Link–obstacle distances held at their bound this step.
     pub active_distance_constraints: usize,
     /// Joints held at a rate bound (task-priority resolver).

@@ -36,12 +36,17 @@ pub struct IkSettings {
     pub safety_distance: f64,
     /// Obstacles farther than this from a link do not constrain it (m).
     pub influence_distance: f64,
-    /// How fast a link may approach an obstacle at the influence distance
-    /// (m/s); the allowed speed falls linearly to 0 at the safety distance.
+    /// How fast a link may approach an obstacle (or another link) at the
+    /// influence distance (m/s); the allowed speed falls linearly to 0 at
+    /// the safety distance. Keep it low enough for the joints to brake
+    /// within the influence distance at their acceleration limits.
     pub approach_speed: f64,
-    /// Most link–obstacle distances constrained in one step (the nearest
-    /// links first).
+    /// Most distances constrained in one step, link–obstacle and self pairs
+    /// together, the nearest first.
     pub max_distance_constraints: usize,
+    /// Keep the robot's collision shapes apart (when it has a collision
+    /// model, [`manip_robot::Robot::collision`]).
+    pub self_collision: bool,
 }
 
 impl Default for IkSettings {
@@ -51,8 +56,9 @@ impl Default for IkSettings {
             singularity_damping: 0.05,
             safety_distance: 0.01,
             influence_distance: 0.1,
-            approach_speed: 0.5,
-            max_distance_constraints: 3,
+            approach_speed: 0.1,
+            max_distance_constraints: 4,
+            self_collision: true,
         }
     }
 }

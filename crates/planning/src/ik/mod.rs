@@ -15,8 +15,8 @@ pub use ik_task::{IkTarget, IkTask};
 
 use manip_kinematics::nalgebra::DMatrix;
 use manip_kinematics::{
-    ArmModel, FrameId, FrameReference, Pose3, ProximityWorkspace, SpatialObstacle, Vec3,
-    compute_spatial_link_clearances, rotation_vector,
+    ArmModel, CollisionWorkspace, FrameId, FrameReference, Pose3, ProximityWorkspace,
+    SpatialObstacle, Vec3, compute_spatial_link_clearances, rotation_vector,
 };
 use manip_robot::{Robot, RobotWorkspace, nearest_names};
 
@@ -37,6 +37,15 @@ struct Slot {
     stack_level: usize,
     /// Its first row in that level.
     offset: usize,
+}
+
+/// Where a distance constraint comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum Candidate {
+    /// The link of this rank by clearance to the obstacles.
+    Obstacle(usize),
+    /// This entry of the self-distances.
+    SelfPair(usize),
 }
 
 #[derive(Debug, Clone)]
@@ -92,6 +101,10 @@ pub struct Ik {
     damper_h: Vec<f64>,
     damper_active: Vec<bool>,
     point_jacobian: DMatrix<f64>,
+    /// Distances within the influence distance, before the nearest are
+    /// taken.
+    candidates: Vec<(f64, Candidate)>,
+    collision_ws: Option<CollisionWorkspace>,
     lower: Vec<f64>,
     upper: Vec<f64>,
     velocity: Vec<f64>,
@@ -125,6 +138,8 @@ impl Ik {
             damper_h: Vec::new(),
             damper_active: Vec::new(),
             point_jacobian: DMatrix::zeros(3, n),
+            candidates: Vec::new(),
+            collision_ws: None,
             lower: vec![0.0; n],
             upper: vec![0.0; n],
             velocity: vec![0.0; n],
@@ -374,13 +389,22 @@ impl Ik {
             slot.offset = self.level_rows[slot.stack_level];
             self.level_rows[slot.stack_level] += slot.task.rows(n);
         }
-        let dampers = if self.obstacles.is_empty() {
+        let self_pairs = if self.settings.self_collision {
+            self.robot.collision().map_or(0, |m| m.pairs().len())
+        } else {
+            0
+        };
+        let dampers = if self.obstacles.is_empty() && self_pairs == 0 {
             0
         } else {
-            self.settings
-                .max_distance_constraints
-                .min(self.robot.chain().link_count())
+            self.settings.max_distance_constraints
         };
+        self.candidates = Vec::with_capacity(self.robot.chain().link_count() + self_pairs);
+        self.collision_ws = self
+            .robot
+            .collision()
+            .filter(|_| self.settings.self_collision)
+            .map(manip_kinematics::CollisionModel::new_workspace);
         self.stack = std::iter::once(TaskRows::new(0, n))
             .chain(self.level_rows.iter().map(|&m| TaskRows::new(m, n)))
             .collect();
@@ -471,13 +495,14 @@ impl Ik {
         self.robot.update(ws, q)?;
         let mut report = IkReport {
             clearance: f64::INFINITY,
+            self_clearance: f64::INFINITY,
             scale: 1.0,
             levels_met: self.level_rows.len(),
             ..IkReport::default()
         };
         self.write_tasks(ws, q, dt, &mut report);
         self.write_bounds(q, dt);
-        let candidates = self.write_distance_constraints(ws, &mut report);
+        let candidates = self.write_distance_constraints(ws, &mut report)?;
         if self.level_rows.is_empty() && candidates == 0 {
             self.velocity.fill(0.0);
             for i in 0..q.len() {
@@ -590,47 +615,112 @@ impl Ik {
 
     /// The distance constraints of the nearest links within the influence
     /// distance, nearest first; returns how many.
-    fn write_distance_constraints(&mut self, ws: &RobotWorkspace, report: &mut IkReport) -> usize {
-        if self.obstacles.is_empty() {
-            return 0;
-        }
+    /// The distance constraints of the nearest link–obstacle and self pairs
+    /// within the influence distance, nearest first, at most
+    /// `max_distance_constraints`; returns how many.
+    fn write_distance_constraints(
+        &mut self,
+        ws: &RobotWorkspace,
+        report: &mut IkReport,
+    ) -> Result<usize, IkError> {
+        self.candidates.clear();
+        let s = self.settings;
         let chain = self.robot.chain();
-        compute_spatial_link_clearances(
-            chain,
-            ws.kinematics(),
-            self.robot.link_radii(),
-            &self.obstacles,
-            &mut self.proximity,
-        );
-        report.clearance = self.proximity.min_distance();
-        let s = &self.settings;
-        let mut count = 0;
-        for rank in 0..self.damper_h.len() {
-            let c = self.proximity.nearest(rank);
-            if c.distance.is_nan()
-                || c.distance >= s.influence_distance
-                || c.direction.norm() == 0.0
-            {
-                break;
-            }
-            chain.point_jacobian(
+        if !self.obstacles.is_empty() {
+            compute_spatial_link_clearances(
+                chain,
                 ws.kinematics(),
-                c.link,
-                &c.arm_point,
-                self.point_jacobian.as_view_mut(),
+                self.robot.link_radii(),
+                &self.obstacles,
+                &mut self.proximity,
             );
-            let u = c.direction;
-            for j in 0..chain.dof() {
-                self.damper_g[(count, j)] =
-                    (0..3).map(|r| u[r] * self.point_jacobian[(r, j)]).sum();
+            report.clearance = self.proximity.min_distance();
+            for rank in 0..self.proximity.order().len() {
+                let c = self.proximity.nearest(rank);
+                if c.distance.is_nan()
+                    || c.distance >= s.influence_distance
+                    || c.direction.norm() == 0.0
+                {
+                    break;
+                }
+                self.candidates
+                    .push((c.distance, Candidate::Obstacle(rank)));
             }
-            let obstacle_velocity = c.obstacle.map_or(Vec3::zeros(), |k| self.named[k].velocity);
-            self.damper_h[count] = s.approach_speed * (c.distance - s.safety_distance)
-                / (s.influence_distance - s.safety_distance)
-                + u.dot(&obstacle_velocity);
-            count += 1;
         }
-        count
+        if let (Some(model), Some(cws), true) = (
+            self.robot.collision(),
+            self.collision_ws.as_mut(),
+            s.self_collision,
+        ) {
+            let pairs = model
+                .self_distances(chain, ws.kinematics(), s.influence_distance, cws)
+                .map_err(|e| IkError::Robot(e.into()))?;
+            report.self_clearance = pairs.first().map_or(f64::INFINITY, |p| p.distance);
+            for (k, p) in pairs.iter().enumerate() {
+                self.candidates.push((p.distance, Candidate::SelfPair(k)));
+            }
+        }
+        self.candidates
+            .sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let count = self.candidates.len().min(self.damper_h.len());
+        let n = chain.dof();
+        let bound = |d: f64| {
+            s.approach_speed * (d - s.safety_distance) / (s.influence_distance - s.safety_distance)
+        };
+        for k in 0..count {
+            match self.candidates[k].1 {
+                Candidate::Obstacle(rank) => {
+                    let c = self.proximity.nearest(rank);
+                    chain.point_jacobian(
+                        ws.kinematics(),
+                        c.link,
+                        &c.arm_point,
+                        self.point_jacobian.as_view_mut(),
+                    );
+                    let u = c.direction;
+                    for j in 0..n {
+                        self.damper_g[(k, j)] =
+                            (0..3).map(|r| u[r] * self.point_jacobian[(r, j)]).sum();
+                    }
+                    let v = c.obstacle.map_or(Vec3::zeros(), |o| self.named[o].velocity);
+                    self.damper_h[k] = bound(c.distance) + u.dot(&v);
+                }
+                Candidate::SelfPair(index) => {
+                    let (Some(model), Some(cws)) =
+                        (self.robot.collision(), self.collision_ws.as_ref())
+                    else {
+                        continue;
+                    };
+                    let p = &cws.distances()[index];
+                    // ḋ = n·(ṗ_b − ṗ_a): the row is n·(J_a − J_b).
+                    for j in 0..n {
+                        self.damper_g[(k, j)] = 0.0;
+                    }
+                    let shapes = model.shapes();
+                    for (shape, point, sign) in
+                        [(p.shapes.0, p.point_a, 1.0), (p.shapes.1, p.point_b, -1.0)]
+                    {
+                        let Some(body) = shapes[shape].body else {
+                            continue;
+                        };
+                        chain.point_jacobian(
+                            ws.kinematics(),
+                            body,
+                            &point,
+                            self.point_jacobian.as_view_mut(),
+                        );
+                        for j in 0..n {
+                            self.damper_g[(k, j)] += sign
+                                * (0..3)
+                                    .map(|r| p.normal[r] * self.point_jacobian[(r, j)])
+                                    .sum::<f64>();
+                        }
+                    }
+                    self.damper_h[k] = bound(p.distance);
+                }
+            }
+        }
+        Ok(count)
     }
 
     fn distance_rate(&self, k: usize) -> f64 {

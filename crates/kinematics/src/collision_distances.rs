@@ -1,0 +1,224 @@
+//! Self-collision distances of an arm: a bounding-volume tree over its
+//! shapes picks the pairs that may be within the radius of influence, and
+//! parry measures each (signed distance and witness points).
+
+use nalgebra::Isometry3;
+use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
+use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy, BvhWorkspace};
+
+use crate::collision_model::isometry;
+use crate::{CollisionModel, KinematicsError, SpatialChain, SpatialWorkspace, Vec3};
+
+/// The distance between two shapes of a [`CollisionModel`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PairDistance {
+    /// The shapes, as indices into [`CollisionModel::shapes`] (`a < b`).
+    pub shapes: (usize, usize),
+    /// Signed distance (m): negative when they overlap.
+    pub distance: f64,
+    /// Witness point on shape `a` (world, m).
+    pub point_a: Vec3,
+    /// Witness point on shape `b` (world, m).
+    pub point_b: Vec3,
+    /// Unit vector from `a` towards `b` (world); the distance grows when
+    /// the points move apart along it.
+    pub normal: Vec3,
+}
+
+/// The buffers of [`CollisionModel::self_distances`]: world poses and boxes
+/// of the shapes, the tree over them, the pairs found.
+#[derive(Clone)]
+pub struct CollisionWorkspace {
+    world: Vec<Isometry3<f64>>,
+    boxes: Vec<Aabb>,
+    bvh: Bvh,
+    bvh_workspace: BvhWorkspace,
+    /// `allowed[a * m + b]`: the pair is checked.
+    allowed: Vec<bool>,
+    candidates: Vec<(usize, usize)>,
+    distances: Vec<PairDistance>,
+}
+
+impl std::fmt::Debug for CollisionWorkspace {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("CollisionWorkspace")
+            .field("shapes", &self.world.len())
+            .field("distances", &self.distances)
+            .finish_non_exhaustive()
+    }
+}
+
+impl CollisionWorkspace {
+    /// The distances of the last query, nearest first.
+    pub fn distances(&self) -> &[PairDistance] {
+        &self.distances
+    }
+
+    /// The nearest pair of the last query, if any was measured.
+    pub fn nearest(&self) -> Option<&PairDistance> {
+        self.distances.first()
+    }
+}
+
+impl CollisionModel {
+    /// Buffers for this model's queries (the only allocation: queries then
+    /// reuse them).
+    pub fn new_workspace(&self) -> CollisionWorkspace {
+        let m = self.shapes().len();
+        let mut allowed = vec![false; m * m];
+        for &(a, b) in self.pairs() {
+            allowed[a * m + b] = true;
+        }
+        let boxes = vec![Aabb::new_invalid(); m];
+        let unit = Aabb::new(
+            nalgebra::Point3::origin(),
+            nalgebra::Point3::new(1.0, 1.0, 1.0),
+        );
+        CollisionWorkspace {
+            world: vec![Isometry3::identity(); m],
+            boxes,
+            bvh: Bvh::from_leaves(BvhBuildStrategy::Binned, &vec![unit; m]),
+            bvh_workspace: BvhWorkspace::default(),
+            allowed,
+            candidates: Vec::with_capacity(self.pairs().len()),
+            distances: Vec::with_capacity(self.pairs().len()),
+        }
+    }
+
+    fn place_shapes(
+        &self,
+        chain: &SpatialChain,
+        ws: &SpatialWorkspace,
+        out: &mut CollisionWorkspace,
+    ) {
+        for (i, s) in self.shapes().iter().enumerate() {
+            let world_from_body = match s.body {
+                Some(b) => &ws.world_from_body()[b],
+                None => chain.world_from_base(),
+            };
+            out.world[i] = isometry(&(world_from_body * s.body_from_shape));
+        }
+    }
+
+    fn measure(
+        &self,
+        a: usize,
+        b: usize,
+        influence: f64,
+        out: &mut CollisionWorkspace,
+    ) -> Result<(), KinematicsError> {
+        let (sa, sb) = (&self.shapes()[a].shape, &self.shapes()[b].shape);
+        let contact = parry3d_f64::query::contact(
+            &out.world[a],
+            sa.as_ref(),
+            &out.world[b],
+            sb.as_ref(),
+            influence,
+        )
+        .map_err(|_| KinematicsError::UnsupportedCollision {
+            link: format!("{} / {}", self.shapes()[a].link, self.shapes()[b].link),
+            file: "a shape pair parry cannot measure".to_owned(),
+        })?;
+        if let Some(c) = contact {
+            out.distances.push(PairDistance {
+                shapes: (a, b),
+                distance: c.dist,
+                point_a: c.point1.coords,
+                point_b: c.point2.coords,
+                normal: c.normal1.into_inner(),
+            });
+        }
+        Ok(())
+    }
+
+    /// The distance of every checked pair closer than `influence` (m) at
+    /// the configuration `ws` holds, nearest first
+    /// ([`CollisionWorkspace::distances`]). A bounding-volume tree over the
+    /// shapes' boxes, each grown by `influence / 2`, picks the candidate
+    /// pairs: a pair within `influence` always overlaps there.
+    ///
+    /// # Errors
+    /// A non-finite or negative `influence`; a shape pair parry cannot
+    /// measure.
+    pub fn self_distances<'w>(
+        &self,
+        chain: &SpatialChain,
+        ws: &SpatialWorkspace,
+        influence: f64,
+        out: &'w mut CollisionWorkspace,
+    ) -> Result<&'w [PairDistance], KinematicsError> {
+        check_influence(influence)?;
+        self.place_shapes(chain, ws, out);
+        for (i, s) in self.shapes().iter().enumerate() {
+            out.boxes[i] = s
+                .shape
+                .compute_aabb(&out.world[i])
+                .loosened(influence / 2.0);
+            out.bvh
+                .insert_or_update_partially(out.boxes[i], i as u32, 0.0);
+        }
+        out.bvh.refit(&mut out.bvh_workspace);
+        out.candidates.clear();
+        let m = self.shapes().len();
+        let (allowed, candidates) = (&out.allowed, &mut out.candidates);
+        out.bvh
+            .traverse_bvtt_single_tree::<false>(&mut out.bvh_workspace, &mut |i, j| {
+                let (a, b) = (i.min(j) as usize, i.max(j) as usize);
+                if allowed[a * m + b] {
+                    candidates.push((a, b));
+                }
+            });
+        out.distances.clear();
+        for k in 0..out.candidates.len() {
+            let (a, b) = out.candidates[k];
+            self.measure(a, b, influence, out)?;
+        }
+        sort_nearest_first(&mut out.distances);
+        Ok(&out.distances)
+    }
+
+    /// The same distances from every checked pair, without the tree (for
+    /// checks; slower).
+    ///
+    /// # Errors
+    /// As [`CollisionModel::self_distances`].
+    pub fn self_distances_all_pairs<'w>(
+        &self,
+        chain: &SpatialChain,
+        ws: &SpatialWorkspace,
+        influence: f64,
+        out: &'w mut CollisionWorkspace,
+    ) -> Result<&'w [PairDistance], KinematicsError> {
+        check_influence(influence)?;
+        self.place_shapes(chain, ws, out);
+        out.distances.clear();
+        for &(a, b) in self.pairs() {
+            self.measure(a, b, influence, out)?;
+        }
+        sort_nearest_first(&mut out.distances);
+        Ok(&out.distances)
+    }
+}
+
+fn check_influence(influence: f64) -> Result<(), KinematicsError> {
+    if influence.is_finite() && influence >= 0.0 {
+        Ok(())
+    } else {
+        Err(KinematicsError::InvalidParameter {
+            what: "radius of influence",
+            index: 0,
+            value: influence,
+            reason: "must be finite and ≥ 0",
+        })
+    }
+}
+
+/// Nearest first; ties by the pair's indices (the order is the same
+/// whichever way the pairs were found).
+fn sort_nearest_first(distances: &mut [PairDistance]) {
+    distances.sort_unstable_by(|x, y| {
+        x.distance
+            .total_cmp(&y.distance)
+            .then(x.shapes.cmp(&y.shapes))
+    });
+}

@@ -1,0 +1,225 @@
+//! Collision geometry: primitive distances against closed forms, the
+//! tree-based self-distances against an all-pairs scan on the Panda's URDF
+//! shapes, SRDF pairs, and refused meshes.
+#![cfg(feature = "urdf")]
+
+use manip_kinematics::nalgebra::{Point3, Translation3};
+use manip_kinematics::parry3d_f64::shape::{Ball, Capsule, Cuboid, SharedShape};
+use manip_kinematics::{
+    ArmModel, CollisionModel, CollisionShape, KinematicsError, Pose3, UrdfChain, UrdfOptions, Vec3,
+};
+
+const PANDA: &str = include_str!("../../models/urdf/panda.urdf");
+
+fn panda() -> UrdfChain {
+    UrdfChain::from_urdf_str(PANDA, &UrdfOptions::default()).unwrap()
+}
+
+fn at(x: f64, y: f64, z: f64) -> Pose3 {
+    Pose3::from_parts(
+        Translation3::new(x, y, z),
+        manip_kinematics::nalgebra::Rotation3::identity(),
+    )
+}
+
+#[test]
+fn primitive_pairs_match_closed_forms() {
+    // Shapes on the base and on the last body of a 3-joint planar arm at
+    // q = 0 (world = body placement plus the arm's reach along x).
+    let urdf = UrdfChain::from_urdf_str(
+        include_str!("../../models/urdf/planar3.urdf"),
+        &UrdfOptions::default(),
+    )
+    .unwrap();
+    let chain = &urdf.chain;
+    let mut ws = chain.new_workspace();
+    chain.update(&mut ws, &[0.0; 3]).unwrap();
+    let last = chain.dof() - 1;
+    let body = ws.world_from_body()[last];
+    let world_to_body = |p: Pose3| body.inverse() * p;
+    let shapes = vec![
+        CollisionShape {
+            link: "base_ball".into(),
+            body: None,
+            body_from_shape: at(0.0, 0.0, 0.0),
+            shape: SharedShape::new(Ball::new(0.1)),
+        },
+        CollisionShape {
+            link: "base_box".into(),
+            body: None,
+            body_from_shape: at(0.0, 2.0, 0.0),
+            shape: SharedShape::new(Cuboid::new(Vec3::new(0.2, 0.3, 0.4))),
+        },
+        CollisionShape {
+            link: "tip_ball".into(),
+            body: Some(last),
+            body_from_shape: world_to_body(at(0.5, 1.0, 0.0)),
+            shape: SharedShape::new(Ball::new(0.05)),
+        },
+        CollisionShape {
+            link: "tip_capsule".into(),
+            body: Some(last),
+            body_from_shape: world_to_body(at(0.0, 0.0, 1.0)),
+            shape: SharedShape::new(Capsule::new(
+                Point3::new(-1.0, 0.0, 0.0),
+                Point3::new(1.0, 0.0, 0.0),
+                0.2,
+            )),
+        },
+    ];
+    let model = CollisionModel::new(shapes);
+    // Base–base and tip–tip shapes are not pairs; the four cross pairs are.
+    assert_eq!(model.pairs(), [(0, 2), (0, 3), (1, 2), (1, 3)]);
+    let mut cws = model.new_workspace();
+    let found = model
+        .self_distances(chain, &ws, 10.0, &mut cws)
+        .unwrap()
+        .to_vec();
+    let d = |a: usize, b: usize| found.iter().find(|p| p.shapes == (a, b)).unwrap();
+    let ball_ball = (Vec3::new(0.5, 1.0, 0.0).norm()) - 0.15;
+    assert!((d(0, 2).distance - ball_ball).abs() < 1e-12);
+    assert!((d(0, 3).distance - (1.0 - 0.3)).abs() < 1e-12);
+    // The box spans y ∈ [1.7, 2.3]: the ball at (0.5, 1, 0) is 0.7 − 0.05
+    // below it and 0.3 beside it.
+    let box_ball = Vec3::new(0.3, 0.7, 0.0).norm() - 0.05;
+    assert!(
+        (d(1, 2).distance - box_ball).abs() < 1e-6,
+        "{}",
+        d(1, 2).distance
+    );
+    // The capsule's axis (y = 0, z = 1) passes 1.7 beside and 0.6 above the
+    // box's nearest edge.
+    let box_capsule = Vec3::new(0.0, 1.7, 0.6).norm() - 0.2;
+    // (Pairs with a box or two capsules go through GJK, to its tolerance.)
+    assert!(
+        (d(1, 3).distance - box_capsule).abs() < 1e-6,
+        "{}",
+        d(1, 3).distance
+    );
+    let n = d(0, 3).normal;
+    assert!((n - Vec3::z()).norm() < 1e-12, "{n}");
+    // Nearest first; a short radius of influence keeps only the close ones.
+    assert!(found.windows(2).all(|w| w[0].distance <= w[1].distance));
+    let near = model.self_distances(chain, &ws, 0.705, &mut cws).unwrap();
+    assert_eq!(near.len(), 1);
+    assert!(
+        model
+            .self_distances(chain, &ws, f64::NAN, &mut cws)
+            .is_err()
+    );
+}
+
+#[test]
+fn the_tree_finds_what_an_all_pairs_scan_finds_on_the_panda() {
+    let urdf = panda();
+    let chain = &urdf.chain;
+    let model = CollisionModel::from_urdf(&urdf).unwrap();
+    assert_eq!(model.shapes().len(), 10);
+    let mut ws = chain.new_workspace();
+    let (mut tree, mut scan) = (model.new_workspace(), model.new_workspace());
+    let mut state = 1u64;
+    let mut unit = || {
+        state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut measured = 0;
+    for k in 0..10_000 {
+        let q: Vec<f64> = chain
+            .joint_limits()
+            .iter()
+            .map(|l| l.lower + (l.upper - l.lower) * unit())
+            .collect();
+        chain.update(&mut ws, &q).unwrap();
+        let influence = [0.05, 0.1, 0.3][k % 3];
+        let a = model
+            .self_distances(chain, &ws, influence, &mut tree)
+            .unwrap();
+        let b = model
+            .self_distances_all_pairs(chain, &ws, influence, &mut scan)
+            .unwrap();
+        assert_eq!(a, b, "configuration {k}: {q:?}");
+        assert!(a.iter().all(|p| p.distance < influence));
+        measured += a.len();
+    }
+    assert!(measured > 10_000, "{measured}");
+}
+
+#[test]
+fn srdf_pairs_are_disabled_by_link_name() {
+    let urdf = panda();
+    let model = CollisionModel::from_urdf(&urdf).unwrap();
+    let pairs = model.pairs().len();
+    let srdf = r#"<robot name="panda">
+      <disable_collisions link1="panda_link0" link2="panda_link2" reason="Never"/>
+      <disable_collisions link1="panda_link5" link2="panda_link3" reason="Never"/>
+      <disable_collisions link1="panda_hand" link2="panda_link3" reason="Never"/>
+    </robot>"#;
+    let model = model.with_srdf(srdf).unwrap();
+    // link0–link2 is one pair; link3 (two shapes)–link5 (two shapes) four.
+    assert_eq!(model.pairs().len(), pairs - 5);
+    let name = |i: usize| model.shapes()[i].link.as_str();
+    assert!(
+        model
+            .pairs()
+            .iter()
+            .all(|&(a, b)| !matches!((name(a), name(b)), ("panda_link3", "panda_link5")))
+    );
+    assert!(
+        CollisionModel::from_urdf(&urdf)
+            .unwrap()
+            .with_srdf("<robot")
+            .is_err()
+    );
+    let mut model = model;
+    let e = model.disable("panda_link3", "panda_lnk5").unwrap_err();
+    assert!(e.to_string().contains("panda_lnk5"));
+}
+
+#[test]
+fn meshes_and_bad_sizes_are_refused_with_the_link() {
+    let with_mesh = PANDA.replace(
+        r#"<geometry><capsule radius="0.055" length="0.1"/></geometry>"#,
+        r#"<geometry><mesh filename="package://franka/meshes/link7.stl"/></geometry>"#,
+    );
+    assert_ne!(with_mesh, PANDA);
+    let urdf = UrdfChain::from_urdf_str(&with_mesh, &UrdfOptions::default()).unwrap();
+    let e = CollisionModel::from_urdf(&urdf).unwrap_err();
+    assert!(
+        matches!(&e, KinematicsError::UnsupportedCollision { link, file } if link == "panda_link7" && file.contains("link7.stl")),
+        "{e}"
+    );
+    let bad = PANDA.replace(r#"<capsule radius="0.055""#, r#"<capsule radius="-0.055""#);
+    let urdf = UrdfChain::from_urdf_str(&bad, &UrdfOptions::default()).unwrap();
+    let e = CollisionModel::from_urdf(&urdf).unwrap_err();
+    assert!(e.to_string().contains("panda_link7"), "{e}");
+}
+
+#[test]
+fn link_capsules_follow_the_planners_segments() {
+    let chain = panda().chain;
+    let model = CollisionModel::capsules(&chain, &[0.05; 7]).unwrap();
+    assert_eq!(model.shapes().len(), 7);
+    let mut ws = chain.new_workspace();
+    let q = [0.3, -0.5, 0.2, -2.0, 0.4, 1.5, -0.3];
+    chain.update(&mut ws, &q).unwrap();
+    let mut cws = model.new_workspace();
+    let distances = model
+        .self_distances_all_pairs(&chain, &ws, 10.0, &mut cws)
+        .unwrap();
+    // Separated capsules: the axes' distance less both radii (penetration
+    // depths of overlapping ones are parry's, not this).
+    let mut separated = 0;
+    for p in distances.iter().filter(|p| p.distance > 0.0) {
+        separated += 1;
+        let (a0, a1) = chain.link_segment(&ws, p.shapes.0);
+        let (b0, b1) = chain.link_segment(&ws, p.shapes.1);
+        let s = manip_kinematics::closest_points_of_segments(&a0, &a1, &b0, &b1);
+        let axis = (s.first - s.second).norm();
+        assert!((p.distance - (axis - 0.1)).abs() < 1e-6, "{p:?} {axis}");
+    }
+    assert!(separated >= 5, "{separated}");
+    assert!(CollisionModel::capsules(&chain, &[0.05; 6]).is_err());
+    assert!(CollisionModel::capsules(&chain, &[-0.05; 7]).is_err());
+}
