@@ -108,6 +108,32 @@ impl CollisionModel {
         out: &mut CollisionWorkspace,
     ) -> Result<(), KinematicsError> {
         let (sa, sb) = (&self.shapes()[a].shape, &self.shapes()[b].shape);
+        // Two capsules apart: closed form from their axes' closest points.
+        if let (Some(ca), Some(cb)) = (sa.as_capsule(), sb.as_capsule()) {
+            let (wa, wb) = (&out.world[a], &out.world[b]);
+            let pair = crate::closest_points_of_segments(
+                &(wa * ca.segment.a).coords,
+                &(wa * ca.segment.b).coords,
+                &(wb * cb.segment.a).coords,
+                &(wb * cb.segment.b).coords,
+            );
+            let axis = pair.second - pair.first;
+            let gap = axis.norm();
+            if gap > 1e-9 {
+                let distance = gap - ca.radius - cb.radius;
+                if distance <= influence {
+                    let normal = axis / gap;
+                    out.distances.push(PairDistance {
+                        shapes: (a, b),
+                        distance,
+                        point_a: pair.first + normal * ca.radius,
+                        point_b: pair.second - normal * cb.radius,
+                        normal,
+                    });
+                }
+                return Ok(());
+            }
+        }
         let contact = parry3d_f64::query::contact(
             &out.world[a],
             sa.as_ref(),

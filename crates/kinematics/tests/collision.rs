@@ -209,7 +209,7 @@ fn link_capsules_follow_the_planners_segments() {
         .self_distances_all_pairs(&chain, &ws, 10.0, &mut cws)
         .unwrap();
     // Separated capsules: the axes' distance less both radii (penetration
-    // depths of overlapping ones are parry's, not this).
+    // depths of overlapping ones are parry's, not this), to rounding.
     let mut separated = 0;
     for p in distances.iter().filter(|p| p.distance > 0.0) {
         separated += 1;
@@ -217,7 +217,11 @@ fn link_capsules_follow_the_planners_segments() {
         let (b0, b1) = chain.link_segment(&ws, p.shapes.1);
         let s = manip_kinematics::closest_points_of_segments(&a0, &a1, &b0, &b1);
         let axis = (s.first - s.second).norm();
-        assert!((p.distance - (axis - 0.1)).abs() < 1e-6, "{p:?} {axis}");
+        assert!((p.distance - (axis - 0.1)).abs() < 1e-12, "{p:?} {axis}");
+        // The witness points are on the surfaces, along the normal.
+        let gap = p.point_b - p.point_a;
+        assert!((gap.norm() - p.distance).abs() < 1e-12);
+        assert!((gap.normalize() - p.normal).norm() < 1e-9);
     }
     assert!(separated >= 5, "{separated}");
     assert!(CollisionModel::capsules(&chain, &[0.05; 6]).is_err());

@@ -2,8 +2,9 @@
 //!
 //! - `panda/ik_step`: one [`Ik::step`] of the Panda mid-way to a pose
 //!   target past a ball: the tip pose task, the position, speed and
-//!   acceleration limits, distance constraints on the three nearest links;
-//!   the default (hierarchical QP) resolver.
+//!   acceleration limits, distance constraints on the nearest links to the
+//!   ball (self-collision off, as in the hand-wired step); the default
+//!   (hierarchical QP) resolver.
 //! - `panda/ik_step_hand_wired`: the same step wired by hand from the
 //!   lower-level pieces (kinematics, clearances, frame task, limit rows,
 //!   dampers, QP resolver) as the front end replaces it.
@@ -52,6 +53,7 @@ fn front_end(c: &mut Criterion) {
             .unwrap()
             .with_settings(IkSettings {
                 resolver,
+                self_collision: false,
                 ..IkSettings::default()
             })
             .unwrap();
@@ -99,7 +101,7 @@ fn hand_wired(c: &mut Criterion) {
     let task = FrameTask::pose(target(), 1.0 / DT, 1.0 / DT);
     let mut proximity = ProximityWorkspace::new(n);
     let mut tasks = [TaskRows::new(6, n)];
-    let mut limits = LimitRows::new(n, 3);
+    let mut limits = LimitRows::new(n, 4);
     let rates = JointLimitRates {
         gain: 1.0,
         dt: DT,
@@ -108,7 +110,7 @@ fn hand_wired(c: &mut Criterion) {
     let dampers = CollisionDampers {
         influence: 0.1,
         safety: 0.01,
-        gain: 0.5,
+        gain: 0.1,
     };
     let mut scratch = DMatrix::zeros(3, n);
     let mut resolver = QpResolver::new(n, &[6], &limits.kinds, QpSettings::default()).unwrap();
@@ -121,7 +123,7 @@ fn hand_wired(c: &mut Criterion) {
         dampers.write(
             &arm,
             &ws,
-            (0..3).map(|k| proximity.nearest(k)),
+            (0..4).map(|k| proximity.nearest(k)),
             &|_| Vec3::zeros(),
             &mut scratch,
             &mut limits,
@@ -143,7 +145,7 @@ fn hand_wired(c: &mut Criterion) {
             dampers.write(
                 &arm,
                 &ws,
-                (0..3).map(|k| proximity.nearest(k)),
+                (0..4).map(|k| proximity.nearest(k)),
                 &|_| Vec3::zeros(),
                 &mut scratch,
                 &mut limits,
