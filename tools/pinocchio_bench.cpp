@@ -9,6 +9,16 @@
 //     -DBOOST_FUSION_INVOKE_MAX_ARITY=12 -std=c++17 pinocchio_bench.cpp \
 //     -I$P/include -I$P/include/eigen3 -L$P/lib -lpinocchio_default \
 //     -Wl,-rpath,$P/lib -o pinocchio_bench
+// With -DWITH_COAL -DPINOCCHIO_WITH_COLLISION -lpinocchio_collision -lcoal it
+// also times coal's distances between the Panda's collision capsules
+// (crates/models/urdf/panda.urdf, the pairs of crates/models/srdf/panda.srdf)
+// as `cargo bench -p manip-kinematics --bench kinematics` does.
+#ifdef WITH_COAL
+#include <pinocchio/multibody.hpp>
+#include <pinocchio/algorithm/geometry.hpp>
+#include <pinocchio/collision/distance.hpp>
+#include <coal/shape/geometric_shapes.h>
+#endif
 #include <pinocchio/multibody.hpp>
 #include <pinocchio/math.hpp>
 
@@ -111,4 +121,40 @@ int main() {
     for (int i = 0; i < 7; ++i) torque[i] -= 20.0 * std::clamp(s[i] / 0.05, -1.0, 1.0);
     rk4(torque);
     asm volatile("" ::: "memory"); }));
+#ifdef WITH_COAL
+  // The capsules of panda.urdf: (joint, a, b, radius) in the joint's frame
+  // (joint 0: the base); pairs on the same or adjacent joints, and the
+  // SRDF's two-apart pairs, are not checked.
+  struct Cap { int joint; double a[3], b[3], r; };
+  const Cap caps[] = {
+    {0, {0,0,0.03}, {0,0,0.16}, 0.09}, {1, {0,0,-0.19}, {0,0,0}, 0.075},
+    {2, {0,0,0}, {0,-0.2,0}, 0.075}, {3, {0,0,-0.12}, {0,0,-0.02}, 0.07},
+    {3, {0,0,0}, {0.0825,0,0}, 0.06}, {4, {0,0,0}, {-0.0825,0.09,0}, 0.07},
+    {5, {0,0.04,-0.26}, {0,0.02,-0.1}, 0.06}, {5, {0,0,-0.05}, {0,0,0}, 0.065},
+    {6, {0,0,0}, {0.088,0,0}, 0.06}, {7, {0,0,-0.02}, {0,0,0.08}, 0.055}};
+  GeometryModel geom;
+  for (const Cap& c : caps) {
+    Eigen::Vector3d a(c.a[0], c.a[1], c.a[2]), b(c.b[0], c.b[1], c.b[2]);
+    Eigen::Vector3d d = b - a;
+    Eigen::Matrix3d R = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), d.normalized()).toRotationMatrix();
+    auto shape = std::make_shared<coal::Capsule>(c.r, d.norm());
+    geom.addGeometryObject(GeometryObject("c" + std::to_string(geom.ngeoms), (JointIndex)c.joint, SE3(R, 0.5 * (a + b)), shape));
+  }
+  for (std::size_t i = 0; i < geom.ngeoms; ++i)
+    for (std::size_t j = i + 1; j < geom.ngeoms; ++j) {
+      int ji = (int)geom.geometryObjects[i].parentJoint, jj = (int)geom.geometryObjects[j].parentJoint;
+      if (std::abs(ji - jj) <= 1) continue;
+      int lo = std::min(ji, jj), hi = std::max(ji, jj);
+      if (hi - lo == 2 && (lo == 0 || lo == 1 || lo == 2 || lo == 3 || lo == 5)) continue;
+      geom.addCollisionPair(CollisionPair(i, j));
+    }
+  GeometryData gdata(geom);
+  Eigen::VectorXd qc(7);
+  qc << 0.3, -0.6, 0.2, -2.3, 0.4, 1.4, -0.3;
+  computeDistances(model, data, geom, gdata, qc);
+  printf("panda/self_distances (%zu pairs, nearest %.6f m) %.1f ns\n", geom.collisionPairs.size(),
+         std::min_element(gdata.distanceResults.begin(), gdata.distanceResults.end(),
+           [](const coal::DistanceResult& x, const coal::DistanceResult& y) { return x.min_distance < y.min_distance; })->min_distance,
+         median_ns([&] { computeDistances(model, data, geom, gdata, qc); asm volatile("" ::: "memory"); }));
+#endif
 }

@@ -177,3 +177,31 @@ fn only_penetration_of_a_box_hull_or_cylinder_allocates() {
     );
     assert_eq!(count(&inside[0]).0, 17);
 }
+
+#[test]
+fn self_distances_do_not_allocate() {
+    let chain = manip_models::panda_chain();
+    let model = manip_models::panda_collision();
+    let mut ws = chain.new_workspace();
+    let mut cws = model.new_workspace();
+    let mut q = [0.3, -0.6, 0.2, -2.3, 0.4, 1.4, -0.3];
+    chain.update(&mut ws, &q).unwrap();
+    model.self_distances(&chain, &ws, 0.2, &mut cws).unwrap();
+    let before = allocations();
+    let mut found = 0;
+    for k in 0..200 {
+        q[1] = -0.6 + 0.005 * f64::from(k);
+        q[3] = -2.3 + 0.01 * f64::from(k);
+        chain.update(&mut ws, &q).unwrap();
+        found += model
+            .self_distances(&chain, &ws, 0.2, &mut cws)
+            .unwrap()
+            .len();
+        found += model
+            .self_distances_all_pairs(&chain, &ws, 0.2, &mut cws)
+            .unwrap()
+            .len();
+    }
+    assert_eq!(allocations() - before, 0);
+    assert!(found > 0);
+}

@@ -187,6 +187,8 @@ mod guides {
     struct Conventions;
     #[doc = include_str!("../../../docs/ik.md")]
     struct Ik;
+    #[doc = include_str!("../../../docs/collision.md")]
+    struct Collision;
 }
 
 pub use manip_control as control;

@@ -305,8 +305,13 @@ impl SnsPriority {
             w.rate.fill(0.0);
         }
         self.work[k].rate.copy_from(&tasks[k].rate);
-        self.a
-            .copy_from_slice(self.resolver.solve(&self.work[..=k]));
+        // Same Jacobians, other rates: the inverses of the solve above.
+        if let Some(a) = self.resolver.resolve_rates(&self.work[..=k]) {
+            self.a.copy_from_slice(a);
+        } else {
+            self.a
+                .copy_from_slice(self.resolver.solve(&self.work[..=k]));
+        }
     }
 
     /// The largest `s ≤ 1` with `s a + b` within the bounds, and the free

@@ -330,6 +330,32 @@ impl TaskPriority {
         self.solved = tasks.len();
     }
 
+    /// Resolves the last solve's levels again with the rates of `tasks`,
+    /// whose Jacobians must be those of that solve: the inverses are reused,
+    /// so this costs matrix–vector products only. `None` when the last solve
+    /// took a two-row path that keeps no inverses (solve again instead).
+    pub(crate) fn resolve_rates(&mut self, tasks: &[TaskRows]) -> Option<&[f64]> {
+        if !self.explicit || self.path != SolvePath::General || tasks.len() != self.solved {
+            return None;
+        }
+        let stride = self.stride;
+        self.qdot.fill(0.0);
+        for (i, task) in tasks.iter().enumerate() {
+            let level = &mut self.levels[i];
+            for r in 0..level.rows {
+                level.v[r] = if i == 0 {
+                    task.rate[r]
+                } else {
+                    task.rate[r] - dot(column(&level.j_t, stride, r), &self.qdot)
+                };
+            }
+            for r in 0..level.rows {
+                axpy(level.v[r], column(&level.c_pinv, stride, r), &mut self.qdot);
+            }
+        }
+        Some(&self.qdot[..self.n])
+    }
+
     /// The rate of the last solve.
     pub fn qdot(&self) -> &[f64] {
         &self.qdot[..self.n]
