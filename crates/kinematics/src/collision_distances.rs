@@ -29,7 +29,15 @@ pub struct PairDistance {
 /// of the shapes, the tree over them, the pairs found.
 #[derive(Clone)]
 pub struct CollisionWorkspace {
+    /// Each shape's pose (a capsule's: its body's).
+    poses: Vec<crate::Pose3>,
+    /// Whether `world[i]` holds shape `i`'s current isometry.
+    placed: Vec<bool>,
     world: Vec<Isometry3<f64>>,
+    /// Capsule axes' end points (world).
+    axes: Vec<(Vec3, Vec3)>,
+    /// The same in their bodies' frames.
+    body_axes: Vec<(Vec3, Vec3)>,
     boxes: Vec<Aabb>,
     bvh: Bvh,
     bvh_workspace: BvhWorkspace,
@@ -75,7 +83,24 @@ impl CollisionModel {
             nalgebra::Point3::new(1.0, 1.0, 1.0),
         );
         CollisionWorkspace {
+            poses: vec![crate::Pose3::identity(); m],
+            placed: vec![false; m],
             world: vec![Isometry3::identity(); m],
+            axes: vec![(Vec3::zeros(), Vec3::zeros()); m],
+            body_axes: self
+                .shapes()
+                .iter()
+                .map(|s| {
+                    s.shape
+                        .as_capsule()
+                        .map_or((Vec3::zeros(), Vec3::zeros()), |c| {
+                            (
+                                (s.body_from_shape * c.segment.a).coords,
+                                (s.body_from_shape * c.segment.b).coords,
+                            )
+                        })
+                })
+                .collect(),
             boxes,
             bvh: Bvh::from_leaves(BvhBuildStrategy::Binned, &vec![unit; m]),
             bvh_workspace: BvhWorkspace::default(),
@@ -85,6 +110,8 @@ impl CollisionModel {
         }
     }
 
+    /// World placements of the shapes: a capsule's axis end points (its
+    /// isometry only when parry needs it), every other shape's isometry.
     fn place_shapes(
         &self,
         chain: &SpatialChain,
@@ -96,8 +123,31 @@ impl CollisionModel {
                 Some(b) => &ws.world_from_body()[b],
                 None => chain.world_from_base(),
             };
-            out.world[i] = isometry(&(world_from_body * s.body_from_shape));
+            if s.shape.as_capsule().is_some() {
+                let (a, b) = out.body_axes[i];
+                out.axes[i] = (
+                    world_from_body.rotation * a + world_from_body.translation.vector,
+                    world_from_body.rotation * b + world_from_body.translation.vector,
+                );
+                out.poses[i] = *world_from_body;
+                out.placed[i] = false;
+            } else {
+                let pose = world_from_body * s.body_from_shape;
+                out.world[i] = isometry(&pose);
+                out.poses[i] = pose;
+                out.placed[i] = true;
+            }
         }
+    }
+
+    /// The parry isometry of shape `i` (capsules get theirs on demand).
+    fn isometry_of(&self, i: usize, out: &mut CollisionWorkspace) -> Isometry3<f64> {
+        if !out.placed[i] {
+            // A capsule: `poses[i]` holds its body's pose.
+            out.world[i] = isometry(&(out.poses[i] * self.shapes()[i].body_from_shape));
+            out.placed[i] = true;
+        }
+        out.world[i]
     }
 
     fn measure(
@@ -110,13 +160,8 @@ impl CollisionModel {
         let (sa, sb) = (&self.shapes()[a].shape, &self.shapes()[b].shape);
         // Two capsules apart: closed form from their axes' closest points.
         if let (Some(ca), Some(cb)) = (sa.as_capsule(), sb.as_capsule()) {
-            let (wa, wb) = (&out.world[a], &out.world[b]);
-            let pair = crate::closest_points_of_segments(
-                &(wa * ca.segment.a).coords,
-                &(wa * ca.segment.b).coords,
-                &(wb * cb.segment.a).coords,
-                &(wb * cb.segment.b).coords,
-            );
+            let ((a0, a1), (b0, b1)) = (out.axes[a], out.axes[b]);
+            let pair = crate::closest_points_of_segments(&a0, &a1, &b0, &b1);
             let axis = pair.second - pair.first;
             let gap = axis.norm();
             if gap > 1e-9 {
@@ -134,17 +179,12 @@ impl CollisionModel {
                 return Ok(());
             }
         }
-        let contact = parry3d_f64::query::contact(
-            &out.world[a],
-            sa.as_ref(),
-            &out.world[b],
-            sb.as_ref(),
-            influence,
-        )
-        .map_err(|_| KinematicsError::UnsupportedCollision {
-            link: format!("{} / {}", self.shapes()[a].link, self.shapes()[b].link),
-            file: "a shape pair parry cannot measure".to_owned(),
-        })?;
+        let (wa, wb) = (self.isometry_of(a, out), self.isometry_of(b, out));
+        let contact = parry3d_f64::query::contact(&wa, sa.as_ref(), &wb, sb.as_ref(), influence)
+            .map_err(|_| KinematicsError::UnsupportedCollision {
+                link: format!("{} / {}", self.shapes()[a].link, self.shapes()[b].link),
+                file: "a shape pair parry cannot measure".to_owned(),
+            })?;
         if let Some(c) = contact {
             out.distances.push(PairDistance {
                 shapes: (a, b),
@@ -176,10 +216,14 @@ impl CollisionModel {
         check_influence(influence)?;
         self.place_shapes(chain, ws, out);
         for (i, s) in self.shapes().iter().enumerate() {
-            out.boxes[i] = s
-                .shape
-                .compute_aabb(&out.world[i])
-                .loosened(influence / 2.0);
+            let grow = influence / 2.0;
+            out.boxes[i] = if let Some(c) = s.shape.as_capsule() {
+                let (a, b) = out.axes[i];
+                let r = Vec3::repeat(c.radius + grow);
+                Aabb::new((a.inf(&b) - r).into(), (a.sup(&b) + r).into())
+            } else {
+                s.shape.compute_aabb(&out.world[i]).loosened(grow)
+            };
             out.bvh
                 .insert_or_update_partially(out.boxes[i], i as u32, 0.0);
         }
