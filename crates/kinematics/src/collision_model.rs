@@ -165,12 +165,11 @@ impl CollisionModel {
     pub fn disable(&mut self, a: &str, b: &str) -> Result<(), KinematicsError> {
         for name in [a, b] {
             if !self.shapes.iter().any(|s| s.link == name) {
-                let mut available: Vec<String> =
-                    self.shapes.iter().map(|s| s.link.clone()).collect();
-                available.dedup();
+                let mut links: Vec<&str> = self.shapes.iter().map(|s| s.link.as_str()).collect();
+                links.dedup();
                 return Err(KinematicsError::UnknownFrame {
                     name: name.to_owned(),
-                    available,
+                    available: crate::nearest_names(name, links.into_iter(), 5),
                 });
             }
         }

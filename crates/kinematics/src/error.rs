@@ -114,11 +114,12 @@ pub enum KinematicsError {
         message: String,
     },
     /// No frame has this name.
-    #[error("no frame `{name}`; frames are: {}", available.join(", "))]
+    #[error("no frame `{name}`; the nearest are: {}", available.join(", "))]
     UnknownFrame {
         /// The name asked for.
         name: String,
-        /// The frames there are.
+        /// The frames whose names are nearest to it, nearest first (at
+        /// most five).
         available: Vec<String>,
     },
     /// A frame of this name exists already.

@@ -66,7 +66,7 @@ impl SpatialChain {
     /// The frame called `name`.
     ///
     /// # Errors
-    /// [`KinematicsError::UnknownFrame`] listing the frames there are.
+    /// [`KinematicsError::UnknownFrame`] naming the nearest frames.
     pub fn frame_id(&self, name: &str) -> Result<FrameId, KinematicsError> {
         self.frames
             .iter()
@@ -74,7 +74,11 @@ impl SpatialChain {
             .map(FrameId)
             .ok_or_else(|| KinematicsError::UnknownFrame {
                 name: name.to_owned(),
-                available: self.frames.iter().map(|f| f.name.clone()).collect(),
+                available: crate::nearest_names(
+                    name,
+                    self.frames.iter().map(|f| f.name.as_str()),
+                    5,
+                ),
             })
     }
 

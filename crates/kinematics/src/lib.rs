@@ -14,6 +14,7 @@ mod joint_limits;
 mod link_clearances;
 mod link_forces;
 mod math;
+mod names;
 mod planar_chain;
 mod planar_obstacle;
 mod point_clearance;
@@ -54,6 +55,7 @@ pub use link_clearances::{
     fill_link_clearances_to_points,
 };
 pub use math::{Mat3, MatrixViewMut, Pose3, Real, UnitVec3, Vec2, Vec3, VecD};
+pub use names::nearest_names;
 pub use planar_chain::{PlanarChain, PlanarWorkspace};
 pub use planar_obstacle::PlanarObstacle;
 pub use point_clearance::{PointClearance, distance_to_points, distance_to_polyline};

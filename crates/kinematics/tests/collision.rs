@@ -227,3 +227,65 @@ fn link_capsules_follow_the_planners_segments() {
     assert!(CollisionModel::capsules(&chain, &[0.05; 6]).is_err());
     assert!(CollisionModel::capsules(&chain, &[-0.05; 7]).is_err());
 }
+
+#[test]
+fn the_distance_rate_is_the_normal_times_the_witness_velocities() {
+    // ḋ = n·(J_b(p_b) − J_a(p_a)) q̇ for separated pairs: what the IK
+    // front end's self-collision rows use, against central differences.
+    let urdf = panda();
+    let chain = &urdf.chain;
+    let model = CollisionModel::from_urdf(&urdf).unwrap();
+    let mut ws = chain.new_workspace();
+    let mut cws = model.new_workspace();
+    let mut jacobian = manip_kinematics::nalgebra::DMatrix::zeros(3, 7);
+    let mut state = 3u64;
+    let mut unit = || {
+        state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut checked = 0;
+    for _ in 0..200 {
+        let q: Vec<f64> = chain
+            .joint_limits()
+            .iter()
+            .map(|l| l.lower + (l.upper - l.lower) * unit())
+            .collect();
+        let qdot: Vec<f64> = (0..7).map(|_| 2.0 * unit() - 1.0).collect();
+        chain.update(&mut ws, &q).unwrap();
+        let pairs = model
+            .self_distances_all_pairs(chain, &ws, 1.0, &mut cws)
+            .unwrap()
+            .to_vec();
+        for p in pairs.iter().filter(|p| p.distance > 0.01) {
+            let mut rate = 0.0;
+            for (shape, point, sign) in
+                [(p.shapes.0, p.point_a, -1.0), (p.shapes.1, p.point_b, 1.0)]
+            {
+                let Some(body) = model.shapes()[shape].body else {
+                    continue;
+                };
+                chain.point_jacobian(&ws, body, &point, jacobian.as_view_mut());
+                let v = &jacobian * manip_kinematics::nalgebra::DVector::from_column_slice(&qdot);
+                rate += sign * p.normal.dot(&Vec3::new(v[0], v[1], v[2]));
+            }
+            let h = 1e-6;
+            let mut at = |t: f64| {
+                let qt: Vec<f64> = q.iter().zip(&qdot).map(|(a, b)| a + t * b).collect();
+                chain.update(&mut ws, &qt).unwrap();
+                let d = model
+                    .self_distances_all_pairs(chain, &ws, 1.0, &mut cws)
+                    .unwrap();
+                d.iter().find(|x| x.shapes == p.shapes).unwrap().distance
+            };
+            let numeric = (at(h) - at(-h)) / (2.0 * h);
+            assert!(
+                (numeric - rate).abs() < 1e-6 * (1.0 + rate.abs()),
+                "{p:?}: {numeric} vs {rate}"
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked > 1000, "{checked}");
+}

@@ -11,12 +11,11 @@
 #![warn(missing_docs)]
 
 mod error;
-mod names;
 mod robot;
 mod robot_workspace;
 
 pub use error::RobotError;
-pub use names::nearest_names;
+pub use manip_kinematics::nearest_names;
 pub use robot::{DEFAULT_LINK_RADIUS, Robot};
 pub use robot_workspace::RobotWorkspace;
 

@@ -9,8 +9,8 @@ use manip_kinematics::{
     SpatialChain, UrdfChain, UrdfOptions,
 };
 
-use crate::names::nearest_names;
 use crate::{RobotError, RobotWorkspace};
+use manip_kinematics::nearest_names;
 
 /// The capsule radius of each link when none is given (m).
 pub const DEFAULT_LINK_RADIUS: f64 = 0.05;

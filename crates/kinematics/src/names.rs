@@ -1,20 +1,38 @@
 //! The names nearest to a misspelt one, for error messages.
 
-/// Up to `count` of `candidates`, nearest to `name` first (edit distance,
-/// then a shared prefix or substring, then the order given).
+/// The candidates nearest to a misspelt `name`: up to `count` of those
+/// within an edit distance of a third of its length (at least 2; a
+/// candidate that contains `name`, or is contained in it, counts as 1),
+/// nearest first; when none is that near, every candidate in the order
+/// given, so that an error message still lists what there is.
+///
+/// ```
+/// let names = ["panda_link7", "panda_link8", "panda_hand", "tip"];
+/// let nearest = manip_kinematics::nearest_names("panda_lnk8", names.into_iter(), 2);
+/// assert_eq!(nearest, ["panda_link8", "panda_link7"]);
+/// assert_eq!(manip_kinematics::nearest_names("flange", names.into_iter(), 2).len(), 4);
+/// ```
 pub fn nearest_names<'a>(
     name: &str,
     candidates: impl Iterator<Item = &'a str>,
     count: usize,
 ) -> Vec<String> {
-    let mut scored: Vec<(usize, usize, &str)> = candidates
+    let near = (name.chars().count() / 3).max(2);
+    let all: Vec<&str> = candidates.collect();
+    let mut scored: Vec<(usize, usize, &str)> = all
+        .iter()
+        .copied()
         .enumerate()
         .map(|(i, c)| {
             let distance = edit_distance(name, c);
             let related = c.contains(name) || name.contains(c);
             (if related { distance.min(1) } else { distance }, i, c)
         })
+        .filter(|(d, _, _)| *d <= near)
         .collect();
+    if scored.is_empty() {
+        return all.into_iter().map(str::to_owned).collect();
+    }
     scored.sort_unstable();
     scored
         .into_iter()
