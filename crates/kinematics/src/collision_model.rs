@@ -117,15 +117,44 @@ impl CollisionModel {
     }
 
     /// The shapes of the `<collision>` elements of a URDF chain's links
-    /// (spheres, boxes, cylinders and capsules), on the bodies that carry
-    /// them.
+    /// (spheres, boxes, cylinders and capsules; meshes read relative to the
+    /// current directory), on the bodies that carry them. See
+    /// [`CollisionModel::from_urdf_with`] to say where meshes are.
     ///
     /// # Errors
-    /// [`KinematicsError::UnsupportedCollision`] naming the link and file of
-    /// a mesh (use [`CollisionModel::capsules`] instead, or replace the mesh
-    /// with primitives); a non-positive size naming the link.
+    /// As [`CollisionModel::from_urdf_with`].
     #[cfg(feature = "urdf")]
     pub fn from_urdf(urdf: &crate::UrdfChain) -> Result<CollisionModel, KinematicsError> {
+        CollisionModel::from_urdf_with(urdf, &crate::MeshOptions::default())
+    }
+
+    /// The shapes of the `<collision>` elements of a URDF chain's links, on
+    /// the bodies that carry them: spheres, boxes, cylinders and capsules
+    /// as they are, STL and OBJ meshes as their convex hulls (a file several
+    /// links use is read once), found as `options` says.
+    ///
+    /// # Errors
+    /// [`KinematicsError::MeshRead`] naming the link and the path of a mesh
+    /// that cannot be found or read (unless `options.fallback` gives the link
+    /// its capsule instead); [`KinematicsError::InvalidCollision`] for a
+    /// non-positive size, naming the link.
+    #[cfg(feature = "urdf")]
+    pub fn from_urdf_with(
+        urdf: &crate::UrdfChain,
+        options: &crate::MeshOptions,
+    ) -> Result<CollisionModel, KinematicsError> {
+        use crate::{MeshFallback, UrdfGeometry};
+        let fallback = match options.fallback {
+            MeshFallback::Refuse => None,
+            MeshFallback::LinkCapsule { radius } => {
+                let n = urdf.chain.dof();
+                Some((
+                    radius,
+                    CollisionModel::capsules(&urdf.chain, &vec![radius; n])?,
+                ))
+            }
+        };
+        let mut cache = crate::mesh_shapes::MeshCache::default();
         let mut shapes = Vec::new();
         let bodies = urdf.base_links.iter().map(|l| (None, l)).chain(
             urdf.bodies
@@ -135,12 +164,36 @@ impl CollisionModel {
         );
         for (body, link) in bodies {
             for c in &link.collisions {
+                let placed = link.body_from_link * c.link_from_collision;
+                if let UrdfGeometry::Mesh { filename, scale } = &c.geometry {
+                    if let Some(hull) = cache.hull(&link.name, filename, scale, options)? {
+                        shapes.push(CollisionShape {
+                            link: link.name.clone(),
+                            body,
+                            body_from_shape: placed,
+                            shape: hull,
+                        });
+                    } else if let Some((radius, capsules)) = &fallback {
+                        let mut shape = match body {
+                            Some(b) => capsules.shapes[b].clone(),
+                            None => CollisionShape {
+                                link: String::new(),
+                                body: None,
+                                body_from_shape: link.body_from_link,
+                                shape: SharedShape::ball(*radius),
+                            },
+                        };
+                        shape.link.clone_from(&link.name);
+                        shapes.push(shape);
+                    }
+                    continue;
+                }
                 let (shape, shape_from_parry) =
                     crate::urdf_shapes::urdf_shape(&link.name, &c.geometry)?;
                 shapes.push(CollisionShape {
                     link: link.name.clone(),
                     body,
-                    body_from_shape: link.body_from_link * c.link_from_collision * shape_from_parry,
+                    body_from_shape: placed * shape_from_parry,
                     shape,
                 });
             }

@@ -86,16 +86,24 @@ pub enum KinematicsError {
         /// The candidate joints.
         available: Vec<String>,
     },
-    /// A URDF link's collision geometry is a mesh, which this model does
-    /// not load.
-    #[error(
-        "link `{link}`: collision mesh `{file}` is not supported; give the link primitive shapes (sphere, box, cylinder, capsule) or use link capsules"
-    )]
+    /// Collision geometry this model cannot use (a shape pair parry cannot
+    /// measure).
+    #[error("link `{link}`: unsupported collision geometry ({file})")]
     UnsupportedCollision {
         /// The link's name.
         link: String,
         /// The mesh file as the URDF names it.
         file: String,
+    },
+    /// A collision mesh that cannot be found or read.
+    #[error("link `{link}`: cannot read collision mesh `{path}`: {message}")]
+    MeshRead {
+        /// The link's name.
+        link: String,
+        /// The mesh file, as the URDF names it and where it was looked for.
+        path: String,
+        /// What went wrong.
+        message: String,
     },
     /// A URDF collision primitive with a size it cannot have.
     #[error("link `{link}`: collision {what} = {value} must be finite and > 0")]

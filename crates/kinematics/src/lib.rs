@@ -14,6 +14,8 @@ mod joint_limits;
 mod link_clearances;
 mod link_forces;
 mod math;
+#[cfg(feature = "urdf")]
+mod mesh_shapes;
 mod names;
 mod planar_chain;
 mod planar_obstacle;
@@ -55,6 +57,8 @@ pub use link_clearances::{
     fill_link_clearances_to_points,
 };
 pub use math::{Mat3, MatrixViewMut, Pose3, Real, UnitVec3, Vec2, Vec3, VecD};
+#[cfg(feature = "urdf")]
+pub use mesh_shapes::{MeshFallback, MeshOptions};
 pub use names::nearest_names;
 pub use planar_chain::{PlanarChain, PlanarWorkspace};
 pub use planar_obstacle::PlanarObstacle;

@@ -177,19 +177,166 @@ fn srdf_pairs_are_disabled_by_link_name() {
     assert!(e.to_string().contains("panda_lnk5"));
 }
 
+/// A unit cube (ASCII STL) and a tetrahedron (OBJ) in a fresh directory.
+fn mesh_dir() -> std::path::PathBuf {
+    use std::fmt::Write;
+    let dir = std::env::temp_dir().join(format!("manip-meshes-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("meshes")).unwrap();
+    let corners = |i: u32| {
+        [
+            f64::from(i & 1) - 0.5,
+            f64::from((i >> 1) & 1) - 0.5,
+            f64::from((i >> 2) & 1) - 0.5,
+        ]
+    };
+    let mut stl = String::from("solid cube\n");
+    for (a, b, c) in [
+        (0, 1, 3),
+        (0, 3, 2),
+        (4, 6, 7),
+        (4, 7, 5),
+        (0, 4, 5),
+        (0, 5, 1),
+        (2, 3, 7),
+        (2, 7, 6),
+        (0, 2, 6),
+        (0, 6, 4),
+        (1, 5, 7),
+        (1, 7, 3),
+    ] {
+        stl.push_str("facet normal 0 0 0\nouter loop\n");
+        for v in [a, b, c] {
+            let [x, y, z] = corners(v);
+            writeln!(stl, "vertex {x} {y} {z}").unwrap();
+        }
+        stl.push_str("endloop\nendfacet\n");
+    }
+    stl.push_str("endsolid cube\n");
+    std::fs::write(dir.join("meshes/cube.stl"), stl).unwrap();
+    let obj = "v 0 0 0\nv 0.2 0 0\nv 0 0.2 0\nv 0 0 0.2\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+    std::fs::write(dir.join("meshes/tetra.obj"), obj).unwrap();
+    dir
+}
+
+fn with_meshes(link7: &str, link6: &str) -> String {
+    PANDA
+        .replace(
+            r#"<geometry><capsule radius="0.055" length="0.1"/></geometry>"#,
+            &format!("<geometry>{link7}</geometry>"),
+        )
+        .replace(
+            r#"<geometry><capsule radius="0.06" length="0.088"/></geometry>"#,
+            &format!("<geometry>{link6}</geometry>"),
+        )
+}
+
 #[test]
-fn meshes_and_bad_sizes_are_refused_with_the_link() {
-    let with_mesh = PANDA.replace(
-        r#"<geometry><capsule radius="0.055" length="0.1"/></geometry>"#,
-        r#"<geometry><mesh filename="package://franka/meshes/link7.stl"/></geometry>"#,
+fn meshes_become_hulls_equal_to_parrys() {
+    use manip_kinematics::{MeshFallback, MeshOptions};
+    let dir = mesh_dir();
+    let text = with_meshes(
+        r#"<mesh filename="package://arm/meshes/cube.stl" scale="0.1 0.1 0.2"/>"#,
+        r#"<mesh filename="meshes/tetra.obj"/>"#,
     );
-    assert_ne!(with_mesh, PANDA);
-    let urdf = UrdfChain::from_urdf_str(&with_mesh, &UrdfOptions::default()).unwrap();
+    assert_ne!(text, PANDA);
+    let urdf = UrdfChain::from_urdf_str(&text, &UrdfOptions::default()).unwrap();
+    let options = MeshOptions {
+        base_dir: Some(dir.clone()),
+        packages: vec![("arm".into(), dir.clone())],
+        fallback: MeshFallback::Refuse,
+    };
+    let model = CollisionModel::from_urdf_with(&urdf, &options).unwrap();
+    assert_eq!(model.shapes().len(), 10);
+    let hulls: Vec<usize> = (0..10)
+        .filter(|&i| model.shapes()[i].shape.as_convex_polyhedron().is_some())
+        .collect();
+    assert_eq!(hulls.len(), 2);
+    // Every distance of a hull pair equals parry's own query on the same
+    // shapes at the same placements.
+    let chain = &urdf.chain;
+    let mut ws = chain.new_workspace();
+    let mut cws = model.new_workspace();
+    chain
+        .update(&mut ws, &[0.3, -0.6, 0.2, -2.3, 0.4, 1.4, -0.3])
+        .unwrap();
+    let distances = model
+        .self_distances_all_pairs(chain, &ws, 10.0, &mut cws)
+        .unwrap();
+    let place = |i: usize| {
+        let s = &model.shapes()[i];
+        let body = s
+            .body
+            .map_or(*chain.world_from_base(), |b| ws.world_from_body()[b]);
+        let p = body * s.body_from_shape;
+        manip_kinematics::nalgebra::Isometry3::from_parts(
+            p.translation,
+            manip_kinematics::nalgebra::UnitQuaternion::from_rotation_matrix(&p.rotation),
+        )
+    };
+    let mut compared = 0;
+    for p in distances
+        .iter()
+        .filter(|p| hulls.contains(&p.shapes.0) || hulls.contains(&p.shapes.1))
+    {
+        let (a, b) = p.shapes;
+        let expected = manip_kinematics::parry3d_f64::query::distance(
+            &place(a),
+            model.shapes()[a].shape.as_ref(),
+            &place(b),
+            model.shapes()[b].shape.as_ref(),
+        )
+        .unwrap();
+        if p.distance > 0.0 {
+            // (contact and distance stop their GJK iterations apart.)
+            assert!((p.distance - expected).abs() < 1e-8, "{p:?} {expected}");
+            compared += 1;
+        }
+    }
+    assert!(compared >= 4, "{compared}");
+    // The scaled cube's hull spans 0.1 × 0.1 × 0.2.
+    let cube = model.shapes()[hulls[1]].shape.compute_local_aabb();
+    assert!(
+        (cube.extents() - Vec3::new(0.1, 0.1, 0.2)).norm() < 1e-6,
+        "{:?}",
+        cube.extents()
+    );
+    std::fs::remove_dir_all(dir).unwrap();
+}
+
+#[test]
+fn unreadable_meshes_are_refused_or_fall_back() {
+    use manip_kinematics::{MeshFallback, MeshOptions};
+    let text = with_meshes(
+        r#"<mesh filename="package://franka/meshes/link7.stl"/>"#,
+        r#"<mesh filename="/nonexistent/link6.obj"/>"#,
+    );
+    let urdf = UrdfChain::from_urdf_str(&text, &UrdfOptions::default()).unwrap();
     let e = CollisionModel::from_urdf(&urdf).unwrap_err();
     assert!(
-        matches!(&e, KinematicsError::UnsupportedCollision { link, file } if link == "panda_link7" && file.contains("link7.stl")),
+        matches!(&e, KinematicsError::MeshRead { link, path, .. } if link == "panda_link6" && path.contains("link6.obj")),
         "{e}"
     );
+    let options = MeshOptions {
+        packages: vec![("franka".into(), "/nonexistent".into())],
+        ..MeshOptions::default()
+    };
+    let e = CollisionModel::from_urdf_with(&urdf, &options).unwrap_err();
+    assert!(e.to_string().contains("link6.obj"), "{e}");
+    // With the fallback, both links get their segment capsules.
+    let options = MeshOptions {
+        fallback: MeshFallback::LinkCapsule { radius: 0.05 },
+        ..MeshOptions::default()
+    };
+    let model = CollisionModel::from_urdf_with(&urdf, &options).unwrap();
+    let capsules = CollisionModel::capsules(&urdf.chain, &[0.05; 7]).unwrap();
+    let link7 = model
+        .shapes()
+        .iter()
+        .find(|s| s.link == "panda_link7")
+        .unwrap();
+    assert_eq!(link7.body, Some(6));
+    let expected = capsules.shapes()[6].shape.as_capsule().unwrap();
+    assert_eq!(link7.shape.as_capsule().unwrap().segment, expected.segment);
     let bad = PANDA.replace(r#"<capsule radius="0.055""#, r#"<capsule radius="-0.055""#);
     let urdf = UrdfChain::from_urdf_str(&bad, &UrdfOptions::default()).unwrap();
     let e = CollisionModel::from_urdf(&urdf).unwrap_err();
