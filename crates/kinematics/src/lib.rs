@@ -59,7 +59,7 @@ pub use link_clearances::{
 pub use math::{Mat3, MatrixViewMut, Pose3, Real, UnitVec3, Vec2, Vec3, VecD};
 #[cfg(feature = "urdf")]
 pub use mesh_shapes::{MeshFallback, MeshOptions};
-pub use names::nearest_names;
+pub use names::{edit_distance, nearest_names};
 pub use planar_chain::{PlanarChain, PlanarWorkspace};
 pub use planar_obstacle::PlanarObstacle;
 pub use point_clearance::{PointClearance, distance_to_points, distance_to_polyline};

@@ -239,53 +239,73 @@ impl SnsSolver {
     }
 
     fn within(&self, lower: &[f64], upper: &[f64]) -> bool {
-        (0..self.n).all(|i| {
-            let slack = 1e-12 * (1.0 + upper[i].abs().max(lower[i].abs()));
-            self.qdot[i] >= lower[i] - slack && self.qdot[i] <= upper[i] + slack
-        })
+        within(&self.qdot, lower, upper)
     }
 
-    /// The largest `s ≤ 1` with `s a + b` within the limits, and the free
-    /// joint that bounds it.
     fn scaling(&self, lower: &[f64], upper: &[f64]) -> (f64, Option<usize>) {
-        let (mut smax, mut smin, mut critical) = (f64::INFINITY, f64::NEG_INFINITY, None);
-        let mut pushed = None;
-        for i in 0..self.n {
-            if !self.free[i] {
-                continue;
-            }
-            let (a, b) = (self.a[i], self.b[i]);
-            if a.abs() < 1e-14 {
-                continue;
-            }
-            let (mut lo, mut hi) = ((lower[i] - b) / a, (upper[i] - b) / a);
-            if a < 0.0 {
-                std::mem::swap(&mut lo, &mut hi);
-            }
-            if hi < smax {
-                smax = hi;
-                critical = Some(i);
-            }
-            if lo > smin {
-                smin = lo;
-                pushed = Some(i);
-            }
-        }
-        // A free joint already past its limit (held joints pushing it) is
-        // the critical one too.
-        if let Some(i) = (0..self.n).find(|&i| {
-            self.free[i] && self.a[i].abs() < 1e-14 && !(lower[i]..=upper[i]).contains(&self.b[i])
-        }) {
-            return (0.0, Some(i));
-        }
-        if smin > smax.min(1.0) {
-            // No scale in [0, 1] keeps it within: the joint the others push
-            // out is held first.
-            return (0.0, pushed);
-        }
-        if smax < 0.0 {
-            return (0.0, critical);
-        }
-        (smax.min(1.0), critical)
+        scaling(&self.free, &self.a, &self.b, lower, upper)
     }
+}
+
+/// Whether every rate is within its bounds, to rounding (`1e-12` of the
+/// larger finite bound).
+pub(crate) fn within(qdot: &[f64], lower: &[f64], upper: &[f64]) -> bool {
+    qdot.iter()
+        .zip(lower.iter().zip(upper))
+        .all(|(v, (lo, hi))| {
+            let size = [*lo, *hi]
+                .iter()
+                .filter(|x| x.is_finite())
+                .fold(0.0f64, |m, x| m.max(x.abs()));
+            let slack = 1e-12 * (1.0 + size);
+            *v >= lo - slack && *v <= hi + slack
+        })
+}
+
+/// The largest `s ≤ 1` with `s a + b` within the bounds for the free
+/// joints, and the free joint that bounds it; when no `s` in `[0, 1]` fits,
+/// 0 and the joint the others push out.
+pub(crate) fn scaling(
+    free: &[bool],
+    a: &[f64],
+    b: &[f64],
+    lower: &[f64],
+    upper: &[f64],
+) -> (f64, Option<usize>) {
+    let (mut smax, mut smin, mut critical) = (f64::INFINITY, f64::NEG_INFINITY, None);
+    let mut pushed = None;
+    for i in 0..free.len() {
+        if !free[i] {
+            continue;
+        }
+        let (ai, bi) = (a[i], b[i]);
+        if ai.abs() < 1e-14 {
+            if !(lower[i]..=upper[i]).contains(&bi) {
+                // Pushed out by the others alone: hold it first.
+                return (0.0, Some(i));
+            }
+            continue;
+        }
+        let (mut lo, mut hi) = ((lower[i] - bi) / ai, (upper[i] - bi) / ai);
+        if ai < 0.0 {
+            std::mem::swap(&mut lo, &mut hi);
+        }
+        if hi < smax {
+            smax = hi;
+            critical = Some(i);
+        }
+        if lo > smin {
+            smin = lo;
+            pushed = Some(i);
+        }
+    }
+    if smin > smax.min(1.0) {
+        // No scale in [0, 1] keeps it within: the joint the others push
+        // out is held first.
+        return (0.0, pushed);
+    }
+    if smax < 0.0 {
+        return (0.0, critical);
+    }
+    (smax.min(1.0), critical)
 }

@@ -141,7 +141,7 @@ impl SnsPriority {
         for (l, rank) in self.ranks.iter_mut().enumerate().take(levels) {
             *rank = self.resolver.report(l).inverse.rank;
         }
-        if within(&self.qdot, lower, upper) {
+        if crate::sns::within(&self.qdot, lower, upper) {
             return Ok(report);
         }
         self.free.fill(true);
@@ -168,7 +168,7 @@ impl SnsPriority {
                     for i in 0..n {
                         self.qdot[i] = self.a[i] + self.b[i];
                     }
-                    if within(&self.qdot, lower, upper) {
+                    if crate::sns::within(&self.qdot, lower, upper) {
                         self.scales[k] = 1.0;
                         break;
                     }
@@ -176,7 +176,7 @@ impl SnsPriority {
                 let (scale, critical) = if lost {
                     (-1.0, None)
                 } else {
-                    self.scaling(lower, upper)
+                    crate::sns::scaling(&self.free, &self.a, &self.b, lower, upper)
                 };
                 if scale > best_scale {
                     best_scale = scale;
@@ -313,58 +313,4 @@ impl SnsPriority {
                 .copy_from_slice(self.resolver.solve(&self.work[..=k]));
         }
     }
-
-    /// The largest `s ≤ 1` with `s a + b` within the bounds, and the free
-    /// joint that bounds it.
-    fn scaling(&self, lower: &[f64], upper: &[f64]) -> (f64, Option<usize>) {
-        let (mut smax, mut smin, mut critical) = (f64::INFINITY, f64::NEG_INFINITY, None);
-        let mut pushed = None;
-        for i in 0..self.n {
-            if !self.free[i] {
-                continue;
-            }
-            let (a, b) = (self.a[i], self.b[i]);
-            if a.abs() < 1e-14 {
-                if !(lower[i]..=upper[i]).contains(&b) {
-                    // Pushed out by the others alone: hold it first.
-                    return (0.0, Some(i));
-                }
-                continue;
-            }
-            let (mut lo, mut hi) = ((lower[i] - b) / a, (upper[i] - b) / a);
-            if a < 0.0 {
-                std::mem::swap(&mut lo, &mut hi);
-            }
-            if hi < smax {
-                smax = hi;
-                critical = Some(i);
-            }
-            if lo > smin {
-                smin = lo;
-                pushed = Some(i);
-            }
-        }
-        if smin > smax.min(1.0) {
-            // No scale in [0, 1] keeps it within: the joint the others push
-            // out is held first.
-            return (0.0, pushed);
-        }
-        if smax < 0.0 {
-            return (0.0, critical);
-        }
-        (smax.min(1.0), critical)
-    }
-}
-
-fn within(qdot: &[f64], lower: &[f64], upper: &[f64]) -> bool {
-    qdot.iter()
-        .zip(lower.iter().zip(upper))
-        .all(|(v, (lo, hi))| {
-            let size = [*lo, *hi]
-                .iter()
-                .filter(|x| x.is_finite())
-                .fold(0.0f64, |m, x| m.max(x.abs()));
-            let slack = 1e-12 * (1.0 + size);
-            *v >= lo - slack && *v <= hi + slack
-        })
 }

@@ -155,22 +155,6 @@ const ALIASES: [(&str, &str); 4] = [
     ("model", "kind"),
 ];
 
-/// Levenshtein distance (for "did you mean").
-fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut previous = row[0];
-        row[0] = i + 1;
-        for (j, cb) in b.iter().enumerate() {
-            let substitution = previous + usize::from(ca != *cb);
-            previous = row[j + 1];
-            row[j + 1] = substitution.min(row[j] + 1).min(previous + 1);
-        }
-    }
-    row[b.len()]
-}
-
 /// The backquoted words of a parser message: the first is the offending one,
 /// the rest the valid choices (serde's "unknown field `x`, expected one of `a`, `b`").
 fn quoted(message: &str) -> Vec<&str> {
@@ -254,7 +238,7 @@ pub(crate) fn parse_error(text: &str, error: &toml::de::Error) -> ScenarioError 
         suggestion = alias.or_else(|| {
             choices
                 .iter()
-                .map(|c| (edit_distance(bad, c), *c))
+                .map(|c| (manip_kinematics::edit_distance(bad, c), *c))
                 .filter(|(d, c)| *d <= 3 && *d < c.len())
                 .min()
                 .map(|(_, c)| c.to_owned())
