@@ -200,6 +200,19 @@ impl SpatialDynamics {
         self.with_armature(&armature)
     }
 
+    /// The same model with other joint limits (inertias, armature and
+    /// gravity as they are).
+    ///
+    /// # Errors
+    /// As [`SpatialChain::with_joint_limits`].
+    pub fn with_joint_limits(
+        mut self,
+        limits: &[manip_kinematics::JointLimits],
+    ) -> Result<SpatialDynamics, DynamicsError> {
+        self.chain = self.chain.with_joint_limits(limits)?;
+        Ok(self)
+    }
+
     /// The kinematic chain.
     pub fn chain(&self) -> &SpatialChain {
         &self.chain

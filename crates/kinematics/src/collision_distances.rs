@@ -25,8 +25,8 @@ pub struct PairDistance {
     pub normal: Vec3,
 }
 
-/// The buffers of [`CollisionModel::self_distances`]: world poses and boxes
-/// of the shapes, the tree over them, the pairs found.
+/// The buffers of [`CollisionModel::self_distances`]: world placements of
+/// the shapes, the tree over their boxes, the pairs found.
 #[derive(Clone)]
 pub struct CollisionWorkspace {
     /// Each shape's pose (a capsule's: its body's).
@@ -38,7 +38,6 @@ pub struct CollisionWorkspace {
     axes: Vec<(Vec3, Vec3)>,
     /// The same in their bodies' frames.
     body_axes: Vec<(Vec3, Vec3)>,
-    boxes: Vec<Aabb>,
     bvh: Bvh,
     bvh_workspace: BvhWorkspace,
     /// `allowed[a * m + b]`: the pair is checked.
@@ -77,7 +76,6 @@ impl CollisionModel {
         for &(a, b) in self.pairs() {
             allowed[a * m + b] = true;
         }
-        let boxes = vec![Aabb::new_invalid(); m];
         let unit = Aabb::new(
             nalgebra::Point3::origin(),
             nalgebra::Point3::new(1.0, 1.0, 1.0),
@@ -101,7 +99,6 @@ impl CollisionModel {
                         })
                 })
                 .collect(),
-            boxes,
             bvh: Bvh::from_leaves(BvhBuildStrategy::Binned, &vec![unit; m]),
             bvh_workspace: BvhWorkspace::default(),
             allowed,
@@ -181,9 +178,9 @@ impl CollisionModel {
         }
         let (wa, wb) = (self.isometry_of(a, out), self.isometry_of(b, out));
         let contact = parry3d_f64::query::contact(&wa, sa.as_ref(), &wb, sb.as_ref(), influence)
-            .map_err(|_| KinematicsError::UnsupportedCollision {
-                link: format!("{} / {}", self.shapes()[a].link, self.shapes()[b].link),
-                file: "a shape pair parry cannot measure".to_owned(),
+            .map_err(|_| KinematicsError::UnmeasurablePair {
+                first: self.shapes()[a].link.clone(),
+                second: self.shapes()[b].link.clone(),
             })?;
         if let Some(c) = contact {
             out.distances.push(PairDistance {
@@ -217,15 +214,14 @@ impl CollisionModel {
         self.place_shapes(chain, ws, out);
         for (i, s) in self.shapes().iter().enumerate() {
             let grow = influence / 2.0;
-            out.boxes[i] = if let Some(c) = s.shape.as_capsule() {
+            let aabb = if let Some(c) = s.shape.as_capsule() {
                 let (a, b) = out.axes[i];
                 let r = Vec3::repeat(c.radius + grow);
                 Aabb::new((a.inf(&b) - r).into(), (a.sup(&b) + r).into())
             } else {
                 s.shape.compute_aabb(&out.world[i]).loosened(grow)
             };
-            out.bvh
-                .insert_or_update_partially(out.boxes[i], i as u32, 0.0);
+            out.bvh.insert_or_update_partially(aabb, i as u32, 0.0);
         }
         out.bvh.refit(&mut out.bvh_workspace);
         out.candidates.clear();
@@ -238,6 +234,16 @@ impl CollisionModel {
                     candidates.push((a, b));
                 }
             });
+        self.measure_candidates(influence, out)
+    }
+
+    /// Measures `out.candidates`, keeps those within `influence`, nearest
+    /// first.
+    fn measure_candidates<'w>(
+        &self,
+        influence: f64,
+        out: &'w mut CollisionWorkspace,
+    ) -> Result<&'w [PairDistance], KinematicsError> {
         out.distances.clear();
         for k in 0..out.candidates.len() {
             let (a, b) = out.candidates[k];
@@ -261,12 +267,9 @@ impl CollisionModel {
     ) -> Result<&'w [PairDistance], KinematicsError> {
         check_influence(influence)?;
         self.place_shapes(chain, ws, out);
-        out.distances.clear();
-        for &(a, b) in self.pairs() {
-            self.measure(a, b, influence, out)?;
-        }
-        sort_nearest_first(&mut out.distances);
-        Ok(&out.distances)
+        out.candidates.clear();
+        out.candidates.extend_from_slice(self.pairs());
+        self.measure_candidates(influence, out)
     }
 }
 

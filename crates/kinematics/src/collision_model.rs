@@ -165,37 +165,41 @@ impl CollisionModel {
         for (body, link) in bodies {
             for c in &link.collisions {
                 let placed = link.body_from_link * c.link_from_collision;
-                if let UrdfGeometry::Mesh { filename, scale } = &c.geometry {
-                    if let Some(hull) = cache.hull(&link.name, filename, scale, options)? {
-                        shapes.push(CollisionShape {
-                            link: link.name.clone(),
-                            body,
-                            body_from_shape: placed,
-                            shape: hull,
-                        });
-                    } else if let Some((radius, capsules)) = &fallback {
-                        let mut shape = match body {
-                            Some(b) => capsules.shapes[b].clone(),
-                            None => CollisionShape {
-                                link: String::new(),
-                                body: None,
-                                body_from_shape: link.body_from_link,
-                                shape: SharedShape::ball(*radius),
-                            },
-                        };
-                        shape.link.clone_from(&link.name);
-                        shapes.push(shape);
-                    }
+                if let Some((shape, shape_from_parry)) =
+                    crate::urdf_shapes::urdf_shape(&link.name, &c.geometry)?
+                {
+                    shapes.push(CollisionShape {
+                        link: link.name.clone(),
+                        body,
+                        body_from_shape: placed * shape_from_parry,
+                        shape,
+                    });
                     continue;
                 }
-                let (shape, shape_from_parry) =
-                    crate::urdf_shapes::urdf_shape(&link.name, &c.geometry)?;
-                shapes.push(CollisionShape {
-                    link: link.name.clone(),
-                    body,
-                    body_from_shape: placed * shape_from_parry,
-                    shape,
-                });
+                // Only meshes are left.
+                let UrdfGeometry::Mesh { filename, scale } = &c.geometry else {
+                    continue;
+                };
+                if let Some(hull) = cache.hull(&link.name, filename, scale, options)? {
+                    shapes.push(CollisionShape {
+                        link: link.name.clone(),
+                        body,
+                        body_from_shape: placed,
+                        shape: hull,
+                    });
+                } else if let Some((radius, capsules)) = &fallback {
+                    let mut shape = match body {
+                        Some(b) => capsules.shapes[b].clone(),
+                        None => CollisionShape {
+                            link: String::new(),
+                            body: None,
+                            body_from_shape: link.body_from_link,
+                            shape: SharedShape::ball(*radius),
+                        },
+                    };
+                    shape.link.clone_from(&link.name);
+                    shapes.push(shape);
+                }
             }
         }
         Ok(CollisionModel::new(shapes))

@@ -86,14 +86,15 @@ pub enum KinematicsError {
         /// The candidate joints.
         available: Vec<String>,
     },
-    /// Collision geometry this model cannot use (a shape pair parry cannot
-    /// measure).
-    #[error("link `{link}`: unsupported collision geometry ({file})")]
-    UnsupportedCollision {
-        /// The link's name.
-        link: String,
-        /// The mesh file as the URDF names it.
-        file: String,
+    /// Two collision shapes whose distance parry cannot measure.
+    #[error(
+        "the collision shapes of links `{first}` and `{second}` cannot be measured against each other"
+    )]
+    UnmeasurablePair {
+        /// The first shape's link.
+        first: String,
+        /// The second shape's link.
+        second: String,
     },
     /// A collision mesh that cannot be found or read.
     #[error("link `{link}`: cannot read collision mesh `{path}`: {message}")]

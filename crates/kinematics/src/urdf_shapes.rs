@@ -5,12 +5,13 @@ use parry3d_f64::shape::{Ball, Capsule, Cuboid, Cylinder, SharedShape};
 
 use crate::{KinematicsError, Pose3, Vec3};
 
-/// A parry shape for a URDF geometry and its placement in the element's
-/// frame (parry's cylinders and capsules lie along y, URDF's along z).
+/// A parry shape for a URDF primitive and its placement in the element's
+/// frame (parry's cylinders and capsules lie along y, URDF's along z);
+/// `None` for a mesh, which [`crate::CollisionModel::from_urdf_with`] reads.
 pub(crate) fn urdf_shape(
     link: &str,
     geometry: &crate::UrdfGeometry,
-) -> Result<(SharedShape, Pose3), KinematicsError> {
+) -> Result<Option<(SharedShape, Pose3)>, KinematicsError> {
     use crate::UrdfGeometry;
     let positive = |what: &'static str, value: f64| {
         if value.is_finite() && value > 0.0 {
@@ -27,7 +28,7 @@ pub(crate) fn urdf_shape(
         Translation3::identity(),
         Rotation3::from_axis_angle(&Vec3::x_axis(), std::f64::consts::FRAC_PI_2),
     );
-    Ok(match geometry {
+    Ok(Some(match geometry {
         UrdfGeometry::Sphere { radius } => (
             SharedShape::new(Ball::new(positive("sphere radius", *radius)?)),
             Pose3::identity(),
@@ -54,11 +55,6 @@ pub(crate) fn urdf_shape(
             )),
             y_to_z,
         ),
-        UrdfGeometry::Mesh { filename, .. } => {
-            return Err(KinematicsError::UnsupportedCollision {
-                link: link.to_owned(),
-                file: filename.clone(),
-            });
-        }
-    })
+        UrdfGeometry::Mesh { .. } => return Ok(None),
+    }))
 }

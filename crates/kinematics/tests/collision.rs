@@ -114,7 +114,7 @@ fn the_tree_finds_what_an_all_pairs_scan_finds_on_the_panda() {
     let urdf = panda();
     let chain = &urdf.chain;
     let model = CollisionModel::from_urdf(&urdf).unwrap();
-    assert_eq!(model.shapes().len(), 10);
+    assert_eq!(model.shapes().len(), PANDA.matches("<collision>").count());
     let mut ws = chain.new_workspace();
     let (mut tree, mut scan) = (model.new_workspace(), model.new_workspace());
     let mut state = 1u64;
@@ -246,7 +246,7 @@ fn meshes_become_hulls_equal_to_parrys() {
         fallback: MeshFallback::Refuse,
     };
     let model = CollisionModel::from_urdf_with(&urdf, &options).unwrap();
-    assert_eq!(model.shapes().len(), 10);
+    assert_eq!(model.shapes().len(), PANDA.matches("<collision>").count());
     let hulls: Vec<usize> = (0..10)
         .filter(|&i| model.shapes()[i].shape.as_convex_polyhedron().is_some())
         .collect();

@@ -204,13 +204,8 @@ impl Robot {
             }
         }
         self.chain = self.chain.with_joint_limits(limits)?;
-        if let Some(dynamics) = &self.dynamics {
-            let chain = dynamics.chain().clone().with_joint_limits(limits)?;
-            self.dynamics = Some(
-                SpatialDynamics::new(chain, dynamics.bodies().to_vec())?
-                    .with_gravity(dynamics.gravity_vector())?
-                    .with_armature(dynamics.armature())?,
-            );
+        if let Some(dynamics) = self.dynamics.take() {
+            self.dynamics = Some(dynamics.with_joint_limits(limits)?);
         }
         Ok(self)
     }

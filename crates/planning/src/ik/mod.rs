@@ -504,7 +504,6 @@ impl Ik {
         self.write_bounds(q, dt);
         let candidates = self.write_distance_constraints(ws, &mut report)?;
         if self.level_rows.is_empty() && candidates == 0 {
-            self.velocity.fill(0.0);
             for i in 0..q.len() {
                 self.velocity[i] = 0.0f64.clamp(self.lower[i], self.upper[i]);
             }
