@@ -1,6 +1,6 @@
 //! Goal and obstacles moving in time (the thesis' OutsideCondition, Q-E1).
 
-use manip_kinematics::VecD;
+use manip_kinematics::{Pose3, SpatialObstacle, Vec3, VecD};
 
 /// A point moving at constant velocity: `x(t) = position + velocity · t`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -30,11 +30,14 @@ impl<const D: usize> LinearMotion<D> {
 /// What a planner sees at one time: the goal and the obstacles, with their
 /// positions at the current time kept in preallocated buffers.
 ///
-/// An obstacle is a point (radius 0) or a ball around a moving centre.
-/// Planar planners see the centres as the thesis' obstacle points; spatial
-/// planners see balls. Positions follow OutsideCondition (linear motion,
-/// evaluated at `t = n·dt` before step `n`), or any user motion through
-/// [`Environment::update_with`].
+/// An obstacle is a point (radius 0) or a ball around a moving centre, or
+/// (spatial arms) any solid: a box, capsule, cylinder, half-space or convex
+/// hull ([`Environment::with_solids`]). Planar planners see the centres as
+/// the thesis' obstacle points; spatial planners see balls or the solids.
+/// Positions follow OutsideCondition (linear motion, evaluated at
+/// `t = n·dt` before step `n`), or any user motion through
+/// [`Environment::update_with`]; a solid moves with its point, keeping its
+/// orientation.
 ///
 /// # Examples
 /// ```
@@ -46,7 +49,7 @@ impl<const D: usize> LinearMotion<D> {
 /// env.update(2.0);
 /// assert_eq!(env.obstacles()[0], Vec2::new(0.8 - 0.2, 0.7));
 /// ```
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Environment<const D: usize> {
     goal_motion: LinearMotion<D>,
     obstacle_motions: Vec<LinearMotion<D>>,
@@ -54,6 +57,12 @@ pub struct Environment<const D: usize> {
     time: f64,
     goal: VecD<D>,
     obstacles: Vec<VecD<D>>,
+    /// The solids at their current poses (empty unless made with
+    /// [`Environment::with_solids`]).
+    solids: Vec<SpatialObstacle>,
+    /// The solids' poses at `t = 0`, when their points are at their
+    /// motions' starts.
+    solid_poses: Vec<Pose3>,
 }
 
 impl<const D: usize> Environment<D> {
@@ -93,6 +102,8 @@ impl<const D: usize> Environment<D> {
             obstacle_motions: obstacles,
             radii,
             obstacles: positions,
+            solids: Vec::new(),
+            solid_poses: Vec::new(),
         };
         env.update(0.0);
         env
@@ -105,10 +116,12 @@ impl<const D: usize> Environment<D> {
         for (x, m) in self.obstacles.iter_mut().zip(&self.obstacle_motions) {
             *x = m.at(t);
         }
+        self.place_solids();
     }
 
     /// Moves everything to time `t` with a user motion: `motion(t, goal,
-    /// obstacles)` overwrites the positions in place (no allocation).
+    /// obstacles)` overwrites the positions in place (no allocation); the
+    /// solids follow their points.
     pub fn update_with(
         &mut self,
         t: f64,
@@ -116,6 +129,21 @@ impl<const D: usize> Environment<D> {
     ) {
         self.time = t;
         motion(t, &mut self.goal, &mut self.obstacles);
+        self.place_solids();
+    }
+
+    /// Moves each solid by its point's displacement since `t = 0`. A point
+    /// that is not finite leaves its solid where it was; the planners
+    /// refuse such a point.
+    fn place_solids(&mut self) {
+        for (k, (solid, pose)) in self.solids.iter_mut().zip(&self.solid_poses).enumerate() {
+            let moved = self.obstacles[k] - self.obstacle_motions[k].position;
+            let shift = Vec3::from_fn(|i, _| if i < D { moved[i] } else { 0.0 });
+            let mut placed = *pose;
+            placed.translation.vector += shift;
+            // Only a non-finite shift fails, and the planner reports it.
+            let _ = solid.set_pose(&placed);
+        }
     }
 
     /// The time of the last update (s).
@@ -139,12 +167,19 @@ impl<const D: usize> Environment<D> {
     }
 
     /// Overwrites the obstacle points (for example with another arm's
-    /// joints); their number must not change.
+    /// joints); their number must not change. Solids follow their points.
     ///
     /// # Panics
     /// If `points.len()` differs from the number of obstacles.
     pub fn set_obstacles(&mut self, points: &[VecD<D>]) {
         self.obstacles.copy_from_slice(points);
+        self.place_solids();
+    }
+
+    /// The solid obstacles at their current poses, in order: empty for an
+    /// environment of points or balls.
+    pub fn solids(&self) -> &[SpatialObstacle] {
+        &self.solids
     }
 
     /// The goal's motion.
@@ -156,5 +191,42 @@ impl<const D: usize> Environment<D> {
     /// dampers).
     pub fn obstacle_motions(&self) -> &[LinearMotion<D>] {
         &self.obstacle_motions
+    }
+}
+
+impl Environment<3> {
+    /// An environment with a goal and solid obstacles: `(motion, solid)`
+    /// each, the solid given at its pose at `t = 0` and moved by its
+    /// motion's displacement (`velocity · t`) from then on. The motion's
+    /// position is the obstacle's point (its centre, say), which the
+    /// reports and [`Environment::obstacles`] give.
+    ///
+    /// # Examples
+    /// A table top 0.4 m above the floor and a box sliding along it:
+    /// ```
+    /// use manip_kinematics::{Pose3, SpatialObstacle, Vec3};
+    /// use manip_planning::{Environment, LinearMotion};
+    /// let table = SpatialObstacle::half_space(Vec3::new(0.0, 0.0, 0.4), Vec3::z())?;
+    /// let centre = Vec3::new(0.5, 0.0, 0.5);
+    /// let box_ = SpatialObstacle::cuboid(&Pose3::translation(0.5, 0.0, 0.5), Vec3::new(0.05, 0.05, 0.1))?;
+    /// let sliding = LinearMotion { position: centre, velocity: Vec3::new(0.0, 0.1, 0.0) };
+    /// let goal = LinearMotion::fixed(Vec3::new(0.4, 0.3, 0.6));
+    /// let mut env = Environment::with_solids(goal,
+    ///     vec![(LinearMotion::fixed(Vec3::new(0.0, 0.0, 0.4)), table), (sliding, box_)]);
+    /// env.update(2.0);
+    /// assert!((env.solids()[1].pose().translation.vector - Vec3::new(0.5, 0.2, 0.5)).norm() < 1e-15);
+    /// # Ok::<(), manip_kinematics::KinematicsError>(())
+    /// ```
+    pub fn with_solids(
+        goal: LinearMotion<3>,
+        solids: Vec<(LinearMotion<3>, SpatialObstacle)>,
+    ) -> Environment<3> {
+        let (motions, solids): (Vec<_>, Vec<_>) = solids.into_iter().unzip();
+        let radii = vec![0.0; motions.len()];
+        let mut env = Environment::from_parts(goal, motions, radii);
+        env.solid_poses = solids.iter().map(SpatialObstacle::pose).collect();
+        env.solids = solids;
+        env.update(0.0);
+        env
     }
 }

@@ -105,3 +105,12 @@ pub(crate) fn check_non_negative(name: &'static str, value: f64) -> Result<(), P
         })
     }
 }
+
+/// Refuses an obstacle point that is not finite (a solid placed there would
+/// keep its last pose).
+pub(crate) fn check_finite_points(points: &[manip_kinematics::Vec3]) -> Result<(), PlanningError> {
+    for p in points {
+        check_finite("obstacle position", p.as_slice())?;
+    }
+    Ok(())
+}

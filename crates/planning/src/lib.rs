@@ -26,6 +26,7 @@ mod pseudo_inverse_planner;
 mod qp;
 #[cfg(feature = "qp")]
 mod qp_planner;
+mod self_collision;
 mod small_dense;
 mod sns;
 mod sns_priority;
@@ -56,6 +57,7 @@ pub use planner::{Planner, StepReport};
 pub use planner_state::PlannerState;
 pub use point_position_task::PointPositionTask;
 pub use pose_ik::{PoseIk, PoseIkOptions, PoseIkReport};
+pub use self_collision::SelfCollision;
 pub use sns::{SnsReport, SnsSolver};
 pub use sns_priority::{SnsPriority, SnsPriorityReport};
 // The thesis' primitives `sat` and `prox`, for the reference tests.

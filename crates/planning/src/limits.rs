@@ -24,6 +24,12 @@ pub enum LimitKind {
         /// The rank of the link by clearance.
         rank: usize,
     },
+    /// The velocity damper of the `rank`-th nearest pair of the arm's own
+    /// shapes (0: the nearest).
+    SelfCollision {
+        /// The rank of the pair by distance.
+        rank: usize,
+    },
 }
 
 /// The stacked rows `G q̇ ≤ h` of every limit, and what each row is.
@@ -52,6 +58,17 @@ impl LimitRows {
             h: vec![1.0; rows],
             kinds,
         }
+    }
+
+    /// [`LimitRows::new`] with `pairs` more rows for self-collision
+    /// dampers, after the link dampers (inactive until written).
+    pub fn with_self_pairs(n: usize, dampers: usize, pairs: usize) -> LimitRows {
+        let mut rows = LimitRows::new(n, dampers);
+        rows.kinds
+            .extend((0..pairs).map(|rank| LimitKind::SelfCollision { rank }));
+        rows.g = DMatrix::zeros(rows.kinds.len(), n);
+        rows.h = vec![1.0; rows.kinds.len()];
+        rows
     }
 
     /// Number of rows.

@@ -105,6 +105,8 @@ pub(crate) struct QpBackend {
     obstacle_velocities: Vec<f64>,
     dim: usize,
     links: usize,
+    /// Rows for self-collision dampers.
+    self_pairs: usize,
 }
 
 impl Clone for QpBackend {
@@ -116,6 +118,7 @@ impl Clone for QpBackend {
             self.dim,
             self.limits.g.ncols(),
             self.links,
+            self.self_pairs,
         )
         .expect("the options were validated and the structure accepted once");
         copy.obstacle_velocities
@@ -130,6 +133,7 @@ impl QpBackend {
         dim: usize,
         n: usize,
         links: usize,
+        self_pairs: usize,
     ) -> Result<QpBackend, PlanningError> {
         options.validate()?;
         let rows: Vec<usize> = options
@@ -140,7 +144,7 @@ impl QpBackend {
                 QpLevel::Avoidance => 2 * dim,
             })
             .collect();
-        let limits = LimitRows::new(n, options.dampers.min(links));
+        let limits = LimitRows::with_self_pairs(n, options.dampers.min(links), self_pairs);
         let settings = options.resolver;
         Ok(QpBackend {
             resolver: QpResolver::new(n, &rows, &limits.kinds, settings)?,
@@ -151,7 +155,32 @@ impl QpBackend {
             options,
             dim,
             links,
+            self_pairs,
         })
+    }
+
+    /// The same backend with rows for `pairs` self-collision dampers.
+    pub(crate) fn with_self_pairs(&self, pairs: usize) -> Result<QpBackend, PlanningError> {
+        let mut backend = QpBackend::new(
+            self.options.clone(),
+            self.dim,
+            self.limits.g.ncols(),
+            self.links,
+            pairs,
+        )?;
+        backend
+            .obstacle_velocities
+            .clone_from(&self.obstacle_velocities);
+        Ok(backend)
+    }
+
+    /// The velocity dampers' settings.
+    pub(crate) fn dampers(&self) -> CollisionDampers {
+        CollisionDampers {
+            influence: self.options.influence_distance,
+            safety: self.options.safety_distance,
+            gain: self.options.damper_gain,
+        }
     }
 
     pub(crate) fn report(&self) -> &QpReport {
@@ -181,7 +210,8 @@ impl QpBackend {
     }
 
     /// Resolves `tasks` (the planner's end-effector task and `count − 1`
-    /// avoidance tasks) under the limits at `q`.
+    /// avoidance tasks) under the limits at `q`; `self_rows` are the
+    /// self-collision dampers `g q̇ ≤ h` (one row of `g` per entry of `h`).
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn solve<const D: usize, A: ArmModel<D>>(
         &mut self,
@@ -193,6 +223,7 @@ impl QpBackend {
         proximity: &manip_kinematics::ProximityWorkspace<D>,
         have_obstacles: bool,
         tasks: &[TaskRows],
+        self_rows: (&DMatrix<f64>, &[f64]),
     ) -> Result<&[f64], PlanningError> {
         let d = self.dim;
         for (level, group) in self.levels.iter_mut().zip(&self.options.levels) {
@@ -217,18 +248,15 @@ impl QpBackend {
             integration: RateIntegration::ThesisAdvance { previous: dq },
         }
         .write(arm, q, &mut self.limits);
-        let dampers = CollisionDampers {
-            influence: self.options.influence_distance,
-            safety: self.options.safety_distance,
-            gain: self.options.damper_gain,
-        };
+        let dampers = self.dampers();
         let velocities = &self.obstacle_velocities;
         let velocity = |k: usize| -> VecD<D> {
             VecD::<D>::from_fn(|r, _| velocities.get(k * D + r).copied().unwrap_or(0.0))
         };
         // The dampers of the nearest links, as many rows as there are.
+        let link_rows = self.limits.rows() - 2 * arm.dof() - self.self_pairs;
         let count = if have_obstacles { self.links } else { 0 };
-        let nearest = (0..count).map(|rank| proximity.nearest(rank));
+        let nearest = (0..count.min(link_rows)).map(|rank| proximity.nearest(rank));
         dampers.write(
             arm,
             ws,
@@ -237,6 +265,14 @@ impl QpBackend {
             &mut self.jacobian,
             &mut self.limits,
         );
+        let (g, h) = self_rows;
+        let first = 2 * arm.dof() + link_rows;
+        for (k, bound) in h.iter().enumerate().take(self.self_pairs) {
+            for j in 0..arm.dof() {
+                self.limits.g[(first + k, j)] = g[(k, j)];
+            }
+            self.limits.h[first + k] = *bound;
+        }
         self.resolver.solve(&self.levels, &self.limits)
     }
 }

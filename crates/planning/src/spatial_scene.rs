@@ -25,12 +25,26 @@ impl SpatialScene {
         }
     }
 
+    /// What the links are measured against: the environment's own solids,
+    /// or else the balls [`SpatialScene::update`] wrote.
+    pub(crate) fn solids<'s>(&'s self, env: &'s Environment<3>) -> &'s [SpatialObstacle] {
+        if env.solids().is_empty() {
+            &self.solids
+        } else {
+            env.solids()
+        }
+    }
+
     /// Writes the environment's obstacles, balls at their current centres,
-    /// into the solids. Allocates only when the number of obstacles grows.
+    /// into the solids (nothing for an environment of solids). Allocates
+    /// only when the number of obstacles grows.
     ///
     /// # Errors
     /// [`PlanningError::Kinematics`] for a centre that is not finite.
     pub(crate) fn update(&mut self, env: &Environment<3>) -> Result<(), PlanningError> {
+        if !env.solids().is_empty() {
+            return crate::error::check_finite_points(env.obstacles());
+        }
         self.solids.truncate(env.obstacles().len());
         for (k, (center, radius)) in env.obstacles().iter().zip(env.radii()).enumerate() {
             let ball = SpatialObstacle::ball(*center, *radius)?;

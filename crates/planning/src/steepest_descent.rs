@@ -195,6 +195,27 @@ pub(crate) fn usable<const D: usize>(c: &Clearance<D>) -> bool {
     d > 0.0 && d <= f64::MAX && c.obstacle.is_some()
 }
 
+/// The weight of a self-collision pair's term at distance `d` within the
+/// influence distance `d_i`: the obstacle weight less its value at `d_i`,
+/// `prox·k2 (1/d − 1/d_i)` (code potential) or `prox·k2 (1/d² − 1/d_i²)`
+/// (inverse), so that a pair's push fades to zero as it leaves `d_i`. Zero
+/// outside `(0, d_i)`.
+#[inline]
+pub(crate) fn self_pair_weight(
+    d: f64,
+    influence: f64,
+    obstacle_gain: f64,
+    k2: f64,
+    potential: ObstaclePotential,
+) -> f64 {
+    if d > 0.0 && d < influence {
+        obstacle_weight(d, obstacle_gain, k2, potential)
+            - obstacle_weight(influence, obstacle_gain, k2, potential)
+    } else {
+        0.0
+    }
+}
+
 /// The weight `w = prox·k2/d` (code potential) or `prox·k2/d²` (inverse)
 /// of an obstacle term at distance `d`; the force is `+w·∂d/∂q` with
 /// `∂d/∂q = −J_pᵀ u`, `u` the clearance direction.
@@ -250,7 +271,18 @@ pub fn steepest_descent_rate<const D: usize, A: ArmModel<D>>(
     raw: &mut [f64],
     forces: &mut Vec<PointForce<D>>,
 ) -> f64 {
-    scheduled_rate(arm, ws, goal, proximity, gains, *options, raw, forces).distance
+    scheduled_rate(
+        arm,
+        ws,
+        goal,
+        proximity,
+        gains,
+        *options,
+        raw,
+        forces,
+        &mut |_, _| {},
+    )
+    .distance
 }
 
 /// [`steepest_descent_rate`], returning the goal distance with the
@@ -264,6 +296,7 @@ pub(crate) fn scheduled_rate<const D: usize, A: ArmModel<D>>(
     options: SteepestDescentOptions,
     raw: &mut [f64],
     forces: &mut Vec<PointForce<D>>,
+    more_forces: &mut dyn FnMut(f64, &mut Vec<PointForce<D>>),
 ) -> ScheduledGoal {
     forces.clear();
     let tip = arm.tip_position(ws);
@@ -291,6 +324,9 @@ pub(crate) fn scheduled_rate<const D: usize, A: ArmModel<D>>(
                 });
             }
         }
+    }
+    if obstacle_gain != 0.0 && gains.k2 != 0.0 {
+        more_forces(obstacle_gain, forces);
     }
     // Pushed last: the forces stay ordered by link (the tip is on the last
     // one), which lets `generalised_forces` merge instead of scanning.

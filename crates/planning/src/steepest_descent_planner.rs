@@ -15,12 +15,13 @@ use manip_kinematics::{
     fill_link_clearances_to_points,
 };
 
+use crate::SelfCollision;
 use crate::error::{PlanningError, check_finite, check_positive};
 use crate::planar_descent::planar_steepest_descent_rate;
 use crate::planner::check_arm_count;
 use crate::profiles::tustin_lowpass;
 use crate::spatial_scene::SpatialScene;
-use crate::steepest_descent::{ObstacleTerms, ScheduledGoal, scheduled_rate};
+use crate::steepest_descent::{ObstacleTerms, ScheduledGoal, scheduled_rate, self_pair_weight};
 use crate::{
     Environment, Planner, PlannerState, SteepestDescentGains, SteepestDescentOptions, StepReport,
 };
@@ -77,6 +78,8 @@ pub struct SteepestDescentPlanner<'a, A: ArmModel<D>, const D: usize> {
     /// The links' capsule radii and the environment's solids (spatial arms).
     scene: SpatialScene,
     step_report: [StepReport; 1],
+    /// The arm's own shapes (spatial arms, when given).
+    self_collision: Option<SelfCollision>,
 }
 
 impl<'a, A: ArmModel<D>, const D: usize> SteepestDescentPlanner<'a, A, D> {
@@ -103,6 +106,7 @@ impl<'a, A: ArmModel<D>, const D: usize> SteepestDescentPlanner<'a, A, D> {
             loads: vec![(Vec2::zeros(), 0.0); arm.link_count()],
             scene: SpatialScene::new(arm.link_count()),
             step_report: [StepReport::NONE],
+            self_collision: None,
             arm,
             gains,
             options,
@@ -298,6 +302,26 @@ impl SteepestDescentPlanner<'_, PlanarChain, 2> {
 }
 
 impl SteepestDescentPlanner<'_, SpatialChain, 3> {
+    /// With self-collision: each step measures the pairs of
+    /// `self_collision`'s shapes nearer than its influence distance `d_i`
+    /// and adds each pair's potential gradient to the rate, with the
+    /// obstacle gain `k2` and the gain schedule of the obstacle terms: the
+    /// weight of the obstacle potential less its value at `d_i`
+    /// (`k2 (1/d − 1/d_i)` for the code potential), so a pair's push fades
+    /// out as it leaves `d_i`.
+    #[must_use]
+    pub fn with_self_collision(mut self, self_collision: SelfCollision) -> Self {
+        let extra = 2 * self_collision.capacity();
+        self.forces.reserve(extra);
+        self.self_collision = Some(self_collision);
+        self
+    }
+
+    /// The self-collision model and the pairs it measured at the last step.
+    pub fn self_collision(&self) -> Option<&SelfCollision> {
+        self.self_collision.as_ref()
+    }
+
     /// One step of a spatial arm towards `goal` among solid obstacles, its
     /// links modelled as capsules of `link_radii` (m).
     ///
@@ -320,6 +344,11 @@ impl SteepestDescentPlanner<'_, SpatialChain, 3> {
             obstacles,
             &mut self.proximity,
         );
+        if let Some(sc) = self.self_collision.as_mut() {
+            sc.measure(self.arm, &self.ws)?;
+        }
+        let (k2, potential) = (self.gains.k2, self.options.obstacle_potential);
+        let self_collision = self.self_collision.as_ref();
         let goal = scheduled_rate(
             self.arm,
             &self.ws,
@@ -329,6 +358,13 @@ impl SteepestDescentPlanner<'_, SpatialChain, 3> {
             self.options,
             &mut self.raw,
             &mut self.forces,
+            &mut |obstacle_gain, forces| {
+                if let Some(sc) = self_collision {
+                    let influence = sc.influence();
+                    let weight = |d| self_pair_weight(d, influence, obstacle_gain, k2, potential);
+                    sc.push_forces(weight, forces);
+                }
+            },
         );
         self.finish(state, goal, !obstacles.is_empty())?;
         Ok(&self.report)
@@ -383,12 +419,12 @@ impl Planner<3> for SteepestDescentPlanner<'_, SpatialChain, 3> {
         // The scene is moved out for the step, which borrows the planner.
         let mut scene = std::mem::take(&mut self.scene);
         let result = scene.update(env).and_then(|()| {
-            let (solids, radii) = (&scene.solids, &scene.link_radii);
+            let (solids, radii) = (scene.solids(env), &scene.link_radii);
             self.step_among_solids(&mut states[0], &env.goal(), solids, radii)
                 .map(|_| ())
         });
         let tip = self.arm.tip_position(&self.ws);
-        let ee = distance_to_solids(&tip, &scene.solids).distance;
+        let ee = distance_to_solids(&tip, scene.solids(env)).distance;
         self.scene = scene;
         result?;
         Ok(self.set_step_report(ee))

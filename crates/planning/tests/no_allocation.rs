@@ -452,3 +452,71 @@ fn panda_qp_step_allocations(backend: manip_planning::QpBackend) -> Vec<usize> {
             .unwrap();
     })
 }
+
+/// Self-collision pairs and solid obstacles (a box on a table) cost no
+/// allocation per step, in the pseudo-inverse and steepest-descent planners.
+#[test]
+fn self_collision_steps_do_not_allocate() {
+    use manip_planning::{
+        Environment, LinearMotion, Planner, SelfCollision, SteepestDescentGains,
+        SteepestDescentOptions, SteepestDescentPlanner,
+    };
+    let robot = manip_models::panda();
+    let chain = robot.chain();
+    let model = robot.collision().unwrap().clone();
+    let table = SpatialObstacle::half_space(Vec3::new(0.0, 0.0, 0.05), Vec3::z()).unwrap();
+    let block = SpatialObstacle::cuboid(
+        &Pose3::translation(0.45, 0.1, 0.2),
+        Vec3::new(0.05, 0.05, 0.15),
+    )
+    .unwrap();
+    let moving = LinearMotion {
+        position: Vec3::new(0.45, 0.1, 0.2),
+        velocity: Vec3::new(0.0, 0.02, 0.0),
+    };
+    let mut env = [Environment::with_solids(
+        LinearMotion::fixed(Vec3::new(-0.4, 0.0, 0.3)),
+        vec![
+            (LinearMotion::fixed(Vec3::new(0.0, 0.0, 0.05)), table),
+            (moving, block),
+        ],
+    )];
+    let gains = PseudoInverseGains {
+        dta: 0.05,
+        dug: 0.2,
+        ..GAINS
+    };
+    let options = PseudoInverseOptions {
+        inverse: InverseMethod::Adaptive {
+            max_damping: 0.05,
+            threshold: 0.05,
+        },
+        ..PseudoInverseOptions::preset(Preset::Corrected)
+    };
+    let pi = PseudoInversePlanner::new(chain, gains, options, 0.01)
+        .and_then(|p| p.with_self_collision(SelfCollision::new(chain, model.clone(), 0.2)?))
+        .unwrap();
+    let sd_gains = SteepestDescentGains {
+        k1: 1.0,
+        k2: 0.01,
+        d1: 0.05,
+        d2: 0.3,
+        a: 10.0,
+    };
+    let sd = SteepestDescentPlanner::new(chain, sd_gains, SteepestDescentOptions::default(), 0.01)
+        .unwrap()
+        .with_self_collision(SelfCollision::new(chain, model, 0.2).unwrap());
+    let planners: [Box<dyn Planner<3> + '_>; 2] = [Box::new(pi), Box::new(sd)];
+    for mut planner in planners {
+        let mut states = [PlannerState::at_rest(&[
+            0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.8,
+        ])];
+        let mut n = 0;
+        let per_step = allocations_per_call(5, 300, || {
+            env[0].update(f64::from(n) * 0.01);
+            planner.step(&env, &mut states).unwrap();
+            n += 1;
+        });
+        assert_eq!(per_step, vec![0; 300]);
+    }
+}

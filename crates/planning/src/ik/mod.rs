@@ -691,29 +691,18 @@ impl Ik {
                         continue;
                     };
                     let p = &cws.distances()[index];
-                    // ḋ = n·(ṗ_b − ṗ_a): the row is n·(J_a − J_b).
+                    // ḋ = n·(J_b − J_a) q̇: the damper bounds −ḋ.
+                    crate::self_collision::write_pair_gradient(
+                        chain,
+                        ws.kinematics(),
+                        model,
+                        p,
+                        &mut self.point_jacobian,
+                        &mut self.damper_g,
+                        k,
+                    );
                     for j in 0..n {
-                        self.damper_g[(k, j)] = 0.0;
-                    }
-                    let shapes = model.shapes();
-                    for (shape, point, sign) in
-                        [(p.shapes.0, p.point_a, 1.0), (p.shapes.1, p.point_b, -1.0)]
-                    {
-                        let Some(body) = shapes[shape].body else {
-                            continue;
-                        };
-                        chain.point_jacobian(
-                            ws.kinematics(),
-                            body,
-                            &point,
-                            self.point_jacobian.as_view_mut(),
-                        );
-                        for j in 0..n {
-                            self.damper_g[(k, j)] += sign
-                                * (0..3)
-                                    .map(|r| p.normal[r] * self.point_jacobian[(r, j)])
-                                    .sum::<f64>();
-                        }
+                        self.damper_g[(k, j)] = -self.damper_g[(k, j)];
                     }
                     self.damper_h[k] = bound(p.distance);
                 }

@@ -13,6 +13,7 @@ use manip_kinematics::{ArmModel, PlanarChain, PointClearance, ProximityWorkspace
 
 mod steps;
 
+use crate::self_collision::SelfCollision;
 use crate::spatial_scene::SpatialScene;
 
 use crate::error::{PlanningError, check_finite, check_positive};
@@ -88,8 +89,19 @@ pub struct PseudoInversePlanner<'a, A: ArmModel<D> = PlanarChain, const D: usize
     /// The links' capsule radii and the environment's solids (spatial arms).
     scene: SpatialScene,
     step_report: [StepReport; 1],
+    /// The arm's own shapes (spatial arms, when given).
+    self_collision: Option<SelfCollision>,
     #[cfg(feature = "qp")]
     qp: Option<Box<crate::qp_planner::QpBackend>>,
+}
+
+/// What fills an avoidance task of a step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum AvoidanceSlot {
+    /// The task of the link of this rank by clearance.
+    Link(usize),
+    /// Rows the step has written already (a self-collision pair).
+    Written,
 }
 
 impl<'a, A: ArmModel<D>, const D: usize> PseudoInversePlanner<'a, A, D> {
@@ -125,6 +137,7 @@ impl<'a, A: ArmModel<D>, const D: usize> PseudoInversePlanner<'a, A, D> {
                 D,
                 n,
                 arm.link_count(),
+                0,
             )?)),
         };
         Ok(PseudoInversePlanner {
@@ -143,6 +156,7 @@ impl<'a, A: ArmModel<D>, const D: usize> PseudoInversePlanner<'a, A, D> {
             solver,
             ee: PointClearance::none(),
             step_report: [StepReport::NONE],
+            self_collision: None,
             #[cfg(feature = "qp")]
             qp,
             report: PseudoInverseReport {
@@ -246,6 +260,11 @@ impl<'a, A: ArmModel<D>, const D: usize> PseudoInversePlanner<'a, A, D> {
         let Some(backend) = self.qp.as_mut() else {
             return Ok(false);
         };
+        let no_rows = nalgebra::DMatrix::zeros(0, 0);
+        let self_rows = self
+            .self_collision
+            .as_ref()
+            .map_or((&no_rows, &[][..]), SelfCollision::damper_rows);
         let qdot = backend.solve(
             self.arm,
             &self.ws,
@@ -255,6 +274,7 @@ impl<'a, A: ArmModel<D>, const D: usize> PseudoInversePlanner<'a, A, D> {
             &self.proximity,
             have_obstacles,
             &self.tasks[..count],
+            self_rows,
         )?;
         check_finite("dq", qdot)?;
         state.set_rate(qdot, self.dt);
@@ -275,11 +295,24 @@ impl<'a, A: ArmModel<D>, const D: usize> PseudoInversePlanner<'a, A, D> {
 
     /// The half of a step after the geometry: the three tasks at the advanced
     /// configuration, their resolution, the new rate and the report.
+    /// The avoidance tasks of a step without self-collision: the nearest
+    /// and second-nearest links (Q-P10: none without obstacles, no second
+    /// one on a one-link arm).
+    fn link_slots(&self, have_obstacles: bool) -> ([AvoidanceSlot; 2], usize) {
+        let count = if have_obstacles {
+            self.arm.link_count().min(2)
+        } else {
+            0
+        };
+        ([AvoidanceSlot::Link(0), AvoidanceSlot::Link(1)], count)
+    }
+
     fn resolve(
         &mut self,
         state: &mut PlannerState,
         goal: &VecD<D>,
         have_obstacles: bool,
+        slots: ([AvoidanceSlot; 2], usize),
     ) -> Result<&PseudoInverseReport<D>, PlanningError> {
         let tip = self.arm.tip_position(&self.ws);
         let g = self.gains;
@@ -297,21 +330,19 @@ impl<'a, A: ArmModel<D>, const D: usize> PseudoInversePlanner<'a, A, D> {
             }),
         };
         end_effector.write(self.arm, &self.ws, &state.q, &mut self.tasks[0]);
-        // Q-P10: no obstacles, no avoidance tasks; one link, no second one.
+        let (slots, avoidance) = slots;
         let mut count = 1;
-        if have_obstacles {
-            for (rank, vmax) in [(0, g.k3), (1, g.k4)] {
-                if rank < self.arm.link_count() {
-                    let task = AvoidanceTask {
-                        clearance: *self.proximity.nearest(rank),
-                        vmax,
-                        dta: g.dta,
-                        dug: g.dug,
-                    };
-                    task.write(self.arm, &self.ws, &state.q, &mut self.tasks[count]);
-                    count += 1;
-                }
+        for (slot, vmax) in slots.iter().zip([g.k3, g.k4]).take(avoidance) {
+            if let AvoidanceSlot::Link(rank) = *slot {
+                let task = AvoidanceTask {
+                    clearance: *self.proximity.nearest(rank),
+                    vmax,
+                    dta: g.dta,
+                    dug: g.dug,
+                };
+                task.write(self.arm, &self.ws, &state.q, &mut self.tasks[count]);
             }
+            count += 1;
         }
         let mut dets = [0.0; 3];
         let mut active = [false; 3];

@@ -10,9 +10,11 @@ use manip_kinematics::{
 
 use crate::error::{PlanningError, check_finite};
 use crate::planner::check_arm_count;
+use crate::profiles::avoidance_velocity;
+use crate::pseudo_inverse_planner::AvoidanceSlot;
 use crate::{
     EndEffectorObstacleModel, Environment, Planner, PlannerState, PseudoInversePlanner,
-    PseudoInverseReport, StepReport,
+    PseudoInverseReport, SelfCollision, StepReport,
 };
 
 impl PseudoInversePlanner<'_, PlanarChain, 2> {
@@ -41,7 +43,8 @@ impl PseudoInversePlanner<'_, PlanarChain, 2> {
             EndEffectorObstacleModel::Points => distance_to_points(&tip, obstacles),
             EndEffectorObstacleModel::Polyline => distance_to_polyline(&tip, obstacles),
         };
-        self.resolve(state, goal, !obstacles.is_empty())
+        let slots = self.link_slots(!obstacles.is_empty());
+        self.resolve(state, goal, !obstacles.is_empty(), slots)
     }
 }
 
@@ -74,7 +77,86 @@ impl PseudoInversePlanner<'_, SpatialChain, 3> {
         );
         let tip = self.arm.tip_position(&self.ws);
         self.ee = distance_to_solids(&tip, obstacles);
-        self.resolve(state, goal, !obstacles.is_empty())
+        let have_obstacles = !obstacles.is_empty();
+        let slots = self.self_collision_slots(have_obstacles)?;
+        self.resolve(state, goal, have_obstacles, slots)
+    }
+
+    /// With self-collision: each step measures the pairs of `self_collision`'s
+    /// shapes nearer than its influence distance. The two avoidance tasks
+    /// go to the two nearest of the links (to the obstacles) and the pairs;
+    /// a pair's task asks its witness point on `a` to move away from the
+    /// one on `b` at the avoidance speed `GetV0(n, d, vmax, dta, dug)`, in
+    /// rows `J_a(p_a) − J_b(p_b)`. With the QP resolution each pair within
+    /// the dampers' influence distance also gets a velocity damper.
+    ///
+    /// # Errors
+    /// [`PlanningError::Solver`] when the QP cannot be built with the
+    /// extra damper rows.
+    pub fn with_self_collision(
+        mut self,
+        self_collision: SelfCollision,
+    ) -> Result<Self, PlanningError> {
+        #[cfg(feature = "qp")]
+        if let Some(backend) = self.qp.as_mut() {
+            **backend = backend.with_self_pairs(self_collision.capacity())?;
+        }
+        self.self_collision = Some(self_collision);
+        Ok(self)
+    }
+
+    /// The self-collision model and the pairs it measured at the last step.
+    pub fn self_collision(&self) -> Option<&SelfCollision> {
+        self.self_collision.as_ref()
+    }
+
+    /// Measures the self pairs, picks the avoidance tasks among them and
+    /// the nearest links, and writes the pairs' task rows (and dampers).
+    fn self_collision_slots(
+        &mut self,
+        have_obstacles: bool,
+    ) -> Result<([AvoidanceSlot; 2], usize), PlanningError> {
+        let links = self.link_slots(have_obstacles);
+        let Some(sc) = self.self_collision.as_mut() else {
+            return Ok(links);
+        };
+        sc.measure(self.arm, &self.ws)?;
+        #[cfg(feature = "qp")]
+        if let Some(backend) = self.qp.as_ref() {
+            sc.write_dampers(self.arm, &self.ws, &backend.dampers());
+        }
+        // The nearest two of the links' and the pairs' distances (a link
+        // first on a tie).
+        let mut candidates = [(f64::INFINITY, AvoidanceSlot::Written, 0); 4];
+        let mut count = 0;
+        for rank in 0..links.1 {
+            candidates[count] = (
+                self.proximity.nearest(rank).distance,
+                AvoidanceSlot::Link(rank),
+                0,
+            );
+            count += 1;
+        }
+        for (k, pair) in sc.pairs().iter().take(2).enumerate() {
+            candidates[count] = (pair.distance, AvoidanceSlot::Written, k);
+            count += 1;
+        }
+        candidates[..count].sort_by(|a, b| a.0.total_cmp(&b.0));
+        let chosen = count.min(2);
+        let mut slots = [AvoidanceSlot::Link(0), AvoidanceSlot::Link(1)];
+        let g = self.gains;
+        for (i, &(_, slot, pair)) in candidates[..chosen].iter().enumerate() {
+            slots[i] = slot;
+            if slot == AvoidanceSlot::Written {
+                let task = &mut self.tasks[1 + i];
+                sc.relative_jacobian(self.arm, &self.ws, pair, &mut task.jacobian);
+                let p = sc.pairs()[pair];
+                let vmax = if i == 0 { g.k3 } else { g.k4 };
+                let v = avoidance_velocity(&p.normal, p.distance, vmax, g.dta, g.dug);
+                task.rate.copy_from_slice(v.as_slice());
+            }
+        }
+        Ok((slots, chosen))
     }
 }
 
@@ -126,7 +208,7 @@ impl Planner<3> for PseudoInversePlanner<'_, SpatialChain, 3> {
         // The scene is moved out for the step, which borrows the planner.
         let mut scene = std::mem::take(&mut self.scene);
         let result = scene.update(env).and_then(|()| {
-            let (solids, radii) = (&scene.solids, &scene.link_radii);
+            let (solids, radii) = (scene.solids(env), &scene.link_radii);
             self.step_among_solids(&mut states[0], &env.goal(), solids, radii)
                 .map(|_| ())
         });

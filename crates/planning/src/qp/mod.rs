@@ -213,7 +213,7 @@ impl QpResolver {
             .iter()
             .map(|k| match *k {
                 LimitKind::Joint { joint, .. } => Some(joint),
-                LimitKind::Collision { .. } => None,
+                LimitKind::Collision { .. } | LimitKind::SelfCollision { .. } => None,
             })
             .collect();
         if let Some(joint) = single.iter().flatten().find(|j| **j >= n) {
