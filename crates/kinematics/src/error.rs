@@ -106,6 +106,14 @@ pub enum KinematicsError {
         /// What went wrong.
         message: String,
     },
+    /// An obstacle mesh that cannot be read, or whose hull has no volume.
+    #[error("cannot use obstacle mesh `{path}`: {message}")]
+    ObstacleMesh {
+        /// The file.
+        path: String,
+        /// What went wrong.
+        message: String,
+    },
     /// A URDF collision primitive with a size it cannot have.
     #[error("link `{link}`: collision {what} = {value} must be finite and > 0")]
     InvalidCollision {

@@ -90,6 +90,35 @@ fn read_vertices(path: &Path) -> Result<Vec<Vec3>, String> {
     }
 }
 
+impl crate::SpatialObstacle {
+    /// The convex hull of an STL or OBJ mesh file (by its extension), its
+    /// vertices scaled by `scale` and placed by `world_from_mesh`: a
+    /// static obstacle of any convex shape, or the hull around a concave one.
+    ///
+    /// # Errors
+    /// [`KinematicsError::ObstacleMesh`] naming the file when it cannot be
+    /// read, is not STL or OBJ, or its hull has no volume; a non-finite
+    /// pose or scale.
+    pub fn convex_mesh(
+        path: &Path,
+        scale: &Vec3,
+        world_from_mesh: &crate::Pose3,
+    ) -> Result<crate::SpatialObstacle, KinematicsError> {
+        crate::validate::check_finite("mesh scale", scale.as_slice())?;
+        let fail = |message: String| KinematicsError::ObstacleMesh {
+            path: path.display().to_string(),
+            message,
+        };
+        let vertices = read_vertices(path).map_err(fail)?;
+        let placed: Vec<Vec3> = vertices
+            .iter()
+            .map(|v| world_from_mesh * Point3::from(v.component_mul(scale)))
+            .map(|p| p.coords)
+            .collect();
+        crate::SpatialObstacle::convex_hull(&placed).map_err(|e| fail(e.to_string()))
+    }
+}
+
 /// Meshes read so far, by path: a file several links share is read once.
 #[derive(Default)]
 pub(crate) struct MeshCache {

@@ -43,6 +43,7 @@ pub struct SelfCollision {
     influence: f64,
     /// Point Jacobian scratch, 3 × dof.
     jacobian: DMatrix<f64>,
+    #[cfg_attr(not(feature = "qp"), allow(dead_code))]
     /// Velocity damper rows `g q̇ ≤ h`, one per pair the model checks.
     damper_g: DMatrix<f64>,
     damper_h: Vec<f64>,
@@ -187,6 +188,7 @@ impl SelfCollision {
         self.model.pairs().len()
     }
 
+    #[cfg_attr(not(feature = "qp"), allow(dead_code))]
     /// Writes the velocity damper of every measured pair nearer than the
     /// dampers' influence distance, nearest first
     /// ([`SelfCollision::damper_rows`]).
@@ -215,6 +217,7 @@ impl SelfCollision {
         self.dampers = count;
     }
 
+    #[cfg_attr(not(feature = "qp"), allow(dead_code))]
     /// The damper rows of the last step: `g` (a row per pair the model
     /// checks) and `h`, one bound per written row.
     pub(crate) fn damper_rows(&self) -> (&DMatrix<f64>, &[f64]) {
@@ -222,6 +225,7 @@ impl SelfCollision {
     }
 }
 
+#[cfg_attr(not(feature = "qp"), allow(dead_code))]
 /// Writes `∂d/∂q = n·(J_b(p_b) − J_a(p_a))` of `pair` into row `row` of
 /// `out`: how fast the pair's distance grows per unit rate of each joint.
 /// `scratch` is 3 × dof; a shape on the base contributes nothing.

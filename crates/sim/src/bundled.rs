@@ -10,7 +10,7 @@ pub struct BundledScenario {
 }
 
 /// Every bundled scenario, in the order `manip demo` runs them.
-pub const BUNDLED: [BundledScenario; 24] = [
+pub const BUNDLED: [BundledScenario; 27] = [
     BundledScenario {
         name: "thesis-pi-corrected",
         text: include_str!("../scenarios/thesis-pi-corrected.toml"),
@@ -74,6 +74,18 @@ pub const BUNDLED: [BundledScenario; 24] = [
     BundledScenario {
         name: "panda-sphere-qp",
         text: include_str!("../scenarios/panda-sphere-qp.toml"),
+    },
+    BundledScenario {
+        name: "panda-table-qp",
+        text: include_str!("../scenarios/panda-table-qp.toml"),
+    },
+    BundledScenario {
+        name: "panda-self-qp",
+        text: include_str!("../scenarios/panda-self-qp.toml"),
+    },
+    BundledScenario {
+        name: "panda-self-pi",
+        text: include_str!("../scenarios/panda-self-pi.toml"),
     },
     BundledScenario {
         name: "thesis-track-sliding-0",

@@ -37,4 +37,7 @@ pub use scenario::file::ScenarioFile;
 pub use scenario::tracking::{
     DesiredChoice, GearedTracking, SpatialTracking, TrackingArm, TrackingSetup,
 };
-pub use scenario::{ArmSetup, MAX_STEPS, MovingPoint, PlannerChoice, Scenario, ScenarioArm};
+pub use scenario::{
+    ArmSetup, MAX_STEPS, MovingPoint, ObstacleShape, PlannerChoice, Scenario, ScenarioArm,
+    SelfCollisionSetup,
+};

@@ -1,5 +1,6 @@
 //! Every bundled scenario runs and ends as docs/thesis-notes.md §12 describes.
 
+use std::fmt::Write;
 use std::path::Path;
 
 fn summary(name: &str) -> manip_sim::Summary {
@@ -121,4 +122,124 @@ fn the_qp_planner_respects_the_limits_the_pseudo_inverse_planner_passes() {
         panda.max_limit_violation <= 1e-6 && panda.max_joint_rate <= 2.175 + 1e-6,
         "{panda:?}"
     );
+}
+
+/// The collision-geometry scenarios reach their goals with every pair they
+/// act on at or above the safety distance (2 cm) at every step.
+#[test]
+fn collision_scenarios_keep_the_safety_distance_and_reach() {
+    // The QP dampers' bound holds to first order over a step: 0.1 mm.
+    let safety = 0.02 - 1e-4;
+    let s = summary("panda-table-qp");
+    assert!(s.reached && s.final_goal_distance < 1e-3, "{s:?}");
+    assert!(s.min_clearance >= safety, "{s:?}");
+    assert!(s.min_self_clearance.is_some_and(|d| d >= safety), "{s:?}");
+    let s = summary("panda-self-qp");
+    assert!(s.reached && s.final_goal_distance < 1e-4, "{s:?}");
+    assert!(s.min_self_clearance.is_some_and(|d| d >= safety), "{s:?}");
+    assert!(s.min_self_clearance_pair.is_some(), "{s:?}");
+    let s = summary("panda-self-pi");
+    assert!(s.reached && s.final_goal_distance < 1e-4, "{s:?}");
+    assert!(s.min_self_clearance.is_some_and(|d| d >= safety), "{s:?}");
+}
+
+/// Without self-collision the same goals fold the Panda through itself:
+/// what the scenarios above avoid.
+#[test]
+fn the_self_collision_goals_collide_without_it() {
+    for name in ["panda-self-qp", "panda-self-pi"] {
+        let text = manip_sim::bundled(name).unwrap().text;
+        let scenario = manip_sim::Scenario::from_toml(text, Path::new(".")).unwrap();
+        let kept = &scenario.arms[0];
+        let model = kept.self_collision.as_ref().unwrap().model.clone();
+        let free_text = text.replace("self_collision = true", "");
+        let free = manip_sim::Scenario::from_toml(&free_text, Path::new(".")).unwrap();
+        let run = manip_sim::run(&free).unwrap();
+        let manip_sim::ScenarioArm::Spatial(chain, _) = &kept.arm else {
+            panic!("a spatial arm");
+        };
+        let trajectory = &run.arms[0].trajectory;
+        let mut ws = manip_kinematics::ArmModel::new_workspace(chain);
+        let mut pairs = model.new_workspace();
+        let mut closest = f64::INFINITY;
+        for r in 0..trajectory.rows() {
+            let q = &trajectory.row(r)[1..=7];
+            manip_kinematics::ArmModel::update(chain, &mut ws, q).unwrap();
+            let d = model
+                .self_distances_all_pairs(chain, &ws, 10.0, &mut pairs)
+                .unwrap();
+            closest = closest.min(d[0].distance);
+        }
+        assert!(closest < 0.0, "{name}: {closest}");
+    }
+}
+
+/// A mesh obstacle is its file's convex hull: a cube read from an ASCII STL
+/// keeps the arm as far off as the same box given by its half extents.
+#[test]
+fn a_mesh_obstacle_plans_as_its_hull() {
+    let dir = std::env::temp_dir().join(format!("manip-mesh-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut stl = String::from("solid cube\n");
+    let c = |i: usize| [-0.05, 0.05][i];
+    // Two triangles per face of the cube of half extent 5 cm.
+    for axis in 0..3 {
+        for side in 0..2 {
+            let corner = |u: usize, v: usize| {
+                let mut p = [0.0; 3];
+                p[axis] = c(side);
+                p[(axis + 1) % 3] = c(u);
+                p[(axis + 2) % 3] = c(v);
+                p
+            };
+            for tri in [[(0, 0), (1, 0), (1, 1)], [(0, 0), (1, 1), (0, 1)]] {
+                stl += "facet normal 0 0 0\nouter loop\n";
+                for (u, v) in tri {
+                    let p = corner(u, v);
+                    writeln!(stl, "vertex {} {} {}", p[0], p[1], p[2]).unwrap();
+                }
+                stl += "endloop\nendfacet\n";
+            }
+        }
+    }
+    stl += "endsolid cube\n";
+    std::fs::write(dir.join("cube.stl"), stl).unwrap();
+    let table = manip_sim::bundled("panda-table-qp").unwrap().text;
+    let as_box = table.replace(
+        "half_extents = [0.04, 0.15, 0.12]",
+        "half_extents = [0.05, 0.05, 0.05]",
+    );
+    let as_mesh = table.replace(
+        "shape = \"box\"\nposition = [0.5, 0.0, 0.12]\nhalf_extents = [0.04, 0.15, 0.12]",
+        "shape = \"mesh\"\nmesh = \"cube.stl\"\nposition = [0.5, 0.0, 0.12]",
+    );
+    assert_ne!(as_mesh, table);
+    let run = |text: &str| {
+        let scenario = manip_sim::Scenario::from_toml(text, &dir).unwrap();
+        manip_sim::run(&scenario).unwrap().arms.remove(0).summary
+    };
+    // The same solid: equal distances from points all around it.
+    let solid = |text: &str| {
+        let scenario = manip_sim::Scenario::from_toml(text, &dir).unwrap();
+        let o = &scenario.arms[0].obstacles[1];
+        o.solid("obstacles[1]").unwrap().unwrap()
+    };
+    let (cube, hull) = (solid(&as_box), solid(&as_mesh));
+    for i in 0..200 {
+        let t = f64::from(i);
+        let p = manip_kinematics::Vec3::new(
+            0.5 + 0.2 * (0.7 * t).sin(),
+            0.2 * (1.3 * t).cos(),
+            0.12 + 0.2 * (0.4 * t).sin(),
+        );
+        let (a, b) = (cube.clearance_to_point(&p).0, hull.clearance_to_point(&p).0);
+        assert!((a - b).abs() < 1e-6, "{p:?}: {a} {b}");
+    }
+    let (b, m) = (run(&as_box), run(&as_mesh));
+    assert!(
+        (b.min_clearance - m.min_clearance).abs() < 1e-6,
+        "{b:?} {m:?}"
+    );
+    assert!((b.final_goal_distance - m.final_goal_distance).abs() < 1e-6);
+    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -371,7 +371,15 @@ impl Shape {
         };
         // Planar obstacles are points; bundled arms give their own limits.
         let limits = matches!(k.key.as_str(), "position_limits" | "velocity_limits");
-        fits && (k.key != "radius" || !planar) && !(limits && self.kind != "planar")
+        // Keys that only go with another key's value (a shape's, or
+        // self-collision's) come now and then only, as keys of another kind.
+        let dependent = matches!(
+            (k.table.as_str(), k.key.as_str()),
+            ("obstacles", "shape" | "rpy" | "scale")
+                | ("arm", "self_collision" | "collision" | "srdf")
+                | ("planner", "self_influence")
+        );
+        fits && !dependent && (k.key != "radius" || !planar) && !(limits && self.kind != "planar")
     }
 }
 

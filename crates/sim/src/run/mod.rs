@@ -12,7 +12,7 @@ mod trajectory;
 
 use manip_kinematics::{ArmModel, SpatialChain};
 use manip_planning::{
-    DualArmPlanner, Environment, Planner, PlannerState, PseudoInversePlanner,
+    DualArmPlanner, Environment, Planner, PlannerState, PseudoInversePlanner, SelfCollision,
     SteepestDescentPlanner, StepReport,
 };
 
@@ -272,6 +272,63 @@ fn environment<const D: usize>(setup: &ArmSetup) -> Result<Environment<D>, Scena
         .map_err(|e| ScenarioError::invalid("obstacles", e.to_string()))
 }
 
+/// What a spatial arm sees: balls, or solids of any shape when the
+/// scenario has any besides balls, each moving with its point.
+fn spatial_environment(setup: &ArmSetup) -> Result<Environment<3>, ScenarioError> {
+    if setup
+        .obstacles
+        .iter()
+        .all(|o| o.shape == crate::scenario::ObstacleShape::Ball)
+    {
+        return environment::<3>(setup);
+    }
+    let mut solids = Vec::with_capacity(setup.obstacles.len());
+    for (i, o) in setup.obstacles.iter().enumerate() {
+        let k = format!("obstacles[{i}]");
+        let motion = o.motion::<3>();
+        let solid = match o.solid(&k)? {
+            Some(solid) => solid,
+            None => manip_kinematics::SpatialObstacle::ball(motion.position, o.radius)
+                .map_err(|e| ScenarioError::invalid(k, e.to_string()))?,
+        };
+        solids.push((motion, solid));
+    }
+    Ok(Environment::with_solids(setup.goal.motion::<3>(), solids))
+}
+
+/// A spatial planner's self-collision, when its arm has one.
+fn self_collision(
+    arm: &SpatialChain,
+    setup: &ArmSetup,
+) -> Result<Option<SelfCollision>, manip_planning::PlanningError> {
+    setup
+        .self_collision
+        .as_ref()
+        .map(|sc| SelfCollision::new(arm, sc.model.clone(), sc.influence))
+        .transpose()
+}
+
+/// No arm starts in collision with itself, unless its scenario allows it.
+fn check_start_off_itself(setups: &[&ArmSetup]) -> Result<(), ScenarioError> {
+    for (k, setup) in setups.iter().enumerate() {
+        let (Some(sc), ScenarioArm::Spatial(chain, _), false) =
+            (&setup.self_collision, &setup.arm, setup.allow_collision)
+        else {
+            continue;
+        };
+        if let Some(pair) = recorder::nearest_self_pair(chain, &sc.model, &setup.initial.q)?
+            && pair.distance <= crate::scenario::COLLISION_TOLERANCE
+        {
+            return Err(start_failure(format!(
+                "arm {k}: starts in collision with itself: `{}` and `{}` overlap by {:.4} m; \
+                 give [initial] allow_collision = true to run from there",
+                pair.first, pair.second, -pair.distance
+            )));
+        }
+    }
+    Ok(())
+}
+
 /// The capsule radii of a spatial arm's links.
 fn link_radii(arm: &SpatialChain, radius: f64) -> Vec<f64> {
     vec![radius; arm.link_count()]
@@ -283,14 +340,11 @@ fn drive<const D: usize>(
     name: &str,
     planner: &mut dyn Planner<D>,
     setups: &[&ArmSetup],
+    mut environments: Vec<Environment<D>>,
     dir: Option<&Path>,
     progress: &Progress<'_>,
 ) -> Result<Vec<ArmRun>, ScenarioError> {
     let start = Instant::now();
-    let mut environments = setups
-        .iter()
-        .map(|s| environment::<D>(s))
-        .collect::<Result<Vec<_>, _>>()?;
     let mut states: Vec<PlannerState> = setups.iter().map(|s| s.initial.clone()).collect();
     let files: Vec<Option<std::path::PathBuf>> = (0..setups.len())
         .map(|k| dir.map(|d| d.join(trajectory_file(k, setups.len()))))
@@ -302,6 +356,7 @@ fn drive<const D: usize>(
         .collect::<Result<Vec<_>, _>>()?;
     let (dt, steps) = (setups[0].dt, setups[0].steps);
     check_start_within_limits(setups)?;
+    check_start_off_itself(setups)?;
     for n in 0..steps {
         let t = n as f64 * dt;
         for env in &mut environments {
@@ -337,24 +392,38 @@ fn run_single(
         (ScenarioArm::Planar(arm), PlannerChoice::PseudoInverse(gains, options)) => {
             let mut planner = PseudoInversePlanner::new(arm, *gains, options.clone(), dt)
                 .map_err(run_error(0))?;
-            drive::<2>(name, &mut planner, &setups, dir, progress)?
+            let env = vec![environment::<2>(setup)?];
+            drive::<2>(name, &mut planner, &setups, env, dir, progress)?
         }
         (ScenarioArm::Planar(arm), PlannerChoice::SteepestDescent(gains, options)) => {
             let mut planner =
                 SteepestDescentPlanner::new(arm, *gains, *options, dt).map_err(run_error(0))?;
-            drive::<2>(name, &mut planner, &setups, dir, progress)?
+            let env = vec![environment::<2>(setup)?];
+            drive::<2>(name, &mut planner, &setups, env, dir, progress)?
         }
         (ScenarioArm::Spatial(arm, radius), PlannerChoice::PseudoInverse(gains, options)) => {
             let mut planner = PseudoInversePlanner::new(arm, *gains, options.clone(), dt)
                 .and_then(|p| p.with_link_radii(&link_radii(arm, *radius)))
+                .and_then(|p| match self_collision(arm, setup)? {
+                    Some(sc) => p.with_self_collision(sc),
+                    None => Ok(p),
+                })
                 .map_err(run_error(0))?;
-            drive::<3>(name, &mut planner, &setups, dir, progress)?
+            let env = vec![spatial_environment(setup)?];
+            drive::<3>(name, &mut planner, &setups, env, dir, progress)?
         }
         (ScenarioArm::Spatial(arm, radius), PlannerChoice::SteepestDescent(gains, options)) => {
             let mut planner = SteepestDescentPlanner::new(arm, *gains, *options, dt)
                 .and_then(|p| p.with_link_radii(&link_radii(arm, *radius)))
+                .and_then(|p| {
+                    Ok(match self_collision(arm, setup)? {
+                        Some(sc) => p.with_self_collision(sc),
+                        None => p,
+                    })
+                })
                 .map_err(run_error(0))?;
-            drive::<3>(name, &mut planner, &setups, dir, progress)?
+            let env = vec![spatial_environment(setup)?];
+            drive::<3>(name, &mut planner, &setups, env, dir, progress)?
         }
     };
     Ok(runs.remove(0))
@@ -385,5 +454,16 @@ fn run_dual(
         .map_err(|_| ScenarioError::invalid("arms", "a dual-arm scenario has exactly 2 arms"))?;
     let mut dual = DualArmPlanner::new(pair, scenario.points_per_link).map_err(run_error(0))?;
     let setups: Vec<&ArmSetup> = scenario.arms.iter().collect();
-    drive::<2>(&scenario.name, &mut dual, &setups, dir, progress)
+    let environments = setups
+        .iter()
+        .map(|s| environment::<2>(s))
+        .collect::<Result<Vec<_>, _>>()?;
+    drive::<2>(
+        &scenario.name,
+        &mut dual,
+        &setups,
+        environments,
+        dir,
+        progress,
+    )
 }

@@ -3,6 +3,9 @@
 
 use std::path::Path;
 
+use manip_kinematics::{
+    ArmModel, CollisionModel, CollisionWorkspace, SpatialChain, SpatialWorkspace,
+};
 use manip_planning::{PlannerState, PseudoInverseOptions, StepReport, TaskResolver};
 
 use super::Trajectory;
@@ -24,13 +27,21 @@ pub struct Summary {
     pub min_goal_distance: f64,
     /// Smallest link clearance over the run (m); `null` without obstacles.
     pub min_clearance: f64,
+    /// Smallest distance between two of the arm's own shapes over the run
+    /// (m), negative for an overlap; only with self-collision.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub min_self_clearance: Option<f64>,
+    /// The links of the pair that gave `min_self_clearance`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub min_self_clearance_pair: Option<[String; 2]>,
     /// Largest |q̇| over joints and steps (rad/s).
     pub max_joint_rate: f64,
     /// Largest excursion beyond the position limits (rad); 0 without limits.
     pub max_limit_violation: f64,
     /// Final goal distance below 1 cm.
     pub reached: bool,
-    /// A clearance reached 0.
+    /// A clearance (to an obstacle, or between the arm's own shapes)
+    /// reached 0.
     pub collided: bool,
     /// Wall-clock time of the run (s).
     pub wall_seconds: f64,
@@ -68,6 +79,93 @@ pub(super) struct Recorder<'a> {
     max_rate: f64,
     max_violation: f64,
     last_goal: f64,
+    /// The distances between the arm's own shapes, with self-collision.
+    self_monitor: Option<SelfMonitor>,
+}
+
+/// Beyond any arm's reach: every pair is measured within it.
+const ALL_PAIRS: f64 = 10.0;
+
+/// Measures every pair of an arm's own shapes each step, apart from the
+/// planner (which sees only the pairs within its influence distance).
+struct SelfMonitor {
+    model: CollisionModel,
+    ws: SpatialWorkspace,
+    pairs: CollisionWorkspace,
+    /// The smallest distance so far and its pair of shapes.
+    min: f64,
+    min_pair: Option<(usize, usize)>,
+}
+
+/// A pair of an arm's own shapes by their links' names, and its distance.
+pub(super) struct NamedPair {
+    pub(super) first: String,
+    pub(super) second: String,
+    pub(super) distance: f64,
+}
+
+/// The nearest pair of `model`'s shapes at `q`.
+pub(super) fn nearest_self_pair(
+    chain: &SpatialChain,
+    model: &CollisionModel,
+    q: &[f64],
+) -> Result<Option<NamedPair>, ScenarioError> {
+    let fail = |e: manip_kinematics::KinematicsError| ScenarioError::Run {
+        step: 0,
+        source: crate::error::RunFailure::State(e.to_string()),
+    };
+    let mut ws = chain.new_workspace();
+    chain.update(&mut ws, q).map_err(fail)?;
+    let mut pairs = model.new_workspace();
+    let nearest = model
+        .self_distances_all_pairs(chain, &ws, ALL_PAIRS, &mut pairs)
+        .map_err(fail)?
+        .first()
+        .copied();
+    Ok(nearest.map(|p| {
+        let shapes = model.shapes();
+        NamedPair {
+            first: shapes[p.shapes.0].link.clone(),
+            second: shapes[p.shapes.1].link.clone(),
+            distance: p.distance,
+        }
+    }))
+}
+
+impl SelfMonitor {
+    /// The nearest pair's distance at `q` (`+∞` without pairs).
+    fn measure(
+        &mut self,
+        chain: &SpatialChain,
+        q: &[f64],
+        step: usize,
+    ) -> Result<f64, ScenarioError> {
+        let fail = |e: manip_kinematics::KinematicsError| ScenarioError::Run {
+            step,
+            source: crate::error::RunFailure::State(e.to_string()),
+        };
+        chain.update(&mut self.ws, q).map_err(fail)?;
+        let nearest = self
+            .model
+            .self_distances_all_pairs(chain, &self.ws, ALL_PAIRS, &mut self.pairs)
+            .map_err(fail)?
+            .first()
+            .copied();
+        let Some(p) = nearest else {
+            return Ok(f64::INFINITY);
+        };
+        if p.distance < self.min {
+            self.min = p.distance;
+            self.min_pair = Some(p.shapes);
+        }
+        Ok(p.distance)
+    }
+
+    fn pair_names(&self) -> Option<[String; 2]> {
+        let shapes = self.model.shapes();
+        self.min_pair
+            .map(|(a, b)| [shapes[a].link.clone(), shapes[b].link.clone()])
+    }
 }
 
 impl<'a> Recorder<'a> {
@@ -92,7 +190,17 @@ impl<'a> Recorder<'a> {
             None => (Thinning::every_step(), setup.steps),
             Some(_) => (Thinning::at_most(FIGURE_ROWS), FIGURE_ROWS),
         };
-        let trajectory = Trajectory::new(setup.arm.dof(), dets, rows);
+        let self_monitor = match (&setup.self_collision, &setup.arm) {
+            (Some(sc), ScenarioArm::Spatial(chain, _)) => Some(SelfMonitor {
+                ws: chain.new_workspace(),
+                pairs: sc.model.new_workspace(),
+                model: sc.model.clone(),
+                min: f64::INFINITY,
+                min_pair: None,
+            }),
+            _ => None,
+        };
+        let trajectory = Trajectory::new(setup.arm.dof(), dets, self_monitor.is_some(), rows);
         let csv = match file {
             None => None,
             Some(path) => Some(CsvFile::create(path, &trajectory.header())?),
@@ -112,6 +220,7 @@ impl<'a> Recorder<'a> {
             max_rate: 0.0,
             max_violation: 0.0,
             last_goal: f64::NAN,
+            self_monitor,
         })
     }
 
@@ -137,6 +246,9 @@ impl<'a> Recorder<'a> {
         ]);
         if let (true, Some(d)) = (self.dets, report.determinants) {
             v.extend_from_slice(&d);
+        }
+        if let (Some(monitor), ScenarioArm::Spatial(chain, _)) = (&mut self.self_monitor, arm) {
+            v.push(monitor.measure(chain, &state.q, self.step)?);
         }
         if let Some(csv) = &mut self.csv {
             let link = self.link_column;
@@ -172,6 +284,8 @@ impl<'a> Recorder<'a> {
         if let Some(csv) = self.csv {
             csv.finish()?;
         }
+        let min_self = self.self_monitor.as_ref().map(|m| m.min);
+        let tolerance = crate::scenario::COLLISION_TOLERANCE;
         Ok(ArmRun {
             summary: Summary {
                 scenario: name.to_owned(),
@@ -179,10 +293,16 @@ impl<'a> Recorder<'a> {
                 final_goal_distance: self.last_goal,
                 min_goal_distance: self.min_goal,
                 min_clearance: self.min_clearance,
+                min_self_clearance: min_self,
+                min_self_clearance_pair: self
+                    .self_monitor
+                    .as_ref()
+                    .and_then(SelfMonitor::pair_names),
                 max_joint_rate: self.max_rate,
                 max_limit_violation: self.max_violation,
                 reached: self.last_goal < 0.01,
-                collided: self.min_clearance <= crate::scenario::COLLISION_TOLERANCE,
+                collided: self.min_clearance <= tolerance
+                    || min_self.is_some_and(|d| d <= tolerance),
                 wall_seconds: seconds,
             },
             trajectory: self.trajectory,

@@ -21,7 +21,7 @@ pub struct Trajectory {
 }
 
 impl Trajectory {
-    pub(super) fn new(dof: usize, dets: bool, rows: usize) -> Trajectory {
+    pub(super) fn new(dof: usize, dets: bool, self_clearance: bool, rows: usize) -> Trajectory {
         let mut columns = vec!["t".to_owned()];
         for prefix in ["q", "dq", "ddq"] {
             columns.extend((0..dof).map(|i| format!("{prefix}{i}")));
@@ -31,6 +31,9 @@ impl Trajectory {
         );
         if dets {
             columns.extend(["det1", "det2", "det3"].map(str::to_owned));
+        }
+        if self_clearance {
+            columns.push("self_clearance".to_owned());
         }
         let width = columns.len();
         Trajectory {

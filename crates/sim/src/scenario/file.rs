@@ -66,6 +66,23 @@ pub struct ArmSpec {
     pub link_radius: Option<f64>,
     /// Spatial arms: frames to add (tool frames, points on links).
     pub frames: Option<Vec<FrameSpec>>,
+    /// Spatial arms: keep the arm off itself (default false).
+    pub self_collision: Option<bool>,
+    /// With `self_collision`: the shapes, `urdf` (default) or `capsules`.
+    pub collision: Option<CollisionSpec>,
+    /// With `self_collision`: an SRDF file whose `<disable_collisions>`
+    /// pairs are not checked (path relative to the scenario file).
+    pub srdf: Option<String>,
+}
+
+/// `arm.collision`: which shapes the arm checks against itself.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum CollisionSpec {
+    /// The URDF's `<collision>` elements (the bundled Panda's capsules).
+    Urdf,
+    /// A capsule of `link_radius` around each link's segment.
+    Capsules,
 }
 
 /// Angle convention of a planar arm.
@@ -123,15 +140,52 @@ pub struct FrameSpec {
 }
 
 /// `[[obstacles]]`.
-#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[derive(Debug, Clone, Deserialize, PartialEq, Default)]
 #[serde(deny_unknown_fields)]
 pub struct ObstacleSpec {
-    /// Position at t = 0 (m).
-    pub position: Vec<f64>,
+    /// Spatial scenarios: the shape, default `ball`.
+    pub shape: Option<ShapeSpec>,
+    /// Position at t = 0 (m): a ball's or box's centre, a mesh's origin, a
+    /// point on a half-space's plane; capsules and cylinders take `from`
+    /// and `to` instead.
+    pub position: Option<Vec<f64>>,
     /// Velocity (m/s), default zero.
     pub velocity: Option<Vec<f64>>,
-    /// Spatial scenarios: ball radius (m), default 0 (a point).
+    /// Ball, capsule, cylinder: radius (m); a ball's default is 0 (a point).
     pub radius: Option<f64>,
+    /// Box: half the side lengths (m).
+    pub half_extents: Option<[f64; 3]>,
+    /// Box, mesh: roll, pitch, yaw (rad), default zeros.
+    pub rpy: Option<[f64; 3]>,
+    /// Capsule, cylinder: one end of the axis at t = 0 (m).
+    pub from: Option<[f64; 3]>,
+    /// Capsule, cylinder: the other end (m).
+    pub to: Option<[f64; 3]>,
+    /// Half-space: the outward normal of its plane.
+    pub normal: Option<[f64; 3]>,
+    /// Mesh: an STL or OBJ file (relative to the scenario file), used as
+    /// its convex hull.
+    pub mesh: Option<String>,
+    /// Mesh: scale per axis, default `[1, 1, 1]`.
+    pub scale: Option<[f64; 3]>,
+}
+
+/// `obstacles.shape`.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum ShapeSpec {
+    /// A ball (or a point, radius 0).
+    Ball,
+    /// A box.
+    Box,
+    /// A capsule.
+    Capsule,
+    /// A cylinder.
+    Cylinder,
+    /// A half-space (a table top, a wall).
+    HalfSpace,
+    /// The convex hull of a mesh file.
+    Mesh,
 }
 
 /// `planner.method`.
@@ -175,6 +229,10 @@ pub struct PlannerSpec {
     pub steepest_descent: Option<SteepestDescentSpec>,
     /// `[planner.qp]`.
     pub qp: Option<QpSpec>,
+    /// With `arm.self_collision`: the distance (m) within which pairs of
+    /// the arm's shapes are acted on; default `dug` (pseudo-inverse) or
+    /// `influence_distance` (qp), required for steepest descent.
+    pub self_influence: Option<f64>,
 }
 
 /// `[planner.qp]`: levels, damping, limits and velocity dampers.

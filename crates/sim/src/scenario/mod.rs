@@ -10,13 +10,19 @@ use manip_planning::{
 
 mod arm;
 pub mod file;
+mod obstacle;
 mod planner;
+mod self_collision;
 pub mod tracking;
 
 use crate::error::{ScenarioError, parse_error};
 use arm::build_model;
 use file::{ArmSpec, InitialSpec, ObstacleSpec, PlannerSpec, PointMotionSpec, ScenarioFile};
+pub use obstacle::ObstacleShape;
+use obstacle::build_obstacle;
 use planner::build_planner;
+pub use self_collision::SelfCollisionSetup;
+use self_collision::build_self_collision;
 use tracking::{TrackingSetup, build_tracking};
 
 /// The arm of a scenario.
@@ -83,15 +89,18 @@ pub enum PlannerChoice {
     SteepestDescent(SteepestDescentGains, SteepestDescentOptions),
 }
 
-/// A moving point in 2 or 3 dimensions, with an optional ball radius.
+/// A moving point in 2 or 3 dimensions, with an optional ball radius, or
+/// (spatial obstacles) a solid that moves with it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MovingPoint {
     /// Position at t = 0 (m).
     pub position: Vec<f64>,
     /// Velocity (m/s).
     pub velocity: Vec<f64>,
-    /// Radius (m), 0 for a point.
+    /// Radius (m) of a ball, capsule or cylinder; 0 for a point.
     pub radius: f64,
+    /// The obstacle's shape (a ball for goals and points).
+    pub shape: ObstacleShape,
 }
 
 impl MovingPoint {
@@ -132,8 +141,10 @@ pub struct ArmSetup {
     pub steps: usize,
     /// Whether the run may start outside the position limits.
     pub allow_outside_limits: bool,
-    /// Whether the run may start touching an obstacle.
+    /// Whether the run may start touching an obstacle or itself.
     pub allow_collision: bool,
+    /// The arm's own shapes, when it keeps off itself.
+    pub self_collision: Option<SelfCollisionSetup>,
 }
 
 /// A clearance at or below this (m) is a collision: contact up to rounding.
@@ -421,21 +432,12 @@ fn build_arm(
         &key(prefix, "goal"),
         &goal.position,
         goal.velocity.as_deref(),
-        None,
         dim,
     )?;
     let obstacles = obstacles
         .iter()
         .enumerate()
-        .map(|(i, o)| {
-            moving_point(
-                &key(prefix, &format!("obstacles[{i}]")),
-                &o.position,
-                o.velocity.as_deref(),
-                o.radius,
-                dim,
-            )
-        })
+        .map(|(i, o)| build_obstacle(&key(prefix, &format!("obstacles[{i}]")), o, dim, base_dir))
         .collect::<Result<Vec<_>, _>>()?;
     if dim == 2 && obstacles.iter().any(|o| o.radius != 0.0) {
         return Err(ScenarioError::Unsupported {
@@ -456,6 +458,7 @@ fn build_arm(
     }
     check_steps(&format!("{pk}.steps"), planner.steps)?;
     let choice = build_planner(&pk, planner)?;
+    let self_collision = build_self_collision(prefix, spec, &arm, planner, &choice, base_dir)?;
     Ok(ArmSetup {
         arm,
         initial: state,
@@ -466,6 +469,7 @@ fn build_arm(
         steps: planner.steps,
         allow_outside_limits: initial.allow_outside_limits.unwrap_or(false),
         allow_collision: initial.allow_collision.unwrap_or(false),
+        self_collision,
     })
 }
 
@@ -473,7 +477,6 @@ fn moving_point(
     k: &str,
     position: &[f64],
     velocity: Option<&[f64]>,
-    radius: Option<f64>,
     dim: usize,
 ) -> Result<MovingPoint, ScenarioError> {
     let position = vector(
@@ -486,17 +489,10 @@ fn moving_point(
         Some(v) => vector(&format!("{k}.velocity"), v, dim, "one per space dimension")?,
         None => vec![0.0; dim],
     };
-    let radius = radius.unwrap_or(0.0);
-    finite(&format!("{k}.radius"), &[radius])?;
-    if !(radius.is_finite() && radius >= 0.0) {
-        return Err(ScenarioError::invalid(
-            format!("{k}.radius"),
-            format!("{radius} must be finite and >= 0"),
-        ));
-    }
     Ok(MovingPoint {
         position,
         velocity,
-        radius,
+        radius: 0.0,
+        shape: ObstacleShape::Ball,
     })
 }
