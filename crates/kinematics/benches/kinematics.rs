@@ -12,6 +12,10 @@
 //!   picked by the bounding-volume tree (what the IK step uses).
 //! - `panda/obstacle_distances_10`: each link capsule's nearest point to ten
 //!   obstacles (balls, boxes, capsules, cylinders, a half-space), sorted.
+//! - `panda/qp_self_collision`: one step of the QP planner (the thesis'
+//!   tasks under the Franka limits) with a velocity damper on every pair
+//!   of the Panda's collision capsules within 20 cm, the arm reaching
+//!   behind its base (`panda-self-qp`) where several pairs are near.
 #![allow(missing_docs)]
 
 use std::hint::black_box;
@@ -124,5 +128,65 @@ fn collision(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, planar8, panda, collision);
+fn qp_self_collision(c: &mut Criterion) {
+    use manip_kinematics::Vec3;
+    use manip_planning::{
+        Environment, InverseMethod, LinearMotion, Planner, PlannerState, PseudoInverseGains,
+        PseudoInverseOptions, PseudoInversePlanner, QpLevel, QpOptions, SelfCollision,
+        TaskResolver,
+    };
+    let chain = manip_models::panda_chain();
+    let gains = PseudoInverseGains {
+        k1: 0.3,
+        k2: 0.2,
+        k3: 0.2,
+        k4: 0.2,
+        dta: 0.05,
+        dug: 0.2,
+        dsoi: 0.4,
+    };
+    let options = PseudoInverseOptions {
+        inverse: InverseMethod::Adaptive {
+            max_damping: 0.05,
+            threshold: 0.05,
+        },
+        resolver: TaskResolver::Qp(QpOptions {
+            levels: vec![QpLevel::Goal, QpLevel::Avoidance],
+            limit_gain: 0.5,
+            influence_distance: 0.2,
+            safety_distance: 0.02,
+            damper_gain: 0.5,
+            ..QpOptions::default()
+        }),
+        ..PseudoInverseOptions::default()
+    };
+    let pairs = SelfCollision::new(&chain, manip_models::panda_collision(), 0.2).unwrap();
+    let mut planner = PseudoInversePlanner::new(&chain, gains, options, 0.01)
+        .and_then(|p| p.with_self_collision(pairs))
+        .unwrap();
+    let env = [Environment::new(
+        LinearMotion::fixed(Vec3::new(-0.4, 0.0, 0.2)),
+        Vec::new(),
+    )];
+    let mut states = [PlannerState::at_rest(&[
+        0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.8,
+    ])];
+    // On the way, where the hand passes the upper arm.
+    for _ in 0..400 {
+        planner.step(&env, &mut states).unwrap();
+        if planner.self_collision().unwrap().pairs().len() >= 3 {
+            break;
+        }
+    }
+    assert!(planner.self_collision().unwrap().pairs().len() >= 3);
+    c.bench_function("panda/qp_self_collision", |b| {
+        b.iter_batched_ref(
+            || states.clone(),
+            |s| black_box(planner.step(&env, s).unwrap()[0].goal_distance),
+            criterion::BatchSize::SmallInput,
+        );
+    });
+}
+
+criterion_group!(benches, planar8, panda, collision, qp_self_collision);
 criterion_main!(benches);

@@ -10,7 +10,7 @@
 //!   dampers, QP resolver) as the front end replaces it.
 //! - `panda/ik_step_task_priority`: the front-end step with the
 //!   task-priority resolver (SNS limits).
-//! - `panda/qp_self_collision`: the front-end step (QP) of the Panda
+//! - `panda/ik_step_self_collision`: the front-end step (QP) of the Panda
 //!   folding its tip towards its shoulder, with self-collision distance
 //!   constraints from its collision capsules (the tree query within 10 cm).
 //! - `panda/ik_solve_pose`: one converged pose solve (1e-5 m, 1e-4 rad) from
@@ -86,7 +86,7 @@ fn self_collision(c: &mut Criterion) {
         }
         ik.integrate(&mut q, DT).unwrap();
     }
-    c.bench_function("panda/qp_self_collision", |b| {
+    c.bench_function("panda/ik_step_self_collision", |b| {
         b.iter(|| black_box(ik.step(&mut ws, black_box(&q), DT).unwrap()));
     });
 }

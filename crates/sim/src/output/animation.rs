@@ -58,6 +58,85 @@ pub struct AnimatedPoint {
     pub radius: f64,
     /// `frames × dim` coordinates (m).
     pub positions: Vec<f64>,
+    /// A solid's edges at the first frame, `2 × 3` coordinates each (m),
+    /// moved with the point; empty for balls and points.
+    pub outline: Vec<f64>,
+    /// The width the edges are drawn with (m): a capsule's or cylinder's
+    /// diameter, 0 for thin lines.
+    pub width: f64,
+}
+
+/// The edges of `point`'s solid at `t = 0` and their width: a box's twelve,
+/// a capsule's or cylinder's axis, a square of a half-space's plane, a
+/// hull's edges.
+fn outline(point: &MovingPoint) -> (Vec<f64>, f64) {
+    use manip_kinematics::SpatialShape;
+    let Ok(Some(solid)) = point.solid("obstacle") else {
+        return (Vec::new(), 0.0);
+    };
+    let pose = solid.pose();
+    let at = |x: f64, y: f64, z: f64| pose * manip_kinematics::nalgebra::Point3::new(x, y, z);
+    let mut edges: Vec<f64> = Vec::new();
+    let mut push = |a: manip_kinematics::nalgebra::Point3<f64>,
+                    b: manip_kinematics::nalgebra::Point3<f64>| {
+        edges.extend_from_slice(&[a.x, a.y, a.z, b.x, b.y, b.z]);
+    };
+    let mut width = 0.0;
+    match solid.shape() {
+        SpatialShape::Cuboid(c) => {
+            let h = c.half_extents;
+            let corner = |i: usize| {
+                let sign = |bit: usize| if i & bit == 0 { -1.0 } else { 1.0 };
+                at(sign(1) * h.x, sign(2) * h.y, sign(4) * h.z)
+            };
+            for i in 0..8 {
+                for bit in [1, 2, 4] {
+                    if i & bit == 0 {
+                        push(corner(i), corner(i | bit));
+                    }
+                }
+            }
+        }
+        SpatialShape::Capsule(c) => {
+            push(pose * c.segment.a, pose * c.segment.b);
+            width = 2.0 * c.radius;
+        }
+        SpatialShape::Cylinder(c) => {
+            push(at(0.0, -c.half_height, 0.0), at(0.0, c.half_height, 0.0));
+            width = 2.0 * c.radius;
+        }
+        SpatialShape::HalfSpace(h) => {
+            // A square of the plane, 1.2 m a side, around the point.
+            let n = h.normal.into_inner();
+            let u = n
+                .cross(&if n.x.abs() < 0.9 {
+                    manip_kinematics::nalgebra::Vector3::x()
+                } else {
+                    manip_kinematics::nalgebra::Vector3::y()
+                })
+                .normalize();
+            let v = n.cross(&u);
+            let corner = |a: f64, b: f64| at(0.0, 0.0, 0.0) + (u * a + v * b) * 0.6;
+            let square = [
+                corner(-1.0, -1.0),
+                corner(1.0, -1.0),
+                corner(1.0, 1.0),
+                corner(-1.0, 1.0),
+            ];
+            for k in 0..4 {
+                push(square[k], square[(k + 1) % 4]);
+            }
+        }
+        SpatialShape::ConvexHull(hull) => {
+            let points = hull.points();
+            for e in hull.edges() {
+                let (a, b) = (e.vertices[0] as usize, e.vertices[1] as usize);
+                push(pose * points[a], pose * points[b]);
+            }
+        }
+        SpatialShape::Ball(_) => {}
+    }
+    (edges, width)
 }
 
 /// The rows of a trajectory an animation shows: evenly spaced, the first
@@ -106,9 +185,16 @@ fn point_track<const D: usize>(point: &MovingPoint, times: &[f64]) -> AnimatedPo
     for &t in times {
         push_point(&mut positions, &point.at::<D>(t));
     }
+    let (outline, width) = if D == 3 {
+        outline(point)
+    } else {
+        (Vec::new(), 0.0)
+    };
     AnimatedPoint {
         radius: point.radius,
         positions,
+        outline,
+        width,
     }
 }
 
@@ -311,6 +397,12 @@ impl Animation {
                 number(&mut out, p.radius);
                 out.push_str(",\"positions\":");
                 array(&mut out, &p.positions);
+                if !p.outline.is_empty() {
+                    out.push_str(",\"outline\":");
+                    array(&mut out, &p.outline);
+                    out.push_str(",\"width\":");
+                    number(&mut out, p.width);
+                }
                 out.push('}');
             }
             out.push(']');

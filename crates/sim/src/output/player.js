@@ -43,6 +43,8 @@
     });
     data.obstacles.concat(data.goals).forEach(function (p) {
       for (var i = 0; i < p.positions.length; i += d) grow(p.positions[i + a], p.positions[i + b], p.radius);
+      var edges = p.outline || [];
+      for (var j = 0; j < edges.length; j += 3) grow(edges[j + a], edges[j + b], (p.width || 0) / 2);
     });
     grow(0, 0, 0);
     var span = Math.max(hi[0] - lo[0], hi[1] - lo[1], 1e-3) * 1.08;
@@ -79,8 +81,22 @@
       el("polygon", { points: (p[0] - 7) + "," + (p[1] + 8) + " " + (p[0] + 7) + "," + (p[1] + 8) + " " + p[0] + "," + (p[1] - 2),
         fill: "#555" }, svg);
     });
+    var map1 = this.map;
     this.obstacles = data.obstacles.map(function (p) {
-      return el("circle", { r: Math.max(3, p.radius * scale), fill: "#d62728", "fill-opacity": 0.35, stroke: "#d62728" }, svg);
+      if (!p.outline) {
+        return el("circle", { r: Math.max(3, p.radius * scale), fill: "#d62728", "fill-opacity": 0.35, stroke: "#d62728" }, svg);
+      }
+      // A solid: its edges at the first frame, moved with its point.
+      var g = el("g", {}, svg), e = p.outline;
+      var wide = p.width > 0;
+      for (var i = 0; i < e.length; i += 6) {
+        var p0 = map1(e[i + a], e[i + b]), p1 = map1(e[i + 3 + a], e[i + 3 + b]);
+        el("line", { x1: p0[0], y1: p0[1], x2: p1[0], y2: p1[1], stroke: "#d62728",
+          "stroke-opacity": wide ? 0.35 : 0.8, "stroke-width": wide ? Math.max(3, p.width * scale) : 1.5,
+          "stroke-linecap": wide ? "round" : "butt" }, g);
+      }
+      g.origin = map1(p.positions[a], p.positions[b]);
+      return g;
     });
     this.goals = data.goals.map(function () {
       return el("circle", { r: 5, fill: "none", stroke: "#2ca02c", "stroke-width": 2 }, svg);
@@ -130,8 +146,12 @@
     });
     [[this.data.obstacles, this.obstacles], [this.data.goals, this.goals]].forEach(function (pair) {
       pair[0].forEach(function (p, i) {
-        var m = map(p.positions[f * d + a], p.positions[f * d + b]);
-        pair[1][i].setAttribute("cx", m[0]); pair[1][i].setAttribute("cy", m[1]);
+        var m = map(p.positions[f * d + a], p.positions[f * d + b]), shape = pair[1][i];
+        if (shape.origin) {
+          shape.setAttribute("transform", "translate(" + (m[0] - shape.origin[0]) + "," + (m[1] - shape.origin[1]) + ")");
+        } else {
+          shape.setAttribute("cx", m[0]); shape.setAttribute("cy", m[1]);
+        }
       });
     });
   };

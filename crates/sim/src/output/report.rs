@@ -254,7 +254,7 @@ pub fn figures(scenario: &Scenario, run: &RunOutput) -> Vec<Figure> {
                 svg: chart(title, "t (s)", unit, false, &x, &named(prefix, prefix)),
             });
         }
-        let distances = vec![
+        let mut distances = vec![
             (
                 "goal distance".to_owned(),
                 t.column("goal_distance").unwrap_or_default(),
@@ -268,6 +268,9 @@ pub fn figures(scenario: &Scenario, run: &RunOutput) -> Vec<Figure> {
                 t.column("ee_clearance").unwrap_or_default(),
             ),
         ];
+        if let Some(d) = t.column("self_clearance") {
+            distances.push(("self clearance".to_owned(), d));
+        }
         out.push(Figure {
             file: format!("distances{tag}.svg"),
             caption: format!("Goal distance and clearances{whose}"),
@@ -518,10 +521,31 @@ fn outcome(summary: &serde_json::Value) -> String {
         )),
         None => {}
     }
+    let tolerance = crate::scenario::COLLISION_TOLERANCE;
+    let self_collided = number("min_self_clearance").is_some_and(|d| d <= tolerance);
     if summary["collided"].as_bool() == Some(true) {
-        parts.push("COLLIDED with an obstacle".into());
+        parts.push(if self_collided {
+            "COLLIDED with itself".into()
+        } else {
+            "COLLIDED with an obstacle".into()
+        });
     } else if let Some(c) = number("min_clearance") {
         parts.push(format!("no collision (closest {} m)", significant(c)));
+    }
+    if let (false, Some(d)) = (self_collided, number("min_self_clearance")) {
+        let pair = summary["min_self_clearance_pair"]
+            .as_array()
+            .map(|p| {
+                p.iter()
+                    .filter_map(serde_json::Value::as_str)
+                    .collect::<Vec<_>>()
+                    .join(" and ")
+            })
+            .unwrap_or_default();
+        parts.push(format!(
+            "clear of itself (closest {} m, {pair})",
+            significant(d)
+        ));
     }
     match number("max_limit_violation") {
         Some(v) if v > 1e-6 => {
@@ -601,6 +625,7 @@ pub fn html_report(entries: &[ReportEntry]) -> String {
         ("steps", "steps"),
         ("final_goal_distance", "final goal distance (m)"),
         ("min_clearance", "min clearance (m)"),
+        ("min_self_clearance", "min self clearance (m)"),
         ("max_joint_rate", "max joint rate (rad/s)"),
         ("max_limit_violation", "max limit violation (rad)"),
         ("reached", "reached"),
