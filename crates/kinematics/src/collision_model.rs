@@ -42,6 +42,9 @@ pub struct CollisionModel {
     pairs: Vec<(usize, usize)>,
 }
 
+/// Capsules nearer than this (m) at the zero configuration touch.
+const TOUCHING: f64 = 1e-9;
+
 /// Whether two bodies are the same or joined by one joint.
 fn adjacent(a: Option<usize>, b: Option<usize>) -> bool {
     match (a, b) {
@@ -69,6 +72,11 @@ impl CollisionModel {
     /// The links of `chain` as capsules of `radii` (one per link) around the
     /// segments between consecutive joint origins, as the planners model
     /// them; named after the joints.
+    ///
+    /// Besides adjacent links, pairs that overlap or touch (within 1e-9 m)
+    /// when every joint is at 0 are not checked: such capsules meet through
+    /// a joint (across a link of zero length, where two joint origins
+    /// coincide) and would collide in every pose.
     ///
     /// # Errors
     /// A wrong number of radii, or a radius that is not finite and ≥ 0.
@@ -113,7 +121,13 @@ impl CollisionModel {
                 shape: SharedShape::new(Capsule::new(a, b, radius)),
             });
         }
-        Ok(CollisionModel::new(shapes))
+        let mut model = CollisionModel::new(shapes);
+        model.pairs.retain(|&(a, b)| {
+            let ((a0, a1), (b0, b1)) = (chain.link_segment(&ws, a), chain.link_segment(&ws, b));
+            let pair = crate::closest_points_of_segments(&a0, &a1, &b0, &b1);
+            (pair.second - pair.first).norm() - radii[a] - radii[b] > TOUCHING
+        });
+        Ok(model)
     }
 
     /// The shapes of the `<collision>` elements of a URDF chain's links

@@ -119,6 +119,7 @@ impl SpatialChain {
     }
 
     /// Adds a frame unless one of that name exists (URDF links, then joints).
+    #[cfg(feature = "urdf")]
     pub(crate) fn push_frame_if_new(&mut self, frame: Frame) {
         if !self.frames.iter().any(|f| f.name == frame.name) {
             self.frames.push(frame);

@@ -390,6 +390,18 @@ impl SpatialObstacle {
             (gap, surface)
         }
     }
+
+    /// The distance between the axis-aligned box `lo`–`hi` and the
+    /// obstacle's bounding box, 0 when they overlap; when positive, a lower
+    /// bound of the distance between the obstacle and anything in the box.
+    fn box_gap(&self, lo: &Vec3, hi: &Vec3) -> f64 {
+        let bounds = self.parry_shape().compute_aabb(&self.world_from_shape);
+        let (mins, maxs) = (bounds.mins.coords, bounds.maxs.coords);
+        (0..3)
+            .map(|i| (mins[i] - hi[i]).max(lo[i] - maxs[i]).max(0.0).powi(2))
+            .sum::<f64>()
+            .sqrt()
+    }
 }
 
 /// The nearest of the solids to the point `p`; the first one wins ties.
@@ -460,8 +472,20 @@ pub fn compute_spatial_link_clearances<A: ArmModel<3>>(
     assert_eq!(out.clearances().len(), n, "proximity workspace size");
     for (link, slot) in out.clearances_mut().iter_mut().enumerate() {
         let (a, b) = arm.link_segment(ws, link);
+        let r = Vec3::repeat(link_radii[link]);
+        let (lo, hi) = (a.inf(&b) - r, a.sup(&b) + r);
         let mut best = Clearance::none(link);
         for (index, obstacle) in obstacles.iter().enumerate() {
+            // A gap between the boxes around the capsule and the obstacle
+            // bounds their distance from below (overlapping boxes bound
+            // nothing: the shapes may overlap): an obstacle that cannot be
+            // strictly nearer is not measured (the result is the same).
+            if best.distance.is_finite() {
+                let gap = obstacle.box_gap(&lo, &hi);
+                if gap > 0.0 && gap >= best.distance {
+                    continue;
+                }
+            }
             let mut c = obstacle.clearance_to_capsule(link, &a, &b, link_radii[link]);
             if c.distance < best.distance {
                 c.obstacle = Some(index);

@@ -436,3 +436,32 @@ fn the_distance_rate_is_the_normal_times_the_witness_velocities() {
     }
     assert!(checked > 1000, "{checked}");
 }
+
+/// Capsule models leave out exactly the non-adjacent pairs that overlap or
+/// touch with every joint at 0 (they meet through a joint), on every bundled
+/// spatial arm; the zero configuration is then free of collisions.
+#[test]
+fn capsule_models_leave_out_pairs_that_touch_through_a_joint() {
+    for (chain, radius) in [
+        (manip_models::panda_chain(), 0.06),
+        (manip_models::ur5_chain(), 0.06),
+        (manip_models::iiwa14_chain(), 0.07),
+    ] {
+        let n = chain.dof();
+        let model = CollisionModel::capsules(&chain, &vec![radius; n]).unwrap();
+        let everything = CollisionModel::new(model.shapes().to_vec());
+        let mut ws = chain.new_workspace();
+        chain.update(&mut ws, &vec![0.0; n]).unwrap();
+        let mut cws = everything.new_workspace();
+        let at_zero = everything
+            .self_distances_all_pairs(&chain, &ws, 10.0, &mut cws)
+            .unwrap()
+            .to_vec();
+        for p in &at_zero {
+            let kept = model.pairs().contains(&p.shapes);
+            assert_eq!(kept, p.distance > 1e-9, "{:?} {}", p.shapes, p.distance);
+        }
+        assert_eq!(at_zero.len(), everything.pairs().len());
+        assert!(!model.pairs().is_empty());
+    }
+}

@@ -665,3 +665,58 @@ fn a_link_through_a_cylinders_axis_is_as_deep_as_the_way_out() {
         free.distance
     );
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// The boxes that skip obstacles which cannot be nearer change nothing:
+    /// every link's clearance equals the one measured against each obstacle
+    /// in turn, to the bit, with the same obstacle.
+    #[test]
+    fn pruned_link_clearances_equal_measuring_every_obstacle(
+        q in prop::collection::vec(-2.5..2.5f64, 7),
+        centres in prop::collection::vec((-0.8..0.8f64, -0.8..0.8f64, -0.1..1.0f64), 1..12),
+        sizes in prop::collection::vec(0.01..0.15f64, 12),
+        link_radius in 0.0..0.08f64,
+    ) {
+        let arm = manip_models::panda_chain();
+        let mut ws = arm.new_workspace();
+        arm.update(&mut ws, &q).unwrap();
+        let v = |c: &(f64, f64, f64)| Vec3::new(c.0, c.1, c.2);
+        let obstacles: Vec<SpatialObstacle> = centres
+            .iter()
+            .enumerate()
+            .map(|(k, c)| {
+                let (p, s) = (v(c), sizes[k]);
+                match k % 5 {
+                    0 => SpatialObstacle::ball(p, s),
+                    1 => SpatialObstacle::cuboid(
+                        &Pose3::from_parts(Translation3::from(p), Rotation3::from_euler_angles(0.4, s, -0.3)),
+                        Vec3::new(s, 0.5 * s, 0.8 * s),
+                    ),
+                    2 => SpatialObstacle::capsule(p, p + Vec3::new(0.2, -0.1, s), s / 2.0),
+                    3 => SpatialObstacle::cylinder(p, p + Vec3::new(-0.1, 0.2, 0.3), s),
+                    _ => SpatialObstacle::half_space(p - Vec3::new(0.0, 0.0, 0.6), Vec3::new(s, 0.1, 1.0)),
+                }
+                .unwrap()
+            })
+            .collect();
+        let radii = [link_radius; 7];
+        let mut prox = ProximityWorkspace::new(7);
+        compute_spatial_link_clearances(&arm, &ws, &radii, &obstacles, &mut prox);
+        for link in 0..7 {
+            let (a, b) = arm.link_segment(&ws, link);
+            let mut best: Option<(usize, f64)> = None;
+            for (k, o) in obstacles.iter().enumerate() {
+                let d = o.clearance_to_capsule(link, &a, &b, link_radius).distance;
+                if best.is_none_or(|(_, e)| d < e) {
+                    best = Some((k, d));
+                }
+            }
+            let c = prox.clearances()[link];
+            let (k, d) = best.unwrap();
+            prop_assert_eq!(c.obstacle, Some(k));
+            prop_assert_eq!(c.distance.to_bits(), d.to_bits());
+        }
+    }
+}
