@@ -8,7 +8,10 @@ Robots:
 - panda: crates/models/urdf/panda.urdf, every link frame and every joint;
 - ur5, iiwa14: the bundled standard-DH tables (crates/models/src/), built
   here joint by joint as Pinocchio models (joint frame i = the previous row's
-  Tx(a) Rx(alpha), then Rz(theta0) Tz(d)), with a frame per joint and `tip`.
+  Tx(a) Rx(alpha), then Rz(theta0) Tz(d)), with a frame per joint and `tip`;
+- dual_panda: crates/models/urdf/dual_panda.urdf, a tree (a torso and two
+  arms), every link and joint frame; `joints` lists the coordinates in
+  Pinocchio's order.
 
 For 20 random states (seeded), each frame's placement (4x4, row-major) and
 its 6 x n Jacobian (rows linear then angular, row-major) in Pinocchio's three
@@ -90,7 +93,8 @@ def reference(model, names, seed):
                 entry[key] = jac.flatten().tolist()
             frames[name] = entry
         states.append({"q": q.tolist(), "frames": frames})
-    return {"nv": model.nv, "frames": names, "states": states}
+    joints = [model.names[i] for i in range(1, model.njoints)]
+    return {"nv": model.nv, "joints": joints, "frames": names, "states": states}
 
 
 def main():
@@ -102,6 +106,10 @@ def main():
         "ur5": (standard_dh(UR5), None),
         "iiwa14": (standard_dh(IIWA14), None),
     }
+    dual = pin.buildModelFromUrdf(
+        os.path.join(ROOT, "crates", "models", "urdf", "dual_panda.urdf")
+    )
+    robots["dual_panda"] = (dual, frames_of(dual))
     for seed, (name, (model, names)) in enumerate(robots.items()):
         if names is None:
             names = frames_of(model)

@@ -12,6 +12,10 @@
 //!   picked by the bounding-volume tree (what the IK step uses).
 //! - `panda/obstacle_distances_10`: each link capsule's nearest point to ten
 //!   obstacles (balls, boxes, capsules, cylinders, a half-space), sorted.
+//! - `dual_panda/forward`: placements of the 15 bodies of the dual Panda
+//!   tree (a torso and two arms).
+//! - `dual_panda/frame_jacobians`: the same and the 6×15 local
+//!   world-aligned Jacobians of both hands' flanges.
 //! - `panda/qp_self_collision`: one step of the QP planner (the thesis'
 //!   tasks under the Franka limits) with a velocity damper on every pair
 //!   of the Panda's collision capsules within 20 cm, the arm reaching
@@ -188,5 +192,38 @@ fn qp_self_collision(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, planar8, panda, collision, qp_self_collision);
+fn dual_panda(c: &mut Criterion) {
+    let tree = manip_models::dual_panda_tree();
+    let mut ws = tree.new_workspace();
+    let q: Vec<f64> = (0..tree.dof()).map(|i| 0.1 * i as f64 - 0.6).collect();
+    c.bench_function("dual_panda/forward", |b| {
+        b.iter(|| {
+            tree.update(&mut ws, black_box(&q)).unwrap();
+            black_box(ws.world_from_body()[14].translation.x)
+        });
+    });
+    let hands = [
+        tree.frame_id("left_panda_link8").unwrap(),
+        tree.frame_id("right_panda_link8").unwrap(),
+    ];
+    let mut j = [DMatrix::zeros(6, tree.dof()), DMatrix::zeros(6, tree.dof())];
+    c.bench_function("dual_panda/frame_jacobians", |b| {
+        b.iter(|| {
+            tree.update(&mut ws, black_box(&q)).unwrap();
+            for (hand, out) in hands.iter().zip(&mut j) {
+                tree.frame_jacobian(&ws, *hand, FrameReference::WorldAligned, out.as_view_mut());
+            }
+            black_box(j[1][(0, 14)])
+        });
+    });
+}
+
+criterion_group!(
+    benches,
+    planar8,
+    panda,
+    collision,
+    qp_self_collision,
+    dual_panda
+);
 criterion_main!(benches);

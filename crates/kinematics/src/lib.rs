@@ -26,6 +26,7 @@ mod sin_cos;
 mod spatial_chain;
 mod spatial_joint;
 mod spatial_obstacle;
+mod spatial_tree;
 #[cfg(feature = "urdf")]
 mod srdf;
 #[cfg(feature = "urdf")]
@@ -35,6 +36,8 @@ mod urdf_collision;
 mod urdf_input;
 #[cfg(feature = "urdf")]
 mod urdf_shapes;
+#[cfg(feature = "urdf")]
+mod urdf_spatial_tree;
 #[cfg(feature = "urdf")]
 mod urdf_tree;
 mod validate;
@@ -72,6 +75,7 @@ pub use spatial_joint::{JointKind, SpatialJoint};
 pub use spatial_obstacle::{
     SpatialObstacle, SpatialShape, compute_spatial_link_clearances, distance_to_solids,
 };
+pub use spatial_tree::{SpatialTree, TreeWorkspace};
 #[cfg(feature = "urdf")]
 pub use urdf_chain::{AttachedLink, LockedJoint, UrdfChain, UrdfInertial, UrdfOptions};
 #[doc(hidden)] // shared with manip-planning (its input checks); not part of the API

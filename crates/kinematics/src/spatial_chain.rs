@@ -251,7 +251,11 @@ impl SpatialChain {
 /// `r · Rot(axis, angle)`, with a fast path for the common z axis (every DH
 /// joint): only two columns change.
 #[inline]
-fn rotate_about(r: &Rotation3<f64>, axis: &crate::UnitVec3, angle: f64) -> Rotation3<f64> {
+pub(crate) fn rotate_about(
+    r: &Rotation3<f64>,
+    axis: &crate::UnitVec3,
+    angle: f64,
+) -> Rotation3<f64> {
     if axis.x == 0.0 && axis.y == 0.0 && axis.z == 1.0 {
         let (s, c) = crate::sin_cos(angle);
         let m = r.matrix();

@@ -84,7 +84,98 @@ pub struct UrdfChain {
     pub locked_joints: Vec<LockedJoint>,
 }
 
-fn pose_of(origin: &urdf_rs::Pose) -> Pose3 {
+/// Parses URDF text.
+pub(crate) fn read_urdf_str(text: &str) -> Result<urdf_rs::Robot, KinematicsError> {
+    check_xml_shape(text, "<string>")?;
+    urdf_rs::read_from_string(text).map_err(|e| KinematicsError::UrdfParse {
+        source_name: "<string>".to_owned(),
+        message: e.to_string(),
+    })
+}
+
+/// Reads and parses a URDF file, refusing what is not a regular file or is
+/// larger than [`MAX_URDF_BYTES`].
+pub(crate) fn read_urdf_file(path: &Path) -> Result<urdf_rs::Robot, KinematicsError> {
+    let source_name = path.display().to_string();
+    let refuse = |message: String| KinematicsError::UrdfParse {
+        source_name: source_name.clone(),
+        message,
+    };
+    let metadata = std::fs::metadata(path).map_err(|e| refuse(e.to_string()))?;
+    if !metadata.is_file() {
+        return Err(refuse("not a regular file".to_owned()));
+    }
+    if metadata.len() > MAX_URDF_BYTES as u64 {
+        return Err(refuse(format!(
+            "{} bytes, more than the {MAX_URDF_BYTES} a URDF may have",
+            metadata.len()
+        )));
+    }
+    let text = std::fs::read_to_string(path).map_err(|e| refuse(e.to_string()))?;
+    check_xml_shape(&text, &source_name)?;
+    urdf_rs::read_from_string(&text).map_err(|e| refuse(e.to_string()))
+}
+
+/// The moving joint `joint` (revolute, continuous or prismatic, not a
+/// mimic) placed at `parent_from_joint` on its parent body, with its URDF
+/// limits.
+pub(crate) fn moving_joint(
+    joint: &urdf_rs::Joint,
+    kind: JointKind,
+    parent_from_joint: Pose3,
+) -> Result<SpatialJoint, KinematicsError> {
+    if joint.mimic.is_some() {
+        return Err(KinematicsError::UnsupportedJoint {
+            joint: joint.name.clone(),
+            kind: "mimic",
+            reason: "a mimic joint couples coordinates, which chains and trees of independent joints do not represent",
+        });
+    }
+    let axis = unit_axis(joint)?;
+    let velocity = positive_or_unbounded(joint, "velocity", joint.limit.velocity)?;
+    let effort = positive_or_unbounded(joint, "effort", joint.limit.effort)?;
+    let (lower, upper) = match joint.joint_type {
+        urdf_rs::JointType::Continuous => (f64::NEG_INFINITY, f64::INFINITY),
+        _ => position_limits(joint)?,
+    };
+    Ok(SpatialJoint {
+        name: joint.name.clone(),
+        kind,
+        parent_from_joint,
+        axis,
+        limits: JointLimits {
+            lower,
+            upper,
+            velocity,
+            effort,
+        },
+    })
+}
+
+/// The kind of a moving URDF joint; `None` for a fixed one.
+///
+/// # Errors
+/// [`KinematicsError::UnsupportedJoint`] for floating, planar and spherical
+/// joints, with `reason`.
+pub(crate) fn moving_kind(
+    joint: &urdf_rs::Joint,
+    reason: &'static str,
+) -> Result<Option<JointKind>, KinematicsError> {
+    match joint.joint_type {
+        urdf_rs::JointType::Fixed => Ok(None),
+        urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => {
+            Ok(Some(JointKind::Revolute))
+        }
+        urdf_rs::JointType::Prismatic => Ok(Some(JointKind::Prismatic)),
+        _ => Err(KinematicsError::UnsupportedJoint {
+            joint: joint.name.clone(),
+            kind: joint_kind_name(&joint.joint_type),
+            reason,
+        }),
+    }
+}
+
+pub(crate) fn pose_of(origin: &urdf_rs::Pose) -> Pose3 {
     let [x, y, z] = origin.xyz.0;
     let [roll, pitch, yaw] = origin.rpy.0;
     Pose3::from_parts(
@@ -239,12 +330,7 @@ impl UrdfChain {
     /// [`KinematicsError::UrdfParse`] for text that is not URDF, and the
     /// errors of the module documentation for a tree that is not a chain.
     pub fn from_urdf_str(text: &str, options: &UrdfOptions) -> Result<UrdfChain, KinematicsError> {
-        check_xml_shape(text, "<string>")?;
-        let robot = urdf_rs::read_from_string(text).map_err(|e| KinematicsError::UrdfParse {
-            source_name: "<string>".to_owned(),
-            message: e.to_string(),
-        })?;
-        UrdfChain::from_robot(&robot, options)
+        UrdfChain::from_robot(&read_urdf_str(text)?, options)
     }
 
     /// Loads a chain from a URDF file.
@@ -256,25 +342,7 @@ impl UrdfChain {
         path: &Path,
         options: &UrdfOptions,
     ) -> Result<UrdfChain, KinematicsError> {
-        let source_name = path.display().to_string();
-        let refuse = |message: String| KinematicsError::UrdfParse {
-            source_name: source_name.clone(),
-            message,
-        };
-        let metadata = std::fs::metadata(path).map_err(|e| refuse(e.to_string()))?;
-        if !metadata.is_file() {
-            return Err(refuse("not a regular file".to_owned()));
-        }
-        if metadata.len() > MAX_URDF_BYTES as u64 {
-            return Err(refuse(format!(
-                "{} bytes, more than the {MAX_URDF_BYTES} a URDF may have",
-                metadata.len()
-            )));
-        }
-        let text = std::fs::read_to_string(path).map_err(|e| refuse(e.to_string()))?;
-        check_xml_shape(&text, &source_name)?;
-        let robot = urdf_rs::read_from_string(&text).map_err(|e| refuse(e.to_string()))?;
-        UrdfChain::from_robot(&robot, options)
+        UrdfChain::from_robot(&read_urdf_file(path)?, options)
     }
 
     /// Builds the chain from a parsed robot.
@@ -360,20 +428,10 @@ impl UrdfChain {
         for &j in &path {
             let joint = &robot.joints[j];
             let child = tree.link_index[joint.child.link.as_str()];
-            let kind = match joint.joint_type {
-                urdf_rs::JointType::Fixed => None,
-                urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => {
-                    Some(JointKind::Revolute)
-                }
-                urdf_rs::JointType::Prismatic => Some(JointKind::Prismatic),
-                _ => {
-                    return Err(KinematicsError::UnsupportedJoint {
-                        joint: joint.name.clone(),
-                        kind: joint_kind_name(&joint.joint_type),
-                        reason: "a chain has only revolute, continuous, prismatic and fixed joints; choose a base below it",
-                    });
-                }
-            };
+            let kind = moving_kind(
+                joint,
+                "a chain has only revolute, continuous, prismatic and fixed joints; choose a base below it",
+            )?;
             match kind {
                 None => {
                     pending *= pose_of(&joint.origin);
@@ -382,33 +440,7 @@ impl UrdfChain {
                     body_from_path_link.insert(child, pending);
                 }
                 Some(kind) => {
-                    if joint.mimic.is_some() {
-                        return Err(KinematicsError::UnsupportedJoint {
-                            joint: joint.name.clone(),
-                            kind: "mimic",
-                            reason: "a mimic joint couples coordinates, which a serial chain cannot represent",
-                        });
-                    }
-                    let axis = unit_axis(joint)?;
-                    let velocity = positive_or_unbounded(joint, "velocity", joint.limit.velocity)?;
-                    let effort = positive_or_unbounded(joint, "effort", joint.limit.effort)?;
-                    let (lower, upper) = match joint.joint_type {
-                        urdf_rs::JointType::Continuous => (f64::NEG_INFINITY, f64::INFINITY),
-                        _ => position_limits(joint)?,
-                    };
-                    let limits = JointLimits {
-                        lower,
-                        upper,
-                        velocity,
-                        effort,
-                    };
-                    joints.push(SpatialJoint {
-                        name: joint.name.clone(),
-                        kind,
-                        parent_from_joint: pending * pose_of(&joint.origin),
-                        axis,
-                        limits,
-                    });
+                    joints.push(moving_joint(joint, kind, pending * pose_of(&joint.origin))?);
                     pending = Pose3::identity();
                     body_of_link.insert(child, Some(joints.len() - 1));
                     body_from_path_link.insert(child, Pose3::identity());

@@ -151,3 +151,70 @@ fn frames_added_by_the_user_follow_their_parent() {
         "{missing}"
     );
 }
+
+/// The dual Panda as a tree: every link and joint frame's placement and
+/// Jacobian (three conventions) equal Pinocchio's at 20 random states, the
+/// coordinates matched by joint name.
+#[test]
+fn dual_panda_tree_frames_equal_pinocchios() {
+    let tree = manip_models::dual_panda_tree();
+    let data = reference("dual_panda");
+    let n = tree.dof();
+    assert_eq!(data["nv"].as_u64().unwrap() as usize, n);
+    // Pinocchio's coordinate k is our coordinate order[k].
+    let order: Vec<usize> = data["joints"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|name| {
+            let name = name.as_str().unwrap();
+            tree.joints().iter().position(|j| j.name == name).unwrap()
+        })
+        .collect();
+    let mut ws = tree.new_workspace();
+    let mut jacobian = DMatrix::zeros(6, n);
+    let mut checked = 0;
+    for state in data["states"].as_array().unwrap() {
+        let theirs = numbers(&state["q"]);
+        let mut q = vec![0.0; n];
+        for (k, &i) in order.iter().enumerate() {
+            q[i] = theirs[k];
+        }
+        tree.update(&mut ws, &q).unwrap();
+        for (name, frame) in state["frames"].as_object().unwrap() {
+            let id = tree
+                .frame_id(name)
+                .unwrap_or_else(|e| panic!("dual_panda: {e}"));
+            let placement = tree.frame_placement(&ws, id).to_homogeneous();
+            let rows: Vec<f64> = (0..4)
+                .flat_map(|r| (0..4).map(move |c| (r, c)))
+                .map(|(r, c)| placement[(r, c)])
+                .collect();
+            close(
+                "dual_panda",
+                &format!("{name} placement"),
+                &rows,
+                &numbers(&frame["placement"]),
+            );
+            for (key, convention) in [
+                ("local", FrameReference::Local),
+                ("local_world_aligned", FrameReference::WorldAligned),
+                ("world", FrameReference::World),
+            ] {
+                tree.frame_jacobian(&ws, id, convention, jacobian.as_view_mut());
+                let rows: Vec<f64> = (0..6)
+                    .flat_map(|r| order.iter().map(move |&c| (r, c)))
+                    .map(|(r, c)| jacobian[(r, c)])
+                    .collect();
+                close(
+                    "dual_panda",
+                    &format!("{name} {key} Jacobian"),
+                    &rows,
+                    &numbers(&frame[key]),
+                );
+            }
+            checked += 1;
+        }
+    }
+    assert!(checked >= 20 * 35, "{checked} frames checked");
+}

@@ -205,3 +205,26 @@ fn self_distances_do_not_allocate() {
     assert_eq!(allocations() - before, 0);
     assert!(found > 0);
 }
+
+/// A tree's placements and frame Jacobians allocate nothing.
+#[test]
+fn tree_queries_do_not_allocate() {
+    let tree = manip_models::dual_panda_tree();
+    let mut ws = tree.new_workspace();
+    let mut j = DMatrix::zeros(6, tree.dof());
+    let hands = [
+        tree.frame_id("left_panda_link8").unwrap(),
+        tree.frame_id("right_panda_link8").unwrap(),
+    ];
+    let mut q = vec![0.1; tree.dof()];
+    let before = allocations();
+    for k in 0..100 {
+        q[k % 15] += 0.01;
+        tree.update(&mut ws, &q).unwrap();
+        for &hand in &hands {
+            std::hint::black_box(tree.frame_placement(&ws, hand));
+            tree.frame_jacobian(&ws, hand, FrameReference::Local, j.as_view_mut());
+        }
+    }
+    assert_eq!(allocations() - before, 0);
+}

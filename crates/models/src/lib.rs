@@ -20,6 +20,7 @@
 #![warn(missing_docs)]
 
 mod catalog;
+mod dual_panda;
 mod iiwa14;
 mod panda;
 mod planar3_urdf;
@@ -28,6 +29,7 @@ mod thesis_8link;
 mod ur5;
 
 pub use catalog::{BundledArm, MODELS, ModelError, ModelInfo, load, robot};
+pub use dual_panda::{DUAL_PANDA_URDF, dual_panda_tree};
 pub use iiwa14::{iiwa14, iiwa14_chain, iiwa14_dynamics};
 pub use panda::{PANDA_SRDF, PANDA_URDF, panda, panda_chain, panda_collision, panda_dynamics};
 pub use planar3_urdf::{PLANAR3_URDF, planar3_urdf};

@@ -1,0 +1,374 @@
+//! Kinematic trees: bodies in space joined by revolute and prismatic joints,
+//! each body's parent given by index (Pinocchio's parent array), with named
+//! frames on any body.
+
+use nalgebra::Translation3;
+
+use crate::planar_chain::check_limits;
+use crate::validate::check_vector;
+use crate::{
+    Frame, FrameId, FrameParent, FrameReference, JointKind, JointLimits, KinematicsError,
+    MatrixViewMut, Pose3, SpatialJoint, Vec3,
+};
+
+/// A tree of revolute and prismatic joints in space: several arms on one
+/// torso, a hand with fingers. Coordinates are the joints' positions, one
+/// per body, in the order of [`SpatialTree::joints`].
+///
+/// Body `i` is moved by joint `i` and hangs from body `parents()[i]` (or the
+/// base, `None`), which comes before it:
+/// `world_from_body_i = world_from_parent · parent_from_joint_i · motion_i(q_i)`.
+/// A joint moves its body and every body below it, so the Jacobian of a
+/// frame on body `k` has a column for each joint on the way from the base
+/// to `k` and zeros elsewhere.
+///
+/// # Examples
+/// A torso joint carrying two one-joint arms:
+/// ```
+/// use manip_kinematics::{FrameReference, Pose3, SpatialJoint, SpatialTree, Vec3};
+/// use nalgebra::{DMatrix, Translation3, Unit, Vector3};
+/// let z = Unit::new_normalize(Vector3::z());
+/// let at = |x, y| Pose3::from_parts(Translation3::new(x, y, 0.0), Default::default());
+/// let tree = SpatialTree::new(
+///     vec![
+///         SpatialJoint::revolute("torso", Pose3::identity(), z),
+///         SpatialJoint::revolute("left", at(0.0, 0.5), z),
+///         SpatialJoint::revolute("right", at(0.0, -0.5), z),
+///     ],
+///     vec![None, Some(0), Some(0)],
+///     Pose3::identity(),
+/// )?
+/// .with_frame("left_hand", "left", at(1.0, 0.0))?;
+/// let mut ws = tree.new_workspace();
+/// tree.update(&mut ws, &[std::f64::consts::FRAC_PI_2, 0.0, 0.0])?;
+/// let hand = tree.frame_id("left_hand")?;
+/// let p = tree.frame_placement(&ws, hand).translation.vector;
+/// assert!((p - Vec3::new(-0.5, 1.0, 0.0)).norm() < 1e-15);
+/// let mut j = DMatrix::zeros(6, 3);
+/// tree.frame_jacobian(&ws, hand, FrameReference::WorldAligned, j.as_view_mut());
+/// assert_eq!(j.column(2).norm(), 0.0); // the right arm's joint does not move the left hand
+/// # Ok::<(), manip_kinematics::KinematicsError>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpatialTree {
+    joints: Vec<SpatialJoint>,
+    parents: Vec<Option<usize>>,
+    world_from_base: Pose3,
+    limits: Vec<JointLimits>,
+    frames: Vec<Frame>,
+}
+
+/// The configuration-dependent data of a [`SpatialTree`].
+#[derive(Debug, Clone)]
+pub struct TreeWorkspace {
+    world_from_body: Vec<Pose3>,
+    axes: Vec<Vec3>,
+}
+
+impl TreeWorkspace {
+    /// `world_from_body_i` of every body, after its joint's motion.
+    pub fn world_from_body(&self) -> &[Pose3] {
+        &self.world_from_body
+    }
+
+    /// Joint axes in world coordinates (unit).
+    pub fn world_axes(&self) -> &[Vec3] {
+        &self.axes
+    }
+}
+
+impl SpatialTree {
+    /// A tree from its joints (one per body), each body's parent (`None`:
+    /// the base; a parent comes before its child) and the base's placement
+    /// in the world. Every body has a frame named after its joint.
+    ///
+    /// # Errors
+    /// [`KinematicsError::NoJoints`] for no joints;
+    /// [`KinematicsError::MalformedTree`] for a parent list of another
+    /// length or a parent that does not come before its child, or two
+    /// joints of one name; a non-finite placement or a zero axis; invalid
+    /// limits.
+    pub fn new(
+        joints: Vec<SpatialJoint>,
+        parents: Vec<Option<usize>>,
+        world_from_base: Pose3,
+    ) -> Result<SpatialTree, KinematicsError> {
+        if joints.is_empty() {
+            return Err(KinematicsError::NoJoints);
+        }
+        if parents.len() != joints.len() {
+            return Err(KinematicsError::MalformedTree(format!(
+                "{} joints but {} parents: give one parent per body",
+                joints.len(),
+                parents.len()
+            )));
+        }
+        for (i, parent) in parents.iter().enumerate() {
+            if let Some(p) = parent
+                && *p >= i
+            {
+                return Err(KinematicsError::MalformedTree(format!(
+                    "body {i} (joint `{}`) hangs from body {p}, which does not come before it",
+                    joints[i].name
+                )));
+            }
+        }
+        check_placement("world_from_base", &world_from_base)?;
+        for (i, joint) in joints.iter().enumerate() {
+            check_placement("parent_from_joint", &joint.parent_from_joint)?;
+            let axis = joint.axis.into_inner();
+            if !axis.iter().all(|v| v.is_finite()) || (axis.norm() - 1.0).abs() > 1e-9 {
+                return Err(KinematicsError::ZeroAxis {
+                    joint: joint.name.clone(),
+                });
+            }
+            if joints[..i].iter().any(|j| j.name == joint.name) {
+                return Err(KinematicsError::MalformedTree(format!(
+                    "two joints are called `{}`",
+                    joint.name
+                )));
+            }
+        }
+        let limits: Vec<JointLimits> = joints.iter().map(|j| j.limits).collect();
+        check_limits(&limits, joints.len())?;
+        let frames = joints
+            .iter()
+            .enumerate()
+            .map(|(i, j)| Frame {
+                name: j.name.clone(),
+                parent: FrameParent::Body(i),
+                placement: Pose3::identity(),
+            })
+            .collect();
+        Ok(SpatialTree {
+            joints,
+            parents,
+            world_from_base,
+            limits,
+            frames,
+        })
+    }
+
+    /// Number of coordinates (one per body).
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// The joints, one per body, parents first.
+    pub fn joints(&self) -> &[SpatialJoint] {
+        &self.joints
+    }
+
+    /// Each body's parent body (`None`: the base).
+    pub fn parents(&self) -> &[Option<usize>] {
+        &self.parents
+    }
+
+    /// The joints' limits, in coordinate order.
+    pub fn joint_limits(&self) -> &[JointLimits] {
+        &self.limits
+    }
+
+    /// The base's placement in the world.
+    pub fn world_from_base(&self) -> &Pose3 {
+        &self.world_from_base
+    }
+
+    /// The bodies no other body hangs from: the tips of the branches.
+    pub fn leaves(&self) -> Vec<usize> {
+        (0..self.dof())
+            .filter(|&b| !self.parents.contains(&Some(b)))
+            .collect()
+    }
+
+    /// Whether joint `j` moves body `body`: `j` is `body` or one of the
+    /// bodies on its way to the base.
+    pub fn supports(&self, j: usize, body: usize) -> bool {
+        let mut at = Some(body);
+        while let Some(b) = at {
+            if b == j {
+                return true;
+            }
+            if b < j {
+                return false;
+            }
+            at = self.parents[b];
+        }
+        false
+    }
+
+    /// Every named frame: one per body, named after its joint; for a URDF
+    /// tree every link and fixed joint; then the ones added with
+    /// [`SpatialTree::with_frame`].
+    pub fn frames(&self) -> &[Frame] {
+        &self.frames
+    }
+
+    /// The frame called `name`.
+    ///
+    /// # Errors
+    /// [`KinematicsError::UnknownFrame`] naming the nearest frames.
+    pub fn frame_id(&self, name: &str) -> Result<FrameId, KinematicsError> {
+        self.frames
+            .iter()
+            .position(|f| f.name == name)
+            .map(FrameId)
+            .ok_or_else(|| KinematicsError::UnknownFrame {
+                name: name.to_owned(),
+                available: crate::nearest_names(
+                    name,
+                    self.frames.iter().map(|f| f.name.as_str()),
+                    5,
+                ),
+            })
+    }
+
+    /// The same tree with a frame `name` placed at `parent_from_frame` on
+    /// the frame `parent`.
+    ///
+    /// # Errors
+    /// [`KinematicsError::UnknownFrame`] for an unknown parent,
+    /// [`KinematicsError::DuplicateFrame`] for a name already taken, a
+    /// non-finite placement.
+    pub fn with_frame(
+        mut self,
+        name: &str,
+        parent: &str,
+        parent_from_frame: Pose3,
+    ) -> Result<SpatialTree, KinematicsError> {
+        check_placement("frame placement", &parent_from_frame)?;
+        if self.frames.iter().any(|f| f.name == name) {
+            return Err(KinematicsError::DuplicateFrame {
+                name: name.to_owned(),
+            });
+        }
+        let on = self.frames[self.frame_id(parent)?.0].clone();
+        self.frames.push(Frame {
+            name: name.to_owned(),
+            parent: on.parent,
+            placement: on.placement * parent_from_frame,
+        });
+        Ok(self)
+    }
+
+    /// Adds a frame unless one of that name exists.
+    #[cfg(feature = "urdf")]
+    pub(crate) fn push_frame_if_new(&mut self, frame: Frame) {
+        if !self.frames.iter().any(|f| f.name == frame.name) {
+            self.frames.push(frame);
+        }
+    }
+
+    /// Buffers for [`SpatialTree::update`].
+    pub fn new_workspace(&self) -> TreeWorkspace {
+        let n = self.dof();
+        TreeWorkspace {
+            world_from_body: vec![Pose3::identity(); n],
+            axes: vec![Vec3::z(); n],
+        }
+    }
+
+    /// Places every body for the coordinates `q` (no allocation).
+    ///
+    /// # Errors
+    /// `q` of the wrong length or not finite.
+    pub fn update(&self, ws: &mut TreeWorkspace, q: &[f64]) -> Result<(), KinematicsError> {
+        check_vector("q", q, self.dof())?;
+        for (i, joint) in self.joints.iter().enumerate() {
+            let world_from_parent = match self.parents[i] {
+                Some(p) => ws.world_from_body[p],
+                None => self.world_from_base,
+            };
+            let world_from_joint = world_from_parent * joint.parent_from_joint;
+            let axis = world_from_joint.rotation * joint.axis.into_inner();
+            ws.world_from_body[i] = match joint.kind {
+                JointKind::Revolute => Pose3::from_parts(
+                    world_from_joint.translation,
+                    crate::spatial_chain::rotate_about(
+                        &world_from_joint.rotation,
+                        &joint.axis,
+                        q[i],
+                    ),
+                ),
+                JointKind::Prismatic => Pose3::from_parts(
+                    Translation3::from(world_from_joint.translation.vector + axis * q[i]),
+                    world_from_joint.rotation,
+                ),
+            };
+            ws.axes[i] = axis;
+        }
+        Ok(())
+    }
+
+    /// The world placement of frame `id` at the configuration `ws` holds.
+    ///
+    /// # Panics
+    /// If `id` is not a frame of this tree.
+    pub fn frame_placement(&self, ws: &TreeWorkspace, id: FrameId) -> Pose3 {
+        let frame = &self.frames[id.0];
+        match frame.parent {
+            FrameParent::Base => self.world_from_base * frame.placement,
+            FrameParent::Body(b) => ws.world_from_body[b] * frame.placement,
+        }
+    }
+
+    /// Writes the `6 × dof` Jacobian of frame `id`: rows `(v, ω)`, linear
+    /// first, in `reference` axes ([`FrameReference`]); `v` is the velocity
+    /// of the frame's origin. Joints that do not move the frame's body give
+    /// zero columns.
+    ///
+    /// # Panics
+    /// If `id` is not a frame of this tree or `out` is not `6 × dof()`.
+    pub fn frame_jacobian(
+        &self,
+        ws: &TreeWorkspace,
+        id: FrameId,
+        reference: FrameReference,
+        mut out: MatrixViewMut<'_>,
+    ) {
+        let n = self.dof();
+        assert_eq!(out.shape(), (6, n), "frame Jacobian must be 6 x {n}");
+        let world_from_frame = self.frame_placement(ws, id);
+        let body = match self.frames[id.0].parent {
+            FrameParent::Base => None,
+            FrameParent::Body(b) => Some(b),
+        };
+        let p = world_from_frame.translation.vector;
+        let frame_from_world = world_from_frame.rotation.inverse();
+        for j in 0..n {
+            let (mut v, mut w) = match body {
+                Some(b) if self.supports(j, b) => self.column(ws, j, &p),
+                _ => (Vec3::zeros(), Vec3::zeros()),
+            };
+            match reference {
+                FrameReference::WorldAligned => {}
+                FrameReference::Local => {
+                    v = frame_from_world * v;
+                    w = frame_from_world * w;
+                }
+                FrameReference::World => v -= w.cross(&p),
+            }
+            for r in 0..3 {
+                out[(r, j)] = v[r];
+                out[(r + 3, j)] = w[r];
+            }
+        }
+    }
+
+    /// Linear and angular parts of column `j` for the world point `p`.
+    fn column(&self, ws: &TreeWorkspace, j: usize, p: &Vec3) -> (Vec3, Vec3) {
+        let axis = ws.axes[j];
+        match self.joints[j].kind {
+            JointKind::Revolute => {
+                let origin = ws.world_from_body[j].translation.vector;
+                (axis.cross(&(p - origin)), axis)
+            }
+            JointKind::Prismatic => (axis, Vec3::zeros()),
+        }
+    }
+}
+
+fn check_placement(what: &'static str, pose: &Pose3) -> Result<(), KinematicsError> {
+    crate::validate::check_finite(what, pose.translation.vector.as_slice())?;
+    crate::validate::check_finite(what, pose.rotation.matrix().as_slice())
+}

@@ -1,0 +1,227 @@
+//! Kinematic trees: every branch of a tree is the chain to its leaf, the
+//! Jacobians are the derivatives of the placements, and bad trees are
+//! refused naming what is wrong.
+#![cfg(feature = "urdf")]
+
+use manip_kinematics::{
+    ArmModel, FrameReference, KinematicsError, SpatialTree, UrdfChain, UrdfOptions, rotation_vector,
+};
+use nalgebra::DMatrix;
+use proptest::prelude::*;
+
+fn dual() -> SpatialTree {
+    manip_models::dual_panda_tree()
+}
+
+fn random_q(tree: &SpatialTree, seed: u64) -> Vec<f64> {
+    let mut state = seed.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+    tree.joint_limits()
+        .iter()
+        .map(|l| {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+            let (lo, hi) = (l.lower.max(-3.0), l.upper.min(3.0));
+            lo + (hi - lo) * u
+        })
+        .collect()
+}
+
+#[test]
+fn the_dual_panda_has_a_torso_and_two_arms() {
+    let tree = dual();
+    assert_eq!(tree.dof(), 15);
+    assert_eq!(tree.parents()[0], None);
+    // Both arms hang from the torso.
+    assert_eq!(tree.parents()[1], Some(0));
+    assert_eq!(tree.parents()[8], Some(0));
+    assert_eq!(tree.leaves(), vec![7, 14]);
+    assert!(tree.supports(0, 14) && !tree.supports(3, 14) && tree.supports(9, 14));
+    for name in [
+        "world_base",
+        "torso",
+        "left_mount",
+        "left_panda_link8",
+        "right_panda_link8",
+        "right_panda_joint4",
+    ] {
+        tree.frame_id(name).unwrap();
+    }
+}
+
+/// Each branch equals the chain the URDF loader makes to its leaf: the
+/// same placements of every frame on the way and the same Jacobian
+/// columns, the other branch's columns zero.
+#[test]
+fn every_branch_is_the_chain_to_its_leaf() {
+    let tree = dual();
+    let mut tws = tree.new_workspace();
+    let mut jt = DMatrix::zeros(6, tree.dof());
+    for leaf in ["left_panda_link8", "right_panda_link8"] {
+        let options = UrdfOptions {
+            tip_link: Some(leaf.to_owned()),
+            ..UrdfOptions::default()
+        };
+        let chain = UrdfChain::from_urdf_str(manip_models::DUAL_PANDA_URDF, &options)
+            .unwrap()
+            .chain;
+        let columns: Vec<usize> = chain
+            .joint_names()
+            .map(|n| tree.joints().iter().position(|j| j.name == n).unwrap())
+            .collect();
+        let manip_kinematics::FrameParent::Body(leaf_body) =
+            tree.frames()[tree.frame_id(leaf).unwrap().0].parent
+        else {
+            panic!("{leaf} is on a body");
+        };
+        let mut cws = chain.new_workspace();
+        let mut jc = DMatrix::zeros(6, chain.dof());
+        for seed in 0..20 {
+            let q = random_q(&tree, seed);
+            tree.update(&mut tws, &q).unwrap();
+            let qc: Vec<f64> = columns.iter().map(|&c| q[c]).collect();
+            chain.update(&mut cws, &qc).unwrap();
+            for frame in chain.frames() {
+                let Ok(id) = tree.frame_id(&frame.name) else {
+                    continue; // the chain's `tip`
+                };
+                // The chain holds the other branch at zero: compare the
+                // frames on the way to the leaf.
+                if let manip_kinematics::FrameParent::Body(b) = tree.frames()[id.0].parent
+                    && !tree.supports(b, leaf_body)
+                {
+                    continue;
+                }
+                let a = tree.frame_placement(&tws, id);
+                let cid = chain.frame_id(&frame.name).unwrap();
+                let b = chain.frame_placement(&cws, cid);
+                assert!(
+                    (a.to_homogeneous() - b.to_homogeneous()).amax() < 1e-12,
+                    "{leaf} {}",
+                    frame.name
+                );
+                for reference in [
+                    FrameReference::WorldAligned,
+                    FrameReference::Local,
+                    FrameReference::World,
+                ] {
+                    tree.frame_jacobian(&tws, id, reference, jt.as_view_mut());
+                    chain.frame_id_jacobian(&cws, cid, reference, jc.as_view_mut());
+                    for c in 0..tree.dof() {
+                        let expected = columns.iter().position(|&k| k == c);
+                        for r in 0..6 {
+                            let want = expected.map_or(0.0, |k| jc[(r, k)]);
+                            assert!(
+                                (jt[(r, c)] - want).abs() < 1e-12,
+                                "{leaf} {} {reference:?} ({r}, {c})",
+                                frame.name
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// The world-aligned Jacobian of any frame is the derivative of its
+    /// placement: central differences of the position and of the rotation.
+    #[test]
+    fn tree_jacobians_are_derivatives_of_the_placements(seed in any::<u64>(), pick in 0usize..1000) {
+        let tree = dual();
+        let q = random_q(&tree, seed);
+        let id = manip_kinematics::FrameId(pick % tree.frames().len());
+        let mut ws = tree.new_workspace();
+        tree.update(&mut ws, &q).unwrap();
+        let mut j = DMatrix::zeros(6, tree.dof());
+        tree.frame_jacobian(&ws, id, FrameReference::WorldAligned, j.as_view_mut());
+        let h = 1e-6;
+        for c in 0..tree.dof() {
+            let mut place = |dq: f64| {
+                let mut q2 = q.clone();
+                q2[c] += dq;
+                tree.update(&mut ws, &q2).unwrap();
+                tree.frame_placement(&ws, id)
+            };
+            let (plus, minus) = (place(h), place(-h));
+            let v = (plus.translation.vector - minus.translation.vector) / (2.0 * h);
+            let w = rotation_vector(&(plus.rotation * minus.rotation.inverse())) / (2.0 * h);
+            for r in 0..3 {
+                prop_assert!((j[(r, c)] - v[r]).abs() < 1e-6, "v ({r}, {c})");
+                prop_assert!((j[(r + 3, c)] - w[r]).abs() < 1e-6, "w ({r}, {c})");
+            }
+        }
+    }
+}
+
+fn refused(urdf: &str) -> KinematicsError {
+    SpatialTree::from_urdf_str(urdf).unwrap_err()
+}
+
+const TWO_LINKS: &str = r#"<robot name="r">
+  <link name="a"/><link name="b"/>
+  <joint name="j" type="revolute"><parent link="a"/><child link="b"/>
+    <axis xyz="0 0 1"/><limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
+</robot>"#;
+
+#[test]
+fn bad_trees_are_refused_naming_what_is_wrong() {
+    SpatialTree::from_urdf_str(TWO_LINKS).unwrap();
+    // A second root.
+    let e =
+        refused(&TWO_LINKS.replace(r#"<link name="b"/>"#, r#"<link name="b"/><link name="c"/>"#));
+    assert!(matches!(e, KinematicsError::MalformedTree(_)), "{e}");
+    // A closed loop: `b` gets a second parent.
+    let looped = TWO_LINKS.replace(
+        "</robot>",
+        r#"<link name="c"/><joint name="k" type="fixed"><parent link="a"/><child link="c"/></joint>
+        <joint name="back" type="fixed"><parent link="c"/><child link="b"/></joint></robot>"#,
+    );
+    let e = refused(&looped);
+    assert!(e.to_string().contains('b'), "{e}");
+    // Joint types a tree does not take, named.
+    for kind in ["floating", "planar"] {
+        let e = refused(&TWO_LINKS.replace(r#"type="revolute""#, &format!(r#"type="{kind}""#)));
+        assert!(
+            matches!(&e, KinematicsError::UnsupportedJoint { joint, .. } if joint == "j"),
+            "{kind}: {e}"
+        );
+    }
+    // A mimic joint.
+    let mimic = TWO_LINKS.replace(
+        "</robot>",
+        r#"<link name="c"/><joint name="m" type="revolute"><parent link="b"/><child link="c"/>
+        <axis xyz="0 0 1"/><limit lower="-1" upper="1" velocity="1" effort="1"/><mimic joint="j"/></joint></robot>"#,
+    );
+    let e = refused(&mimic);
+    assert!(
+        matches!(&e, KinematicsError::UnsupportedJoint { joint, kind: "mimic", .. } if joint == "m"),
+        "{e}"
+    );
+    // No moving joint at all.
+    let e = refused(&TWO_LINKS.replace(r#"type="revolute""#, r#"type="fixed""#));
+    assert!(matches!(e, KinematicsError::NoJoints), "{e}");
+    // An unknown frame names the nearest.
+    let e = dual().frame_id("left_panda_lnk8").unwrap_err();
+    assert!(e.to_string().contains("left_panda_link8"), "{e}");
+    // A parent list that does not come before its child.
+    let tree = dual();
+    let mut parents = tree.parents().to_vec();
+    parents[1] = Some(5);
+    let e = SpatialTree::new(tree.joints().to_vec(), parents, *tree.world_from_base()).unwrap_err();
+    assert!(matches!(e, KinematicsError::MalformedTree(_)), "{e}");
+}
+
+#[test]
+fn updating_a_tree_checks_q() {
+    let tree = dual();
+    let mut ws = tree.new_workspace();
+    assert!(tree.update(&mut ws, &[0.0; 14]).is_err());
+    let mut q = vec![0.0; 15];
+    q[3] = f64::NAN;
+    assert!(tree.update(&mut ws, &q).is_err());
+}
