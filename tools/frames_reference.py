@@ -10,8 +10,11 @@ Robots:
   here joint by joint as Pinocchio models (joint frame i = the previous row's
   Tx(a) Rx(alpha), then Rz(theta0) Tz(d)), with a frame per joint and `tip`;
 - dual_panda: crates/models/urdf/dual_panda.urdf, a tree (a torso and two
-  arms), every link and joint frame; `joints` lists the coordinates in
-  Pinocchio's order.
+  arms), every link and joint frame;
+- panda_hand: crates/models/urdf/panda_hand.urdf, the Panda with its hand
+  and two fingers (the second a mimic of the first), every link and joint
+  frame.
+`joints` lists the coordinates in Pinocchio's order (mimic joints have none).
 
 For 20 random states (seeded), each frame's placement (4x4, row-major) and
 its 6 x n Jacobian (rows linear then angular, row-major) in Pinocchio's three
@@ -93,7 +96,7 @@ def reference(model, names, seed):
                 entry[key] = jac.flatten().tolist()
             frames[name] = entry
         states.append({"q": q.tolist(), "frames": frames})
-    joints = [model.names[i] for i in range(1, model.njoints)]
+    joints = [model.names[i] for i in range(1, model.njoints) if model.joints[i].nq > 0]
     return {"nv": model.nv, "joints": joints, "frames": names, "states": states}
 
 
@@ -110,6 +113,10 @@ def main():
         os.path.join(ROOT, "crates", "models", "urdf", "dual_panda.urdf")
     )
     robots["dual_panda"] = (dual, frames_of(dual))
+    hand = pin.buildModelFromUrdf(
+        os.path.join(ROOT, "crates", "models", "urdf", "panda_hand.urdf"), mimic=True
+    )
+    robots["panda_hand"] = (hand, frames_of(hand))
     for seed, (name, (model, names)) in enumerate(robots.items()):
         if names is None:
             names = frames_of(model)

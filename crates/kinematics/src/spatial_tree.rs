@@ -54,8 +54,16 @@ pub struct SpatialTree {
     joints: Vec<SpatialJoint>,
     parents: Vec<Option<usize>>,
     world_from_base: Pose3,
-    limits: Vec<JointLimits>,
     frames: Vec<Frame>,
+    /// Each body's joint position is `scale · q[coordinate] + shift`.
+    coordinate: Vec<usize>,
+    scale: Vec<f64>,
+    shift: Vec<f64>,
+    /// The mimic relations as given, by body: `(leader, multiplier, offset)`.
+    mimics: Vec<Option<(usize, f64, f64)>>,
+    /// The independent joints (one per coordinate) and their limits.
+    independent: Vec<usize>,
+    limits: Vec<JointLimits>,
 }
 
 /// The configuration-dependent data of a [`SpatialTree`].
@@ -131,6 +139,7 @@ impl SpatialTree {
         }
         let limits: Vec<JointLimits> = joints.iter().map(|j| j.limits).collect();
         check_limits(&limits, joints.len())?;
+        let n = joints.len();
         let frames = joints
             .iter()
             .enumerate()
@@ -144,14 +153,102 @@ impl SpatialTree {
             joints,
             parents,
             world_from_base,
-            limits,
             frames,
+            coordinate: (0..n).collect(),
+            scale: vec![1.0; n],
+            shift: vec![0.0; n],
+            mimics: vec![None; n],
+            independent: (0..n).collect(),
+            limits,
         })
     }
 
-    /// Number of coordinates (one per body).
+    /// The same tree with joint `follower` mimicking joint `leader`:
+    /// `q_follower = multiplier · q_leader + offset` (a gripper's second
+    /// finger). The follower loses its coordinate; a leader may itself
+    /// mimic another joint.
+    ///
+    /// # Errors
+    /// [`KinematicsError::UnknownJoint`] for a name that is not a joint of
+    /// the tree; [`KinematicsError::MalformedTree`] for a joint that mimics
+    /// itself, a cycle of mimics, or a non-finite multiplier or offset.
+    pub fn with_mimic(
+        mut self,
+        follower: &str,
+        leader: &str,
+        multiplier: f64,
+        offset: f64,
+    ) -> Result<SpatialTree, KinematicsError> {
+        let find = |name: &str| {
+            self.joints
+                .iter()
+                .position(|j| j.name == name)
+                .ok_or_else(|| KinematicsError::UnknownJoint {
+                    name: name.to_owned(),
+                    available: self.joints.iter().map(|j| j.name.clone()).collect(),
+                })
+        };
+        let (f, l) = (find(follower)?, find(leader)?);
+        if !(multiplier.is_finite() && offset.is_finite()) {
+            return Err(KinematicsError::MalformedTree(format!(
+                "joint `{follower}` mimics `{leader}` with multiplier {multiplier} and offset {offset}: both must be finite"
+            )));
+        }
+        self.mimics[f] = Some((l, multiplier, offset));
+        self.resolve_mimics()?;
+        Ok(self)
+    }
+
+    /// Each body's coordinate, scale and shift from the mimic relations.
+    fn resolve_mimics(&mut self) -> Result<(), KinematicsError> {
+        let n = self.joints.len();
+        // Follow each body's leaders to an independent joint.
+        let mut root_of = vec![(0usize, 1.0, 0.0); n];
+        for b in 0..n {
+            let (mut at, mut scale, mut shift) = (b, 1.0, 0.0);
+            let mut path = vec![b];
+            while let Some((leader, m, o)) = self.mimics[at] {
+                // θ_at = m θ_leader + o, so θ_b = scale (m θ_leader + o) + shift.
+                shift += scale * o;
+                scale *= m;
+                at = leader;
+                if path.contains(&at) {
+                    let names: Vec<&str> = path
+                        .iter()
+                        .chain(std::iter::once(&at))
+                        .map(|&k| self.joints[k].name.as_str())
+                        .collect();
+                    return Err(KinematicsError::MalformedTree(format!(
+                        "mimic cycle: {}",
+                        names.join(" → ")
+                    )));
+                }
+                path.push(at);
+            }
+            root_of[b] = (at, scale, shift);
+        }
+        self.independent = (0..n).filter(|&b| self.mimics[b].is_none()).collect();
+        self.limits = self
+            .independent
+            .iter()
+            .map(|&b| self.joints[b].limits)
+            .collect();
+        for b in 0..n {
+            let (root, scale, shift) = root_of[b];
+            self.coordinate[b] = self
+                .independent
+                .iter()
+                .position(|&k| k == root)
+                .unwrap_or(0);
+            self.scale[b] = scale;
+            self.shift[b] = shift;
+        }
+        Ok(())
+    }
+
+    /// Number of coordinates: one per body, less the mimic joints.
     pub fn dof(&self) -> usize {
-        self.joints.len()
+        self.independent.len()
     }
 
     /// The joints, one per body, parents first.
@@ -159,12 +256,26 @@ impl SpatialTree {
         &self.joints
     }
 
+    /// The names of the coordinates, in order: the joints that mimic none.
+    pub fn coordinate_names(&self) -> impl Iterator<Item = &str> {
+        self.independent
+            .iter()
+            .map(|&b| self.joints[b].name.as_str())
+    }
+
+    /// Body `body`'s joint position is `scale · q[coordinate] + shift`:
+    /// `(coordinate, scale, shift)`, `(its own, 1, 0)` for a joint that
+    /// mimics none.
+    pub fn coordinate_of(&self, body: usize) -> (usize, f64, f64) {
+        (self.coordinate[body], self.scale[body], self.shift[body])
+    }
+
     /// Each body's parent body (`None`: the base).
     pub fn parents(&self) -> &[Option<usize>] {
         &self.parents
     }
 
-    /// The joints' limits, in coordinate order.
+    /// The independent joints' limits, in coordinate order.
     pub fn joint_limits(&self) -> &[JointLimits] {
         &self.limits
     }
@@ -176,7 +287,7 @@ impl SpatialTree {
 
     /// The bodies no other body hangs from: the tips of the branches.
     pub fn leaves(&self) -> Vec<usize> {
-        (0..self.dof())
+        (0..self.joints.len())
             .filter(|&b| !self.parents.contains(&Some(b)))
             .collect()
     }
@@ -261,7 +372,7 @@ impl SpatialTree {
 
     /// Buffers for [`SpatialTree::update`].
     pub fn new_workspace(&self) -> TreeWorkspace {
-        let n = self.dof();
+        let n = self.joints.len();
         TreeWorkspace {
             world_from_body: vec![Pose3::identity(); n],
             axes: vec![Vec3::z(); n],
@@ -275,6 +386,7 @@ impl SpatialTree {
     pub fn update(&self, ws: &mut TreeWorkspace, q: &[f64]) -> Result<(), KinematicsError> {
         check_vector("q", q, self.dof())?;
         for (i, joint) in self.joints.iter().enumerate() {
+            let position = self.scale[i] * q[self.coordinate[i]] + self.shift[i];
             let world_from_parent = match self.parents[i] {
                 Some(p) => ws.world_from_body[p],
                 None => self.world_from_base,
@@ -291,7 +403,7 @@ impl SpatialTree {
                     ),
                 ),
                 JointKind::Prismatic => Pose3::from_parts(
-                    Translation3::from(world_from_joint.translation.vector + axis * q[i]),
+                    Translation3::from(world_from_joint.translation.vector + axis * position),
                     world_from_joint.rotation,
                 ),
             };
@@ -315,7 +427,8 @@ impl SpatialTree {
     /// Writes the `6 × dof` Jacobian of frame `id`: rows `(v, ω)`, linear
     /// first, in `reference` axes ([`FrameReference`]); `v` is the velocity
     /// of the frame's origin. Joints that do not move the frame's body give
-    /// zero columns.
+    /// zero columns; a mimic joint adds its column, times its multiplier,
+    /// to its leader's.
     ///
     /// # Panics
     /// If `id` is not a frame of this tree or `out` is not `6 × dof()`.
@@ -335,10 +448,11 @@ impl SpatialTree {
         };
         let p = world_from_frame.translation.vector;
         let frame_from_world = world_from_frame.rotation.inverse();
-        for j in 0..n {
+        out.fill(0.0);
+        for j in 0..self.joints.len() {
             let (mut v, mut w) = match body {
                 Some(b) if self.supports(j, b) => self.column(ws, j, &p),
-                _ => (Vec3::zeros(), Vec3::zeros()),
+                _ => continue,
             };
             match reference {
                 FrameReference::WorldAligned => {}
@@ -348,9 +462,10 @@ impl SpatialTree {
                 }
                 FrameReference::World => v -= w.cross(&p),
             }
+            let (c, scale) = (self.coordinate[j], self.scale[j]);
             for r in 0..3 {
-                out[(r, j)] = v[r];
-                out[(r + 3, j)] = w[r];
+                out[(r, c)] += scale * v[r];
+                out[(r + 3, c)] += scale * w[r];
             }
         }
     }

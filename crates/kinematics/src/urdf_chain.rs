@@ -116,21 +116,13 @@ pub(crate) fn read_urdf_file(path: &Path) -> Result<urdf_rs::Robot, KinematicsEr
     urdf_rs::read_from_string(&text).map_err(|e| refuse(e.to_string()))
 }
 
-/// The moving joint `joint` (revolute, continuous or prismatic, not a
-/// mimic) placed at `parent_from_joint` on its parent body, with its URDF
-/// limits.
+/// The moving joint `joint` (revolute, continuous or prismatic) placed at
+/// `parent_from_joint` on its parent body, with its URDF limits.
 pub(crate) fn moving_joint(
     joint: &urdf_rs::Joint,
     kind: JointKind,
     parent_from_joint: Pose3,
 ) -> Result<SpatialJoint, KinematicsError> {
-    if joint.mimic.is_some() {
-        return Err(KinematicsError::UnsupportedJoint {
-            joint: joint.name.clone(),
-            kind: "mimic",
-            reason: "a mimic joint couples coordinates, which chains and trees of independent joints do not represent",
-        });
-    }
     let axis = unit_axis(joint)?;
     let velocity = positive_or_unbounded(joint, "velocity", joint.limit.velocity)?;
     let effort = positive_or_unbounded(joint, "effort", joint.limit.effort)?;
@@ -440,6 +432,13 @@ impl UrdfChain {
                     body_from_path_link.insert(child, pending);
                 }
                 Some(kind) => {
+                    if joint.mimic.is_some() {
+                        return Err(KinematicsError::UnsupportedJoint {
+                            joint: joint.name.clone(),
+                            kind: "mimic",
+                            reason: "a mimic joint couples coordinates, which a serial chain cannot represent; load the URDF as a SpatialTree",
+                        });
+                    }
                     joints.push(moving_joint(joint, kind, pending * pose_of(&joint.origin))?);
                     pending = Pose3::identity();
                     body_of_link.insert(child, Some(joints.len() - 1));

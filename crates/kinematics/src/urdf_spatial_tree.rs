@@ -30,13 +30,16 @@ impl SpatialTree {
     /// every revolute, continuous and prismatic joint is a body, in
     /// depth-first order from the root (children in the URDF's order);
     /// fixed joints join their links to the body above. Every link and
-    /// every joint is a frame (a joint's at its child link).
+    /// every joint is a frame (a joint's at its child link). A `<mimic>`
+    /// joint follows its leader ([`SpatialTree::with_mimic`]; multiplier 1
+    /// and offset 0 unless given) and has no coordinate of its own.
     ///
     /// # Errors
     /// [`KinematicsError::MalformedTree`] for a link defined twice, a link
-    /// with two parents (a closed loop) or two roots;
-    /// [`KinematicsError::UnsupportedJoint`] naming a floating, planar,
-    /// spherical or mimic joint; invalid limits or axes, naming the joint;
+    /// with two parents (a closed loop), two roots or a cycle of mimics;
+    /// [`KinematicsError::UnsupportedJoint`] naming a floating, planar or
+    /// spherical joint; [`KinematicsError::UnknownJoint`] for a mimic of a
+    /// joint that does not move; invalid limits or axes, naming the joint;
     /// [`KinematicsError::NoJoints`] for a URDF without moving joints.
     pub fn from_urdf_robot(robot: &urdf_rs::Robot) -> Result<SpatialTree, KinematicsError> {
         let tree = Tree::new(robot)?;
@@ -72,6 +75,18 @@ impl SpatialTree {
             }
         }
         let mut out = SpatialTree::new(joints, parents, Pose3::identity())?;
+        for joint in &robot.joints {
+            if let (Some(mimic), true) =
+                (&joint.mimic, joint.joint_type != urdf_rs::JointType::Fixed)
+            {
+                out = out.with_mimic(
+                    &joint.name,
+                    &mimic.joint,
+                    mimic.multiplier.unwrap_or(1.0),
+                    mimic.offset.unwrap_or(0.0),
+                )?;
+            }
+        }
         for frame in frames {
             out.push_frame_if_new(frame);
         }

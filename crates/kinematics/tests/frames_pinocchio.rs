@@ -157,8 +157,21 @@ fn frames_added_by_the_user_follow_their_parent() {
 /// coordinates matched by joint name.
 #[test]
 fn dual_panda_tree_frames_equal_pinocchios() {
-    let tree = manip_models::dual_panda_tree();
-    let data = reference("dual_panda");
+    compare_tree("dual_panda", &manip_models::dual_panda_tree(), 35);
+}
+
+/// The Panda with its hand: a branch per finger, the second finger a mimic
+/// of the first (Pinocchio's `mimic=True` model).
+#[test]
+fn panda_hand_tree_frames_equal_pinocchios() {
+    let tree = manip_models::panda_hand_tree();
+    assert_eq!(tree.dof(), 8);
+    assert_eq!(tree.joints().len(), 9);
+    compare_tree("panda_hand", &tree, 25);
+}
+
+fn compare_tree(robot: &str, tree: &manip_kinematics::SpatialTree, frames: usize) {
+    let data = reference(robot);
     let n = tree.dof();
     assert_eq!(data["nv"].as_u64().unwrap() as usize, n);
     // Pinocchio's coordinate k is our coordinate order[k].
@@ -168,7 +181,7 @@ fn dual_panda_tree_frames_equal_pinocchios() {
         .iter()
         .map(|name| {
             let name = name.as_str().unwrap();
-            tree.joints().iter().position(|j| j.name == name).unwrap()
+            tree.coordinate_names().position(|n| n == name).unwrap()
         })
         .collect();
     let mut ws = tree.new_workspace();
@@ -184,14 +197,14 @@ fn dual_panda_tree_frames_equal_pinocchios() {
         for (name, frame) in state["frames"].as_object().unwrap() {
             let id = tree
                 .frame_id(name)
-                .unwrap_or_else(|e| panic!("dual_panda: {e}"));
+                .unwrap_or_else(|e| panic!("{robot}: {e}"));
             let placement = tree.frame_placement(&ws, id).to_homogeneous();
             let rows: Vec<f64> = (0..4)
                 .flat_map(|r| (0..4).map(move |c| (r, c)))
                 .map(|(r, c)| placement[(r, c)])
                 .collect();
             close(
-                "dual_panda",
+                robot,
                 &format!("{name} placement"),
                 &rows,
                 &numbers(&frame["placement"]),
@@ -207,7 +220,7 @@ fn dual_panda_tree_frames_equal_pinocchios() {
                     .map(|(r, c)| jacobian[(r, c)])
                     .collect();
                 close(
-                    "dual_panda",
+                    robot,
                     &format!("{name} {key} Jacobian"),
                     &rows,
                     &numbers(&frame[key]),
@@ -216,5 +229,5 @@ fn dual_panda_tree_frames_equal_pinocchios() {
             checked += 1;
         }
     }
-    assert!(checked >= 20 * 35, "{checked} frames checked");
+    assert!(checked >= 20 * frames, "{robot}: {checked} frames checked");
 }

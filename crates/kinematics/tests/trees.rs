@@ -1,6 +1,6 @@
 //! Kinematic trees: every branch of a tree is the chain to its leaf, the
-//! Jacobians are the derivatives of the placements, and bad trees are
-//! refused naming what is wrong.
+//! Jacobians are the derivatives of the placements (with mimic joints
+//! too), and bad trees are refused naming what is wrong.
 #![cfg(feature = "urdf")]
 
 use manip_kinematics::{
@@ -68,7 +68,7 @@ fn every_branch_is_the_chain_to_its_leaf() {
             .chain;
         let columns: Vec<usize> = chain
             .joint_names()
-            .map(|n| tree.joints().iter().position(|j| j.name == n).unwrap())
+            .map(|n| tree.coordinate_names().position(|c| c == n).unwrap())
             .collect();
         let manip_kinematics::FrameParent::Body(leaf_body) =
             tree.frames()[tree.frame_id(leaf).unwrap().0].parent
@@ -131,8 +131,13 @@ proptest! {
     /// The world-aligned Jacobian of any frame is the derivative of its
     /// placement: central differences of the position and of the rotation.
     #[test]
-    fn tree_jacobians_are_derivatives_of_the_placements(seed in any::<u64>(), pick in 0usize..1000) {
-        let tree = dual();
+    fn tree_jacobians_are_derivatives_of_the_placements(
+        seed in any::<u64>(),
+        pick in 0usize..1000,
+        hand in any::<bool>(),
+    ) {
+        // The dual Panda, or the Panda with fingers (a mimic joint).
+        let tree = if hand { manip_models::panda_hand_tree() } else { dual() };
         let q = random_q(&tree, seed);
         let id = manip_kinematics::FrameId(pick % tree.frames().len());
         let mut ws = tree.new_workspace();
@@ -191,17 +196,32 @@ fn bad_trees_are_refused_naming_what_is_wrong() {
             "{kind}: {e}"
         );
     }
-    // A mimic joint.
-    let mimic = TWO_LINKS.replace(
-        "</robot>",
-        r#"<link name="c"/><joint name="m" type="revolute"><parent link="b"/><child link="c"/>
-        <axis xyz="0 0 1"/><limit lower="-1" upper="1" velocity="1" effort="1"/><mimic joint="j"/></joint></robot>"#,
-    );
-    let e = refused(&mimic);
+    // A mimic joint follows its leader and has no coordinate; a cycle of
+    // mimics and a mimic of no joint are refused.
+    let mimic = |of: &str| {
+        TWO_LINKS.replace(
+            "</robot>",
+            &format!(
+                r#"<link name="c"/><joint name="m" type="revolute"><parent link="b"/><child link="c"/>
+        <axis xyz="0 0 1"/><limit lower="-1" upper="1" velocity="1" effort="1"/><mimic joint="{of}" multiplier="2" offset="0.1"/></joint></robot>"#
+            ),
+        )
+    };
+    let tree = SpatialTree::from_urdf_str(&mimic("j")).unwrap();
+    assert_eq!((tree.dof(), tree.joints().len()), (1, 2));
+    assert_eq!(tree.coordinate_of(1), (0, 2.0, 0.1));
+    let e = refused(&mimic("nothing"));
     assert!(
-        matches!(&e, KinematicsError::UnsupportedJoint { joint, kind: "mimic", .. } if joint == "m"),
+        matches!(&e, KinematicsError::UnknownJoint { name, .. } if name == "nothing"),
         "{e}"
     );
+    let e = SpatialTree::from_urdf_str(&mimic("j"))
+        .unwrap()
+        .with_mimic("j", "m", 1.0, 0.0)
+        .unwrap_err();
+    assert!(e.to_string().contains("mimic cycle"), "{e}");
+    let e = refused(&mimic("m"));
+    assert!(e.to_string().contains("mimic cycle"), "{e}");
     // No moving joint at all.
     let e = refused(&TWO_LINKS.replace(r#"type="revolute""#, r#"type="fixed""#));
     assert!(matches!(e, KinematicsError::NoJoints), "{e}");

@@ -23,6 +23,7 @@ mod catalog;
 mod dual_panda;
 mod iiwa14;
 mod panda;
+mod panda_hand;
 mod planar3_urdf;
 mod thesis_4link;
 mod thesis_8link;
@@ -32,6 +33,7 @@ pub use catalog::{BundledArm, MODELS, ModelError, ModelInfo, load, robot};
 pub use dual_panda::{DUAL_PANDA_URDF, dual_panda_tree};
 pub use iiwa14::{iiwa14, iiwa14_chain, iiwa14_dynamics};
 pub use panda::{PANDA_SRDF, PANDA_URDF, panda, panda_chain, panda_collision, panda_dynamics};
+pub use panda_hand::{PANDA_HAND_URDF, panda_hand_tree};
 pub use planar3_urdf::{PLANAR3_URDF, planar3_urdf};
 pub use thesis_4link::{
     GearedPlanarArmData, thesis_4link, thesis_4link_data, thesis_4link_dynamics,
