@@ -1,13 +1,15 @@
 // Pinocchio timings of the tree benchmarks of `cargo bench -p manip-kinematics
-// --bench kinematics` on the same dual Panda (crates/models/urdf/dual_panda.urdf)
-// and the same configuration: `dual_panda/forward` (forwardKinematics) and
-// `dual_panda/frame_jacobians` (computeJointJacobians, updateFramePlacements and
-// both hands' LOCAL_WORLD_ALIGNED frame Jacobians). Median of 51 batches.
+// --bench kinematics` and `cargo bench -p manip-dynamics --bench dynamics` on the
+// same dual Panda (crates/models/urdf/dual_panda.urdf) and the same state:
+// `dual_panda/forward` (forwardKinematics), `dual_panda/frame_jacobians`
+// (computeJointJacobians, updateFramePlacements and both hands'
+// LOCAL_WORLD_ALIGNED frame Jacobians), `dual_panda/crba`, `dual_panda/rnea` and
+// `dual_panda/aba`. Median of 51 batches.
 //
 // Build (Pinocchio 4.1 from `pip install pin cmeel-eigen`, P = its cmeel.prefix):
 //   g++ -O3 -march=native -DNDEBUG -DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS \
 //     -DBOOST_MPL_LIMIT_LIST_SIZE=30 -DBOOST_MPL_LIMIT_VECTOR_SIZE=30 \
-//     -std=c++17 pinocchio_tree_bench.cpp -I$P/include -I$P/include/eigen3 \
+//     -DBOOST_FUSION_INVOKE_MAX_ARITY=12 -std=c++17 pinocchio_tree_bench.cpp -I$P/include -I$P/include/eigen3 \
 //     -L$P/lib -lpinocchio_default -lboost_serialization -Wl,-rpath,$P/lib \
 //     -o pinocchio_tree_bench
 // The model is the one Pinocchio's Python bindings parse from the URDF (the
@@ -20,6 +22,9 @@
 #include <pinocchio/algorithm/kinematics.hpp>
 #include <pinocchio/algorithm/jacobian.hpp>
 #include <pinocchio/algorithm/frames.hpp>
+#include <pinocchio/algorithm/crba.hpp>
+#include <pinocchio/algorithm/rnea.hpp>
+#include <pinocchio/algorithm/aba.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -61,6 +66,20 @@ int main(int argc, char** argv) {
     updateFramePlacements(model, data);
     getFrameJacobian(model, data, left, LOCAL_WORLD_ALIGNED, jl);
     getFrameJacobian(model, data, right, LOCAL_WORLD_ALIGNED, jr);
+    asm volatile("" ::: "memory");
+  }));
+  Eigen::VectorXd v(model.nv), half = Eigen::VectorXd::Constant(model.nv, 0.5);
+  for (int i = 0; i < model.nv; ++i) v[i] = 0.05 * i - 0.3;
+  std::printf("dual_panda/crba %.1f ns\n", median_ns([&] {
+    crba(model, data, q);
+    asm volatile("" ::: "memory");
+  }));
+  std::printf("dual_panda/rnea %.1f ns\n", median_ns([&] {
+    rnea(model, data, q, v, half);
+    asm volatile("" ::: "memory");
+  }));
+  std::printf("dual_panda/aba %.1f ns\n", median_ns([&] {
+    aba(model, data, q, v, half);
     asm volatile("" ::: "memory");
   }));
   return 0;

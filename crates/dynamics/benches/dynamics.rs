@@ -9,6 +9,10 @@
 //!   geared 4-link model (`H_eff q̈ = D diag(n) u − h`).
 //! - `planar8/crba`: CRBA on the thesis 8-link arm as a chain of z-axis
 //!   joints, links as uniform rods of 1 kg/m (the thesis gives no masses).
+//! - `dual_panda/crba`, `dual_panda/rnea`, `dual_panda/aba`: the bundled
+//!   dual Panda tree (a torso and two arms, 15 joints) at
+//!   `q_i = 0.1 i − 0.6`, `q̇_i = 0.05 i − 0.3`, `q̈_i = τ_i = 0.5`
+//!   (`tools/pinocchio_tree_bench.cpp` times Pinocchio on the same).
 #![allow(missing_docs)]
 
 use std::hint::black_box;
@@ -120,5 +124,30 @@ fn planar8(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, panda, planar4, planar8);
+fn dual_panda(c: &mut Criterion) {
+    let model = manip_dynamics::TreeDynamics::from_urdf_str(manip_models::DUAL_PANDA_URDF).unwrap();
+    let mut ws = model.new_workspace();
+    let q: Vec<f64> = (0..15).map(|i| 0.1 * f64::from(i) - 0.6).collect();
+    let dq: Vec<f64> = (0..15).map(|i| 0.05 * f64::from(i) - 0.3).collect();
+    let half = vec![0.5; 15];
+    c.bench_function("dual_panda/crba", |b| {
+        b.iter(|| model.crba(&mut ws, black_box(&q)).unwrap());
+    });
+    c.bench_function("dual_panda/rnea", |b| {
+        b.iter(|| {
+            model
+                .rnea(&mut ws, black_box(&q), black_box(&dq), black_box(&half))
+                .unwrap();
+        });
+    });
+    c.bench_function("dual_panda/aba", |b| {
+        b.iter(|| {
+            model
+                .aba(&mut ws, black_box(&q), black_box(&dq), black_box(&half))
+                .unwrap();
+        });
+    });
+}
+
+criterion_group!(benches, panda, planar4, planar8, dual_panda);
 criterion_main!(benches);

@@ -43,6 +43,7 @@ mod linear_solve;
 mod rnea;
 mod spatial_algebra;
 mod spatial_dynamics;
+mod tree_dynamics;
 
 pub use arm_dynamics::{ArmDynamics, GearedPlanarListing};
 pub use body_inertia::BodyInertia;
@@ -52,3 +53,4 @@ pub use geared_planar::{GearedPlanarModel, GearedPlanarWorkspace, Plant};
 pub use integrators::Integrator;
 pub use linear_solve::cholesky_solve_in_place;
 pub use spatial_dynamics::{STANDARD_GRAVITY, SpatialDynamics, SpatialDynamicsWorkspace};
+pub use tree_dynamics::{TreeDynamics, TreeDynamicsWorkspace};

@@ -36,3 +36,22 @@ fn spatial_algorithms_do_not_allocate() {
     }
     assert_eq!(allocations() - before, 0);
 }
+
+#[test]
+fn tree_algorithms_do_not_allocate() {
+    let model = manip_dynamics::TreeDynamics::from_urdf_str(manip_models::DUAL_PANDA_URDF).unwrap();
+    let mut ws = model.new_workspace();
+    let q: Vec<f64> = (0..15).map(|i| 0.1 * f64::from(i) - 0.6).collect();
+    let dq: Vec<f64> = (0..15).map(|i| 0.05 * f64::from(i) - 0.3).collect();
+    let ddq = vec![0.5; 15];
+    let tau = vec![1.0; 15];
+    let before = allocations();
+    for _ in 0..10 {
+        model.crba(&mut ws, &q).unwrap();
+        model.rnea(&mut ws, &q, &dq, &ddq).unwrap();
+        model.gravity_torque(&mut ws, &q).unwrap();
+        model.coriolis_matrix(&mut ws, &q, &dq).unwrap();
+        model.aba(&mut ws, &q, &dq, &tau).unwrap();
+    }
+    assert_eq!(allocations() - before, 0);
+}

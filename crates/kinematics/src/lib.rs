@@ -82,6 +82,8 @@ pub use urdf_chain::{AttachedLink, LockedJoint, UrdfChain, UrdfInertial, UrdfOpt
 pub use urdf_collision::{UrdfCollision, UrdfGeometry};
 #[cfg(feature = "urdf")]
 pub use urdf_input::{MAX_URDF_BYTES, MAX_URDF_DEPTH};
+#[cfg(feature = "urdf")]
+pub use urdf_spatial_tree::urdf_link_inertials;
 pub use validate::all_finite;
 
 /// Re-exported so users can name the matrix views of the Jacobian methods.

@@ -268,7 +268,7 @@ fn joint_transform(joint: &urdf_rs::Joint, q: f64) -> Result<Pose3, KinematicsEr
     })
 }
 
-fn inertial_of(link: &urdf_rs::Link) -> Option<UrdfInertial> {
+pub(crate) fn inertial_of(link: &urdf_rs::Link) -> Option<UrdfInertial> {
     let i = &link.inertial.inertia;
     let mass = link.inertial.mass.value;
     let all_zero = mass == 0.0

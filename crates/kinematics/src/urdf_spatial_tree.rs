@@ -3,9 +3,26 @@
 
 use std::path::Path;
 
-use crate::urdf_chain::{moving_joint, moving_kind, pose_of, read_urdf_file, read_urdf_str};
+use crate::urdf_chain::{
+    inertial_of, moving_joint, moving_kind, pose_of, read_urdf_file, read_urdf_str,
+};
 use crate::urdf_tree::Tree;
-use crate::{Frame, FrameParent, KinematicsError, Pose3, SpatialTree};
+use crate::{Frame, FrameParent, KinematicsError, Pose3, SpatialTree, UrdfInertial};
+
+/// The `<inertial>` of every URDF link that has one, by link name, in the
+/// file's order: with [`SpatialTree::frame_id`] of the link, what a tree's
+/// rigid-body model is made of.
+///
+/// # Errors
+/// [`KinematicsError::UrdfParse`] for text that is not URDF.
+pub fn urdf_link_inertials(text: &str) -> Result<Vec<(String, UrdfInertial)>, KinematicsError> {
+    let robot = read_urdf_str(text)?;
+    Ok(robot
+        .links
+        .iter()
+        .filter_map(|l| inertial_of(l).map(|i| (l.name.clone(), i)))
+        .collect())
+}
 
 impl SpatialTree {
     /// The tree of a URDF text (see [`SpatialTree::from_urdf_robot`]).

@@ -1,0 +1,170 @@
+//! Tree dynamics: the dual Panda's H, C, g, RNEA and ABA equal Pinocchio's
+//! at 20 random states (`tools/tree_dynamics_reference.py` made
+//! `tests/data/dynamics/dual_panda.json`), a tree that is a chain gives the
+//! chain's dynamics, and ABA inverts RNEA.
+
+use manip_dynamics::{SpatialDynamics, TreeDynamics};
+
+fn reference() -> serde_json::Value {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../tests/data/dynamics/dual_panda.json");
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+fn numbers(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
+/// `|a − b| ≤ 1e-9 (1 + |b|)` entry by entry.
+fn close(what: &str, ours: &[f64], theirs: &[f64]) {
+    assert_eq!(ours.len(), theirs.len(), "{what}");
+    for (k, (a, b)) in ours.iter().zip(theirs).enumerate() {
+        assert!(
+            (a - b).abs() <= 1e-9 * (1.0 + b.abs()),
+            "{what}[{k}]: {a} vs Pinocchio {b}"
+        );
+    }
+}
+
+#[test]
+fn dual_panda_dynamics_equal_pinocchios() {
+    let model = TreeDynamics::from_urdf_str(manip_models::DUAL_PANDA_URDF).unwrap();
+    let data = reference();
+    let n = model.dof();
+    assert_eq!(data["nv"].as_u64().unwrap() as usize, n);
+    // Pinocchio's coordinate k is ours order[k].
+    let order: Vec<usize> = data["joints"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|j| {
+            let name = j.as_str().unwrap();
+            model
+                .tree()
+                .coordinate_names()
+                .position(|c| c == name)
+                .unwrap()
+        })
+        .collect();
+    let ours = |v: &[f64]| {
+        let mut out = vec![0.0; n];
+        for (k, &i) in order.iter().enumerate() {
+            out[i] = v[k];
+        }
+        out
+    };
+    let theirs = |v: &[f64]| order.iter().map(|&i| v[i]).collect::<Vec<f64>>();
+    let matrix = |m: &nalgebra::DMatrix<f64>| {
+        let mut out = Vec::with_capacity(n * n);
+        for &r in &order {
+            for &c in &order {
+                out.push(m[(r, c)]);
+            }
+        }
+        out
+    };
+    let mut ws = model.new_workspace();
+    for (k, state) in data["states"].as_array().unwrap().iter().enumerate() {
+        let q = ours(&numbers(&state["q"]));
+        let dq = ours(&numbers(&state["dq"]));
+        let ddq = ours(&numbers(&state["ddq"]));
+        let tau = ours(&numbers(&state["tau"]));
+        model.crba(&mut ws, &q).unwrap();
+        close(
+            &format!("state {k} H"),
+            &matrix(&ws.mass_matrix),
+            &numbers(&state["mass_matrix"]),
+        );
+        model.coriolis_matrix(&mut ws, &q, &dq).unwrap();
+        close(
+            &format!("state {k} C"),
+            &matrix(&ws.coriolis),
+            &numbers(&state["coriolis"]),
+        );
+        model.gravity_torque(&mut ws, &q).unwrap();
+        close(
+            &format!("state {k} g"),
+            &theirs(&ws.gravity),
+            &numbers(&state["gravity"]),
+        );
+        model.rnea(&mut ws, &q, &dq, &ddq).unwrap();
+        close(
+            &format!("state {k} RNEA"),
+            &theirs(&ws.tau),
+            &numbers(&state["rnea"]),
+        );
+        model.aba(&mut ws, &q, &dq, &tau).unwrap();
+        close(
+            &format!("state {k} ABA"),
+            &theirs(&ws.ddq),
+            &numbers(&state["aba"]),
+        );
+    }
+}
+
+/// A tree without branches is a chain: the same H, C, g, τ and q̈ as the
+/// chain model of the same URDF.
+#[test]
+fn a_tree_that_is_a_chain_has_the_chains_dynamics() {
+    let tree = TreeDynamics::from_urdf_str(manip_models::PANDA_URDF).unwrap();
+    let chain = SpatialDynamics::from_urdf(
+        &manip_kinematics::UrdfChain::from_urdf_str(manip_models::PANDA_URDF, &Default::default())
+            .unwrap(),
+    )
+    .unwrap();
+    let (mut tw, mut cw) = (tree.new_workspace(), chain.new_workspace());
+    let q = [0.3, -0.7, 0.2, -2.1, 0.5, 1.7, -0.4];
+    let dq = [0.4, -0.3, 1.1, 0.2, -0.8, 0.6, 1.5];
+    let ddq = [1.0, -2.0, 0.5, 0.3, -1.2, 2.2, -0.7];
+    let near = |a: &[f64], b: &[f64], what: &str| {
+        for (x, y) in a.iter().zip(b) {
+            assert!((x - y).abs() <= 1e-12 * (1.0 + y.abs()), "{what}: {x} {y}");
+        }
+    };
+    tree.crba(&mut tw, &q).unwrap();
+    chain.crba(&mut cw, &q).unwrap();
+    near(tw.mass_matrix.as_slice(), cw.mass_matrix.as_slice(), "H");
+    tree.coriolis_matrix(&mut tw, &q, &dq).unwrap();
+    chain.coriolis_matrix(&mut cw, &q, &dq).unwrap();
+    near(tw.coriolis.as_slice(), cw.coriolis.as_slice(), "C");
+    tree.gravity_torque(&mut tw, &q).unwrap();
+    chain.gravity_torque(&mut cw, &q).unwrap();
+    near(&tw.gravity, &cw.gravity, "g");
+    tree.rnea(&mut tw, &q, &dq, &ddq).unwrap();
+    chain.rnea(&mut cw, &q, &dq, &ddq).unwrap();
+    near(&tw.tau, &cw.tau, "tau");
+    let tau = tw.tau.clone();
+    tree.aba(&mut tw, &q, &dq, &tau).unwrap();
+    near(&tw.ddq, &ddq, "ABA of RNEA");
+}
+
+/// `C q̇ + g` is RNEA without acceleration, and ABA inverts RNEA, on the
+/// dual Panda.
+#[test]
+fn the_tree_algorithms_agree_with_each_other() {
+    let model = TreeDynamics::from_urdf_str(manip_models::DUAL_PANDA_URDF).unwrap();
+    let mut ws = model.new_workspace();
+    let q: Vec<f64> = (0..15).map(|i| 0.2 * f64::from(i) - 1.3).collect();
+    let dq: Vec<f64> = (0..15).map(|i| (0.7 * f64::from(i)).sin()).collect();
+    let ddq: Vec<f64> = (0..15).map(|i| (1.3 * f64::from(i)).cos()).collect();
+    model.rnea(&mut ws, &q, &dq, &[0.0; 15]).unwrap();
+    let bias = ws.tau.clone();
+    model.coriolis_matrix(&mut ws, &q, &dq).unwrap();
+    model.gravity_torque(&mut ws, &q).unwrap();
+    for i in 0..15 {
+        let c_dq: f64 = (0..15).map(|j| ws.coriolis[(i, j)] * dq[j]).sum();
+        assert!((c_dq + ws.gravity[i] - bias[i]).abs() < 1e-10, "{i}");
+    }
+    model.rnea(&mut ws, &q, &dq, &ddq).unwrap();
+    let tau = ws.tau.clone();
+    model.aba(&mut ws, &q, &dq, &tau).unwrap();
+    for i in 0..15 {
+        assert!((ws.ddq[i] - ddq[i]).abs() < 1e-9, "{i}");
+    }
+    // A tree with a mimic joint is refused.
+    assert!(TreeDynamics::from_urdf_str(manip_models::PANDA_HAND_URDF).is_err());
+}
