@@ -2,9 +2,9 @@
 
 use std::path::Path;
 
-use manip_dynamics::{SpatialDynamics, skew_symmetry_residual};
+use manip_dynamics::{SpatialDynamics, TreeDynamics, skew_symmetry_residual};
 use manip_kinematics::nalgebra::DMatrix;
-use manip_kinematics::{FrameReference, Pose3, UrdfChain, UrdfOptions, Vec3};
+use manip_kinematics::{FrameReference, Pose3, SpatialTree, UrdfChain, UrdfOptions, Vec3};
 use serde_json::{Value, json};
 
 use crate::Failure;
@@ -77,8 +77,17 @@ fn homogeneous(pose: &Pose3) -> Value {
     }))
 }
 
-/// Evaluates everything and returns the JSON object.
+/// Evaluates everything and returns the JSON object: of the chain from
+/// the base to the tip, or without `--base` and `--tip` on a URDF with
+/// several leaves, of the whole tree.
 pub fn eval(request: &EvalRequest<'_>) -> Result<Value, Failure> {
+    if request.base.is_none() && request.tip.is_none() {
+        let tree =
+            SpatialTree::from_urdf_file(request.urdf).map_err(|e| bad_input(e.to_string()))?;
+        if tree.leaves().len() > 1 {
+            return eval_tree(request, tree);
+        }
+    }
     let options = UrdfOptions {
         base_link: request.base.clone(),
         tip_link: request.tip.clone(),
@@ -186,6 +195,115 @@ pub fn eval(request: &EvalRequest<'_>) -> Result<Value, Failure> {
         "rnea_torque": tau,
         "forward_dynamics": forward,
         "skew_symmetry_residual": skew,
+        "frames": frames,
+    }))
+}
+
+/// The whole tree: every coordinate (in `joint_names` order), every body's
+/// placement, H, C, g, C q̇ + g, RNEA and forward dynamics; the chain-only
+/// keys (`tip_link`, `tip_placement`, `tip_jacobian`,
+/// `skew_symmetry_residual`) are null, and `leaves` names the joints at the
+/// branches' ends.
+fn eval_tree(request: &EvalRequest<'_>, tree: SpatialTree) -> Result<Value, Failure> {
+    let text = std::fs::read_to_string(request.urdf)
+        .map_err(|e| bad_input(format!("{}: {e}", request.urdf.display())))?;
+    let model = TreeDynamics::from_urdf_str(&text).map_err(|e| bad_input(e.to_string()))?;
+    let names: Vec<String> = tree.coordinate_names().map(str::to_owned).collect();
+    let n = names.len();
+    let q = parse_vector("q", request.q, n, &names)?;
+    let zeros = vec![0.0; n];
+    let dq = match request.dq {
+        Some(text) => parse_vector("dq", text, n, &names)?,
+        None => zeros.clone(),
+    };
+    let ddq = match request.ddq {
+        Some(text) => parse_vector("ddq", text, n, &names)?,
+        None => zeros.clone(),
+    };
+    let gravity = match request.gravity {
+        Some(text) => Vec3::from_column_slice(&parse_vector("gravity", text, 3, &[])?),
+        None => manip_dynamics::STANDARD_GRAVITY,
+    };
+    let model = model
+        .with_gravity(gravity)
+        .map_err(|e| bad_input(e.to_string()))?;
+    let failed = |e: manip_dynamics::DynamicsError| Failure {
+        code: 1,
+        message: e.to_string(),
+    };
+    let mut ws = model.new_workspace();
+    model.crba(&mut ws, &q).map_err(failed)?;
+    let placements: Vec<Value> = ws
+        .kinematics
+        .world_from_body()
+        .iter()
+        .map(homogeneous)
+        .collect();
+    let mass_matrix = ws.mass_matrix.clone();
+    model.coriolis_matrix(&mut ws, &q, &dq).map_err(failed)?;
+    let coriolis = ws.coriolis.clone();
+    model.gravity_torque(&mut ws, &q).map_err(failed)?;
+    let gravity_torque = ws.gravity.clone();
+    model.rnea(&mut ws, &q, &dq, &zeros).map_err(failed)?;
+    let nonlinear = ws.tau.clone();
+    model.rnea(&mut ws, &q, &dq, &ddq).map_err(failed)?;
+    let tau = ws.tau.clone();
+    model.aba(&mut ws, &q, &dq, &tau).map_err(failed)?;
+    let forward = ws.ddq.clone();
+    let mut frames = serde_json::Map::new();
+    let mut j = DMatrix::zeros(6, n);
+    for name in request.frames.iter().flat_map(|f| f.split(',')) {
+        let name = name.trim();
+        if name.is_empty() {
+            continue;
+        }
+        let id = tree
+            .frame_id(name)
+            .map_err(|e| bad_input(format!("--frames: {e}")))?;
+        tree.frame_jacobian(
+            &ws.kinematics,
+            id,
+            FrameReference::WorldAligned,
+            j.as_view_mut(),
+        );
+        frames.insert(
+            name.to_owned(),
+            json!({
+                "placement": homogeneous(&tree.frame_placement(&ws.kinematics, id)),
+                "jacobian": matrix_rows(&j),
+            }),
+        );
+    }
+    let root = tree
+        .frames()
+        .iter()
+        .find(|f| f.parent == manip_kinematics::FrameParent::Base)
+        .map(|f| f.name.clone());
+    let leaves: Vec<&str> = tree
+        .leaves()
+        .into_iter()
+        .map(|b| tree.joints()[b].name.as_str())
+        .collect();
+    Ok(json!({
+        "base_link": root,
+        "tip_link": null,
+        "leaves": leaves,
+        "joint_names": names,
+        "locked_joints": [],
+        "q": q,
+        "dq": dq,
+        "ddq": ddq,
+        "gravity": [gravity.x, gravity.y, gravity.z],
+        "joint_placements": placements,
+        "tip_placement": null,
+        "tip_jacobian": null,
+        "mass_matrix": matrix_rows(&mass_matrix),
+        "coriolis_matrix": matrix_rows(&coriolis),
+        "gravity_torque": gravity_torque,
+        "nonlinear_effects": nonlinear,
+        "rnea_torque": tau,
+        "forward_dynamics": forward,
+        "skew_symmetry_residual": null,
         "frames": frames,
     }))
 }

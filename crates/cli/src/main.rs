@@ -72,7 +72,10 @@ enum Command {
     /// JSON object: joint and tip placements, the tip Jacobian (6 x n, linear
     /// rows first, world-aligned axes at the tip origin), H, C, g, C dq + g,
     /// the RNEA torque for (q, dq, ddq) and the forward dynamics of that
-    /// torque (which gives back ddq).
+    /// torque (which gives back ddq). Without --base and --tip, a URDF with
+    /// several leaves is evaluated as a whole tree: every moving joint a
+    /// coordinate, in the order of "joint_names" (depth first from the root,
+    /// a link's children in the file's order), the tip keys null.
     Eval {
         /// The URDF file.
         #[arg(long)]
@@ -80,10 +83,12 @@ enum Command {
         /// The chain's base link (default: the tree's root).
         #[arg(long)]
         base: Option<String>,
-        /// The chain's tip link (default: the only leaf below the base).
+        /// The chain's tip link (default: the only leaf below the base; with
+        /// several leaves and no --base, the whole tree).
         #[arg(long)]
         tip: Option<String>,
-        /// Joint positions, comma-separated, base to tip (rad or m).
+        /// Joint positions, comma-separated, base to tip, or for a tree in the
+        /// order of "joint_names" (rad or m).
         #[arg(long, allow_hyphen_values = true)]
         q: String,
         /// Joint velocities (default: zeros).

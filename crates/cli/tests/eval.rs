@@ -182,3 +182,95 @@ fn eval_reports_the_frames_asked_for() {
         "{message}"
     );
 }
+
+/// Without `--tip`, a URDF with several leaves is evaluated as a whole
+/// tree; with the right arm at zero, its torso-and-left-arm block is the
+/// chain to the left hand (which holds the right arm at zero).
+#[test]
+fn eval_of_a_tree_is_the_whole_tree() {
+    let urdf = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../models/urdf/dual_panda.urdf"
+    );
+    let q = "0.3,0.1,-0.4,0.2,-1.8,0.3,1.2,0.5,0,0,0,0,0,0,0";
+    let dq = "0.2,0.5,-0.3,0.1,0.4,-0.2,0.3,0.6,0,0,0,0,0,0,0";
+    let out = manip(&[
+        "eval",
+        "--urdf",
+        urdf,
+        "--q",
+        q,
+        "--dq",
+        dq,
+        "--ddq",
+        q,
+        "--frames",
+        "right_panda_link8",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let tree: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let names = tree["joint_names"].as_array().unwrap();
+    assert_eq!(names.len(), 15);
+    assert_eq!(names[0], "torso_joint");
+    assert!(tree["tip_link"].is_null() && tree["tip_jacobian"].is_null());
+    assert_eq!(tree["leaves"].as_array().unwrap().len(), 2);
+    let h = rows(&tree["mass_matrix"]);
+    // The arms do not couple; H is symmetric.
+    for i in 1..8 {
+        for j in 8..15 {
+            assert_eq!(h[i][j], 0.0);
+        }
+    }
+    for i in 0..15 {
+        for j in 0..15 {
+            assert_eq!(h[i][j], h[j][i]);
+        }
+    }
+    // Forward dynamics of the RNEA torque gives back ddq.
+    let ddq: Vec<f64> = q.split(',').map(|x| x.parse().unwrap()).collect();
+    for (a, b) in vector(&tree["forward_dynamics"]).iter().zip(&ddq) {
+        assert!((a - b).abs() < 1e-9, "{a} {b}");
+    }
+    let jacobian = rows(&tree["frames"]["right_panda_link8"]["jacobian"]);
+    assert_eq!((jacobian.len(), jacobian[0].len()), (6, 15));
+    assert!(jacobian.iter().all(|r| r[1..8].iter().all(|x| *x == 0.0)));
+    // The chain to the left hand.
+    let left_q = "0.3,0.1,-0.4,0.2,-1.8,0.3,1.2,0.5";
+    let left_dq = "0.2,0.5,-0.3,0.1,0.4,-0.2,0.3,0.6";
+    let out = manip(&[
+        "eval",
+        "--urdf",
+        urdf,
+        "--tip",
+        "left_panda_link8",
+        "--q",
+        left_q,
+        "--dq",
+        left_dq,
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let chain: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let hc = rows(&chain["mass_matrix"]);
+    let gc = vector(&chain["gravity_torque"]);
+    let gt = vector(&tree["gravity_torque"]);
+    for i in 0..8 {
+        assert!(
+            (gc[i] - gt[i]).abs() <= 1e-12 * (1.0 + gc[i].abs()),
+            "g {i}"
+        );
+        for j in 0..8 {
+            assert!(
+                (hc[i][j] - h[i][j]).abs() <= 1e-12 * (1.0 + hc[i][j].abs()),
+                "H {i} {j}"
+            );
+        }
+    }
+}
