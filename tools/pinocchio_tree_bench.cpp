@@ -16,7 +16,9 @@
 // pip wheel ships no urdfdom headers for the C++ parser), saved in binary:
 //   python3 -c "import pinocchio as pin; \
 //     pin.buildModelFromUrdf('crates/models/urdf/dual_panda.urdf').saveToBinary('dual_panda.bin')"
-//   ./pinocchio_tree_bench dual_panda.bin
+//   ./pinocchio_tree_bench dual_panda.bin [panda.bin]
+// (panda.bin the same of crates/models/urdf/panda.urdf, for
+// `panda/frame_jacobian_tcp`).
 #include <pinocchio/serialization.hpp>
 #include <pinocchio/multibody.hpp>
 #include <pinocchio/algorithm/kinematics.hpp>
@@ -82,5 +84,24 @@ int main(int argc, char** argv) {
     aba(model, data, q, v, half);
     asm volatile("" ::: "memory");
   }));
+  // panda/frame_jacobian_tcp: the Panda of panda.urdf (argv[2], saved as
+  // above) with a TCP 0.1034 m beyond the flange, turned -45 deg about it.
+  if (argc > 2) {
+    Model panda;
+    panda.loadFromBinary(argv[2]);
+    const auto flange = panda.getFrameId("panda_link8");
+    const SE3 tool(Eigen::AngleAxisd(-M_PI / 4, Eigen::Vector3d::UnitZ()).toRotationMatrix(),
+                   Eigen::Vector3d(0, 0, 0.1034));
+    const auto tcp = panda.addFrame(Frame("tcp", panda.frames[flange].parentJoint, flange,
+                                          panda.frames[flange].placement * tool, OP_FRAME));
+    Data pd(panda);
+    Eigen::VectorXd pq(7);
+    pq << 0.1, -0.4, 0.3, -2.0, 0.2, 1.6, 0.7;
+    Data::Matrix6x jt = Data::Matrix6x::Zero(6, 7);
+    std::printf("panda/frame_jacobian_tcp %.1f ns\n", median_ns([&] {
+      computeFrameJacobian(panda, pd, pq, tcp, LOCAL_WORLD_ALIGNED, jt);
+      asm volatile("" ::: "memory");
+    }));
+  }
   return 0;
 }

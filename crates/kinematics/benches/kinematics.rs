@@ -5,6 +5,9 @@
 //! - `planar8/closest_points`: per-link clearances to two obstacle points, sorted.
 //! - `panda/forward`: forward kinematics of the Panda (7 joints + flange).
 //! - `panda/frame_jacobian`: forward kinematics + 6×7 flange Jacobian (world aligned).
+//! - `panda/frame_jacobian_tcp`: the same for a frame that is not the tip:
+//!   a tool centre point 0.1034 m beyond the flange, turned −45° (Franka's
+//!   hand TCP), by name.
 //! - `panda/self_distances`: signed distance and witness points of every
 //!   checked pair of the Panda's collision capsules (URDF shapes, SRDF
 //!   pairs), forward kinematics included.
@@ -60,7 +63,17 @@ fn planar8(c: &mut Criterion) {
 }
 
 fn panda(c: &mut Criterion) {
-    let arm = manip_models::panda_chain();
+    let arm = manip_models::panda_chain()
+        .with_frame(
+            "tcp",
+            "tip",
+            manip_kinematics::Pose3::from_parts(
+                nalgebra::Translation3::new(0.0, 0.0, 0.1034),
+                nalgebra::Rotation3::from_euler_angles(0.0, 0.0, -std::f64::consts::FRAC_PI_4),
+            ),
+        )
+        .unwrap();
+    let tcp = arm.frame_id("tcp").unwrap();
     let mut ws = arm.new_workspace();
     let q = [0.1, -0.4, 0.3, -2.0, 0.2, 1.6, 0.7];
     c.bench_function("panda/forward", |b| {
@@ -74,6 +87,13 @@ fn panda(c: &mut Criterion) {
         b.iter(|| {
             arm.update(&mut ws, black_box(&q)).unwrap();
             arm.tip_jacobian(&ws, FrameReference::WorldAligned, j.as_view_mut());
+            black_box(j[(0, 0)])
+        });
+    });
+    c.bench_function("panda/frame_jacobian_tcp", |b| {
+        b.iter(|| {
+            arm.update(&mut ws, black_box(&q)).unwrap();
+            arm.frame_id_jacobian(&ws, tcp, FrameReference::WorldAligned, j.as_view_mut());
             black_box(j[(0, 0)])
         });
     });

@@ -385,14 +385,24 @@ impl SpatialTree {
     /// `q` of the wrong length or not finite.
     pub fn update(&self, ws: &mut TreeWorkspace, q: &[f64]) -> Result<(), KinematicsError> {
         check_vector("q", q, self.dof())?;
+        let plain = self.independent.len() == self.joints.len();
         for (i, joint) in self.joints.iter().enumerate() {
-            let position = self.scale[i] * q[self.coordinate[i]] + self.shift[i];
+            let position = if plain {
+                q[i]
+            } else {
+                self.scale[i] * q[self.coordinate[i]] + self.shift[i]
+            };
             let world_from_parent = match self.parents[i] {
                 Some(p) => ws.world_from_body[p],
                 None => self.world_from_base,
             };
             let world_from_joint = world_from_parent * joint.parent_from_joint;
-            let axis = world_from_joint.rotation * joint.axis.into_inner();
+            let a = joint.axis.into_inner();
+            let axis = if a.x == 0.0 && a.y == 0.0 && a.z == 1.0 {
+                world_from_joint.rotation.matrix().column(2).into_owned()
+            } else {
+                world_from_joint.rotation * a
+            };
             ws.world_from_body[i] = match joint.kind {
                 JointKind::Revolute => Pose3::from_parts(
                     world_from_joint.translation,
@@ -448,10 +458,14 @@ impl SpatialTree {
         };
         let p = world_from_frame.translation.vector;
         let frame_from_world = world_from_frame.rotation.inverse();
-        out.fill(0.0);
+        let plain = self.independent.len() == self.joints.len();
+        if !plain {
+            out.fill(0.0);
+        }
         for j in 0..self.joints.len() {
             let (mut v, mut w) = match body {
                 Some(b) if self.supports(j, b) => self.column(ws, j, &p),
+                _ if plain => (Vec3::zeros(), Vec3::zeros()),
                 _ => continue,
             };
             match reference {
@@ -462,10 +476,17 @@ impl SpatialTree {
                 }
                 FrameReference::World => v -= w.cross(&p),
             }
-            let (c, scale) = (self.coordinate[j], self.scale[j]);
-            for r in 0..3 {
-                out[(r, c)] += scale * v[r];
-                out[(r + 3, c)] += scale * w[r];
+            if plain {
+                for r in 0..3 {
+                    out[(r, j)] = v[r];
+                    out[(r + 3, j)] = w[r];
+                }
+            } else {
+                let (c, scale) = (self.coordinate[j], self.scale[j]);
+                for r in 0..3 {
+                    out[(r, c)] += scale * v[r];
+                    out[(r + 3, c)] += scale * w[r];
+                }
             }
         }
     }
