@@ -264,21 +264,25 @@ impl TreeDynamics {
     pub fn crba(&self, ws: &mut TreeDynamicsWorkspace, q: &[f64]) -> Result<(), DynamicsError> {
         self.update_state(ws, q, None)?;
         let n = self.dof();
-        ws.mass_matrix.fill(0.0);
-        ws.composite.copy_from_slice(&ws.inertia);
+        let parents = self.tree.parents();
+        let h = ws.mass_matrix.as_mut_slice();
+        h.fill(0.0);
+        let (s, composite) = (&ws.s, &mut ws.composite);
+        composite.copy_from_slice(&ws.inertia);
         for j in (0..n).rev() {
-            let f = ws.composite[j].apply(&ws.s[j]);
+            let f = composite[j].apply(&s[j]);
             let mut at = Some(j);
+            // Column-major storage: (i, j) is h[i + j n].
             while let Some(i) = at {
-                let value = ws.s[i].dot(&f);
-                ws.mass_matrix[(i, j)] = value;
-                ws.mass_matrix[(j, i)] = value;
-                at = self.tree.parents()[i];
+                let value = s[i].dot(&f);
+                h[i + j * n] = value;
+                h[j + i * n] = value;
+                at = parents[i];
             }
-            ws.mass_matrix[(j, j)] += self.armature[j];
-            if let Some(p) = self.tree.parents()[j] {
-                let child = ws.composite[j];
-                ws.composite[p].add(&child);
+            h[j + j * n] += self.armature[j];
+            if let Some(p) = parents[j] {
+                let child = composite[j];
+                composite[p].add(&child);
             }
         }
         Ok(())

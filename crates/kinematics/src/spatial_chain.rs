@@ -250,7 +250,10 @@ impl SpatialChain {
 
 /// `r · Rot(axis, angle)`, with a fast path for the common z axis (every DH
 /// joint): only two columns change.
-#[inline]
+// Forced inline: both forward-kinematics loops (chains and trees) call it
+// once per body, and a call costs a sizeable part of the loop.
+#[allow(clippy::inline_always)]
+#[inline(always)]
 pub(crate) fn rotate_about(
     r: &Rotation3<f64>,
     axis: &crate::UnitVec3,
