@@ -63,6 +63,34 @@ fn parse_vector(
     Ok(values)
 }
 
+/// The state `manip eval` evaluates at.
+struct State {
+    q: Vec<f64>,
+    dq: Vec<f64>,
+    ddq: Vec<f64>,
+    gravity: Vec3,
+}
+
+/// `q`, `q̇` and `q̈` (default zeros) for the coordinates `names`, and the
+/// gravity vector.
+fn parse_state(request: &EvalRequest<'_>, names: &[String]) -> Result<State, Failure> {
+    let n = names.len();
+    let optional = |option: &str, text: Option<&str>| match text {
+        Some(text) => parse_vector(option, text, n, names),
+        None => Ok(vec![0.0; n]),
+    };
+    let gravity = match request.gravity {
+        Some(text) => Vec3::from_column_slice(&parse_vector("gravity", text, 3, &[])?),
+        None => manip_dynamics::STANDARD_GRAVITY,
+    };
+    Ok(State {
+        q: parse_vector("q", request.q, n, names)?,
+        dq: optional("dq", request.dq)?,
+        ddq: optional("ddq", request.ddq)?,
+        gravity,
+    })
+}
+
 fn matrix_rows(m: &DMatrix<f64>) -> Value {
     Value::Array(
         (0..m.nrows())
@@ -98,20 +126,12 @@ pub fn eval(request: &EvalRequest<'_>) -> Result<Value, Failure> {
     let model = SpatialDynamics::from_urdf(&urdf).map_err(|e| bad_input(e.to_string()))?;
     let names: Vec<String> = urdf.chain.joint_names().map(str::to_owned).collect();
     let n = names.len();
-    let q = parse_vector("q", request.q, n, &names)?;
-    let zeros = vec![0.0; n];
-    let dq = match request.dq {
-        Some(text) => parse_vector("dq", text, n, &names)?,
-        None => zeros.clone(),
-    };
-    let ddq = match request.ddq {
-        Some(text) => parse_vector("ddq", text, n, &names)?,
-        None => zeros.clone(),
-    };
-    let gravity = match request.gravity {
-        Some(text) => Vec3::from_column_slice(&parse_vector("gravity", text, 3, &[])?),
-        None => manip_dynamics::STANDARD_GRAVITY,
-    };
+    let State {
+        q,
+        dq,
+        ddq,
+        gravity,
+    } = parse_state(request, &names)?;
     let model = model
         .with_gravity(gravity)
         .map_err(|e| bad_input(e.to_string()))?;
@@ -210,20 +230,12 @@ fn eval_tree(request: &EvalRequest<'_>, tree: &SpatialTree) -> Result<Value, Fai
     let model = TreeDynamics::from_urdf_str(&text).map_err(|e| bad_input(e.to_string()))?;
     let names: Vec<String> = tree.coordinate_names().map(str::to_owned).collect();
     let n = names.len();
-    let q = parse_vector("q", request.q, n, &names)?;
-    let zeros = vec![0.0; n];
-    let dq = match request.dq {
-        Some(text) => parse_vector("dq", text, n, &names)?,
-        None => zeros.clone(),
-    };
-    let ddq = match request.ddq {
-        Some(text) => parse_vector("ddq", text, n, &names)?,
-        None => zeros.clone(),
-    };
-    let gravity = match request.gravity {
-        Some(text) => Vec3::from_column_slice(&parse_vector("gravity", text, 3, &[])?),
-        None => manip_dynamics::STANDARD_GRAVITY,
-    };
+    let State {
+        q,
+        dq,
+        ddq,
+        gravity,
+    } = parse_state(request, &names)?;
     let model = model
         .with_gravity(gravity)
         .map_err(|e| bad_input(e.to_string()))?;
@@ -244,7 +256,9 @@ fn eval_tree(request: &EvalRequest<'_>, tree: &SpatialTree) -> Result<Value, Fai
     let coriolis = ws.coriolis.clone();
     model.gravity_torque(&mut ws, &q).map_err(failed)?;
     let gravity_torque = ws.gravity.clone();
-    model.rnea(&mut ws, &q, &dq, &zeros).map_err(failed)?;
+    model
+        .rnea(&mut ws, &q, &dq, &vec![0.0; n])
+        .map_err(failed)?;
     let nonlinear = ws.tau.clone();
     model.rnea(&mut ws, &q, &dq, &ddq).map_err(failed)?;
     let tau = ws.tau.clone();

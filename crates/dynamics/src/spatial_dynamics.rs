@@ -292,22 +292,8 @@ impl SpatialDynamics {
                 JointKind::Revolute => spatial(axis, p.cross(&axis)),
                 JointKind::Prismatic => spatial(Vec3::zeros(), axis),
             };
-            let body = &self.bodies[i];
-            let r = pose.rotation.matrix();
-            let h = r * (body.com * body.mass);
-            let inertia = &mut ws.inertia[i];
-            inertia.mass = body.mass;
-            inertia.first_moment = h + p * body.mass;
-            if rotational {
-                // I_o about the world origin from I_b about the body origin:
-                // R I_b Rᵀ − [R h]×[p]× − [p]×[R h]× − m [p]×²
-                // = R I_b Rᵀ + (2 p·h + m |p|²) 1 − p (h + m p)ᵀ − h pᵀ.
-                let rotated = r * self.body_rotational[i] * r.transpose();
-                let hm = h + p * body.mass;
-                let diagonal = 2.0 * p.dot(&h) + body.mass * p.norm_squared();
-                inertia.rotational = rotated - p * hm.transpose() - h * p.transpose()
-                    + nalgebra::Matrix3::from_diagonal_element(diagonal);
-            }
+            let rotational = rotational.then_some(&self.body_rotational[i]);
+            world_inertia(&self.bodies[i], rotational, pose, &mut ws.inertia[i]);
         }
         Ok(())
     }
@@ -356,5 +342,32 @@ impl SpatialDynamics {
             .iter()
             .map(|b| self.gravity.dot(&b.first_moment))
             .sum::<f64>()
+    }
+}
+
+/// Writes into `out` the inertia about the world origin, world axes, of
+/// `body` placed at `pose`: mass and first moment, and with `rotational`
+/// (the body's rotational inertia about its origin, body axes) the
+/// rotational part; gravity needs none.
+pub(crate) fn world_inertia(
+    body: &BodyInertia,
+    rotational: Option<&nalgebra::Matrix3<f64>>,
+    pose: &manip_kinematics::Pose3,
+    out: &mut SpatialInertia,
+) {
+    let p = pose.translation.vector;
+    let r = pose.rotation.matrix();
+    let h = r * (body.com * body.mass);
+    out.mass = body.mass;
+    out.first_moment = h + p * body.mass;
+    if let Some(about_origin) = rotational {
+        // I_o about the world origin from I_b about the body origin:
+        // R I_b Rᵀ − [R h]×[p]× − [p]×[R h]× − m [p]×²
+        // = R I_b Rᵀ + (2 p·h + m |p|²) 1 − p (h + m p)ᵀ − h pᵀ.
+        let rotated = r * about_origin * r.transpose();
+        let hm = h + p * body.mass;
+        let diagonal = 2.0 * p.dot(&h) + body.mass * p.norm_squared();
+        out.rotational = rotated - p * hm.transpose() - h * p.transpose()
+            + nalgebra::Matrix3::from_diagonal_element(diagonal);
     }
 }

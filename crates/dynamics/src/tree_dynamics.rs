@@ -230,18 +230,12 @@ impl TreeDynamics {
                 JointKind::Revolute => spatial(axis, p.cross(&axis)),
                 JointKind::Prismatic => spatial(Vec3::zeros(), axis),
             };
-            let body = &self.bodies[i];
-            let r = pose.rotation.matrix();
-            let h = r * (body.com * body.mass);
-            let rotated = r * self.body_rotational[i] * r.transpose();
-            let hm = h + p * body.mass;
-            let diagonal = 2.0 * p.dot(&h) + body.mass * p.norm_squared();
-            ws.inertia[i] = SpatialInertia {
-                mass: body.mass,
-                first_moment: hm,
-                rotational: rotated - p * hm.transpose() - h * p.transpose()
-                    + nalgebra::Matrix3::from_diagonal_element(diagonal),
-            };
+            crate::spatial_dynamics::world_inertia(
+                &self.bodies[i],
+                Some(&self.body_rotational[i]),
+                pose,
+                &mut ws.inertia[i],
+            );
             if let Some(dq) = dq {
                 let parent_v = self.tree.parents()[i].map_or(Spatial::zeros(), |p| ws.v[p]);
                 let v = parent_v + ws.s[i] * dq[i];

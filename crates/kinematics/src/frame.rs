@@ -33,6 +33,58 @@ pub struct Frame {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct FrameId(pub usize);
 
+/// The frame called `name` in `frames`, or an error naming the nearest.
+pub(crate) fn find_frame(frames: &[Frame], name: &str) -> Result<FrameId, KinematicsError> {
+    frames
+        .iter()
+        .position(|f| f.name == name)
+        .map(FrameId)
+        .ok_or_else(|| KinematicsError::UnknownFrame {
+            name: name.to_owned(),
+            available: crate::nearest_names(name, frames.iter().map(|f| f.name.as_str()), 5),
+        })
+}
+
+/// Adds to `frames` a frame `name` at `parent_from_frame` on the frame
+/// `parent` (fixed to what `parent` is fixed to).
+pub(crate) fn add_frame(
+    frames: &mut Vec<Frame>,
+    name: &str,
+    parent: &str,
+    parent_from_frame: Pose3,
+) -> Result<(), KinematicsError> {
+    crate::validate::check_finite(
+        "frame placement",
+        parent_from_frame.translation.vector.as_slice(),
+    )?;
+    crate::validate::check_finite(
+        "frame placement",
+        parent_from_frame.rotation.matrix().as_slice(),
+    )?;
+    if frames.iter().any(|f| f.name == name) {
+        return Err(KinematicsError::DuplicateFrame {
+            name: name.to_owned(),
+        });
+    }
+    let on = &frames[find_frame(frames, parent)?.0];
+    let frame = Frame {
+        name: name.to_owned(),
+        parent: on.parent,
+        placement: on.placement * parent_from_frame,
+    };
+    frames.push(frame);
+    Ok(())
+}
+
+/// Adds `frame` to `frames` unless one of that name exists (URDF links,
+/// then joints).
+#[cfg(feature = "urdf")]
+pub(crate) fn push_frame_if_new(frames: &mut Vec<Frame>, frame: Frame) {
+    if !frames.iter().any(|f| f.name == frame.name) {
+        frames.push(frame);
+    }
+}
+
 /// Every chain's frames: one per body, named after its joint (at the joint,
 /// after the joint's motion), and the tip.
 pub(crate) fn default_frames(joints: &[SpatialJoint], last_from_tip: &Pose3) -> Vec<Frame> {
@@ -68,18 +120,7 @@ impl SpatialChain {
     /// # Errors
     /// [`KinematicsError::UnknownFrame`] naming the nearest frames.
     pub fn frame_id(&self, name: &str) -> Result<FrameId, KinematicsError> {
-        self.frames
-            .iter()
-            .position(|f| f.name == name)
-            .map(FrameId)
-            .ok_or_else(|| KinematicsError::UnknownFrame {
-                name: name.to_owned(),
-                available: crate::nearest_names(
-                    name,
-                    self.frames.iter().map(|f| f.name.as_str()),
-                    5,
-                ),
-            })
+        find_frame(&self.frames, name)
     }
 
     /// The same chain with a frame `name` placed at `parent_from_frame` on
@@ -95,35 +136,14 @@ impl SpatialChain {
         parent: &str,
         parent_from_frame: Pose3,
     ) -> Result<SpatialChain, KinematicsError> {
-        crate::validate::check_finite(
-            "frame placement",
-            parent_from_frame.translation.vector.as_slice(),
-        )?;
-        crate::validate::check_finite(
-            "frame placement",
-            parent_from_frame.rotation.matrix().as_slice(),
-        )?;
-        if self.frames.iter().any(|f| f.name == name) {
-            return Err(KinematicsError::DuplicateFrame {
-                name: name.to_owned(),
-            });
-        }
-        let on = &self.frames[self.frame_id(parent)?.0];
-        let frame = Frame {
-            name: name.to_owned(),
-            parent: on.parent,
-            placement: on.placement * parent_from_frame,
-        };
-        self.frames.push(frame);
+        add_frame(&mut self.frames, name, parent, parent_from_frame)?;
         Ok(self)
     }
 
     /// Adds a frame unless one of that name exists (URDF links, then joints).
     #[cfg(feature = "urdf")]
     pub(crate) fn push_frame_if_new(&mut self, frame: Frame) {
-        if !self.frames.iter().any(|f| f.name == frame.name) {
-            self.frames.push(frame);
-        }
+        push_frame_if_new(&mut self.frames, frame);
     }
 
     /// The world pose of frame `id` at the configuration `ws` holds.

@@ -320,18 +320,7 @@ impl SpatialTree {
     /// # Errors
     /// [`KinematicsError::UnknownFrame`] naming the nearest frames.
     pub fn frame_id(&self, name: &str) -> Result<FrameId, KinematicsError> {
-        self.frames
-            .iter()
-            .position(|f| f.name == name)
-            .map(FrameId)
-            .ok_or_else(|| KinematicsError::UnknownFrame {
-                name: name.to_owned(),
-                available: crate::nearest_names(
-                    name,
-                    self.frames.iter().map(|f| f.name.as_str()),
-                    5,
-                ),
-            })
+        crate::frame::find_frame(&self.frames, name)
     }
 
     /// The same tree with a frame `name` placed at `parent_from_frame` on
@@ -347,27 +336,14 @@ impl SpatialTree {
         parent: &str,
         parent_from_frame: Pose3,
     ) -> Result<SpatialTree, KinematicsError> {
-        check_placement("frame placement", &parent_from_frame)?;
-        if self.frames.iter().any(|f| f.name == name) {
-            return Err(KinematicsError::DuplicateFrame {
-                name: name.to_owned(),
-            });
-        }
-        let on = self.frames[self.frame_id(parent)?.0].clone();
-        self.frames.push(Frame {
-            name: name.to_owned(),
-            parent: on.parent,
-            placement: on.placement * parent_from_frame,
-        });
+        crate::frame::add_frame(&mut self.frames, name, parent, parent_from_frame)?;
         Ok(self)
     }
 
     /// Adds a frame unless one of that name exists.
     #[cfg(feature = "urdf")]
     pub(crate) fn push_frame_if_new(&mut self, frame: Frame) {
-        if !self.frames.iter().any(|f| f.name == frame.name) {
-            self.frames.push(frame);
-        }
+        crate::frame::push_frame_if_new(&mut self.frames, frame);
     }
 
     /// Buffers for [`SpatialTree::update`].
