@@ -3,7 +3,8 @@
 //! every figure drawn with no text beyond its box, and a screenshot per
 //! scenario under `OUT/screenshots/`. Skipped, saying so, where no Chromium
 //! can be found (`.ci/run` installs Debian's `chromium`; set
-//! `MANIP_BROWSER` to use another binary).
+//! `MANIP_BROWSER` to use another binary). The output directory is removed
+//! after a passing run unless `MANIP_KEEP_REPORT` is set.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -183,5 +184,9 @@ fn the_report_renders_plays_and_keeps_every_label_inside_its_figure() {
         let size = std::fs::metadata(&file).map_or(0, |m| m.len());
         assert!(size > 10_000, "{}: a {size}-byte screenshot", b.name);
     }
-    eprintln!("the report and its screenshots: {}", out.display());
+    if std::env::var_os("MANIP_KEEP_REPORT").is_some() {
+        eprintln!("the report and its screenshots: {}", out.display());
+    } else {
+        let _ = std::fs::remove_dir_all(&out);
+    }
 }
