@@ -14,7 +14,12 @@ Robots:
 - panda_hand: crates/models/urdf/panda_hand.urdf, the Panda with its hand
   and two fingers (the second a mimic of the first), every link and joint
   frame.
-`joints` lists the coordinates in Pinocchio's order (mimic joints have none).
+- dual_panda_floating: the dual Panda on a floating base (Pinocchio's
+  JointModelFreeFlyer at the root), the frames of its links; q starts with
+  the base's position and unit quaternion (x, y, z, qx, qy, qz, qw), the
+  Jacobians with its six velocity columns (local linear, local angular).
+`joints` lists the coordinates in Pinocchio's order (mimic joints have none;
+the floating base, `root_joint`, is left out).
 
 For 20 random states (seeded), each frame's placement (4x4, row-major) and
 its 6 x n Jacobian (rows linear then angular, row-major) in Pinocchio's three
@@ -75,12 +80,23 @@ def frames_of(model, wanted=None):
     return names
 
 
+def random_configuration(model, rng):
+    """Joints uniform in [-pi, pi]; a free-flyer's position in [-1, 1]^3 and
+    its quaternion uniform on the sphere."""
+    q = rng.uniform(-math.pi, math.pi, model.nq)
+    if model.joints[1].shortname() == "JointModelFreeFlyer":
+        q[:3] = rng.uniform(-1.0, 1.0, 3)
+        quaternion = rng.normal(size=4)
+        q[3:7] = quaternion / np.linalg.norm(quaternion)
+    return q
+
+
 def reference(model, names, seed):
     data = model.createData()
     rng = np.random.default_rng(seed)
     states = []
     for _ in range(20):
-        q = rng.uniform(-math.pi, math.pi, model.nq)
+        q = random_configuration(model, rng)
         pin.computeJointJacobians(model, data, q)
         pin.updateFramePlacements(model, data)
         frames = {}
@@ -96,7 +112,11 @@ def reference(model, names, seed):
                 entry[key] = jac.flatten().tolist()
             frames[name] = entry
         states.append({"q": q.tolist(), "frames": frames})
-    joints = [model.names[i] for i in range(1, model.njoints) if model.joints[i].nq > 0]
+    joints = [
+        model.names[i]
+        for i in range(1, model.njoints)
+        if model.joints[i].nq > 0 and model.names[i] != "root_joint"
+    ]
     return {"nv": model.nv, "joints": joints, "frames": names, "states": states}
 
 
@@ -117,6 +137,13 @@ def main():
         os.path.join(ROOT, "crates", "models", "urdf", "panda_hand.urdf"), mimic=True
     )
     robots["panda_hand"] = (hand, frames_of(hand))
+    floating = pin.buildModelFromUrdf(
+        os.path.join(ROOT, "crates", "models", "urdf", "dual_panda.urdf"), pin.JointModelFreeFlyer()
+    )
+    robots["dual_panda_floating"] = (
+        floating,
+        frames_of(floating, lambda f: f.type == pin.FrameType.BODY),
+    )
     for seed, (name, (model, names)) in enumerate(robots.items()):
         if names is None:
             names = frames_of(model)

@@ -9,6 +9,13 @@ arms). For 20 random states (seeded): q, dq, ddq and a torque tau, and
 H (crba), C (computeCoriolisMatrix), g (computeGeneralizedGravity), the
 RNEA torque of (q, dq, ddq) and the ABA acceleration of (q, dq, tau);
 matrices row-major, coordinates in the order of `joints`.
+dual_panda_floating: the same robot on a floating base (Pinocchio's
+JointModelFreeFlyer at the root; its root link's inertia moves with it): q
+starts with the base's position and unit quaternion (x, y, z, qx, qy, qz,
+qw), the velocities with its local linear and angular velocity; `joints`
+leaves the base out. Its root link, massless in the URDF, is given the
+inertial of BASE_INERTIAL (the test does the same), so that the base body's
+own inertia counts.
 """
 import json
 import math
@@ -20,12 +27,25 @@ import pinocchio as pin
 ROOT = os.path.join(os.path.dirname(__file__), "..")
 
 
+BASE_INERTIAL = """<link name="world_base">
+    <inertial>
+      <origin xyz="0.05 -0.02 0.1" rpy="0.1 0.2 0.3"/>
+      <mass value="20.0"/>
+      <inertia ixx="0.6" ixy="0.01" ixz="-0.02" iyy="0.5" iyz="0.03" izz="0.4"/>
+    </inertial>
+  </link>"""
+
+
 def reference(model, seed):
     data = model.createData()
     rng = np.random.default_rng(seed)
     states = []
     for _ in range(20):
         q = rng.uniform(-math.pi, math.pi, model.nq)
+        if model.joints[1].shortname() == "JointModelFreeFlyer":
+            q[:3] = rng.uniform(-1.0, 1.0, 3)
+            quaternion = rng.normal(size=4)
+            q[3:7] = quaternion / np.linalg.norm(quaternion)
         dq = rng.uniform(-2.0, 2.0, model.nv)
         ddq = rng.uniform(-5.0, 5.0, model.nv)
         tau = rng.uniform(-20.0, 20.0, model.nv)
@@ -40,7 +60,7 @@ def reference(model, seed):
             "mass_matrix": h.flatten().tolist(), "coriolis": c.flatten().tolist(),
             "gravity": g.tolist(), "rnea": rnea.tolist(), "aba": aba.tolist(),
         })
-    joints = [model.names[i] for i in range(1, model.njoints)]
+    joints = [model.names[i] for i in range(1, model.njoints) if model.names[i] != "root_joint"]
     return {"nv": model.nv, "joints": joints, "states": states}
 
 
@@ -51,6 +71,12 @@ def main():
     with open(os.path.join(out, "dual_panda.json"), "w") as f:
         json.dump(reference(dual, 1), f, separators=(",", ":"))
     print(f"dual_panda: nv = {dual.nv}")
+    with open(os.path.join(ROOT, "crates", "models", "urdf", "dual_panda.urdf")) as f:
+        text = f.read().replace('<link name="world_base"/>', BASE_INERTIAL)
+    floating = pin.buildModelFromXML(text, pin.JointModelFreeFlyer())
+    with open(os.path.join(out, "dual_panda_floating.json"), "w") as f:
+        json.dump(reference(floating, 2), f, separators=(",", ":"))
+    print(f"dual_panda_floating: nv = {floating.nv}")
 
 
 if __name__ == "__main__":

@@ -3,7 +3,8 @@
 //!
 //! As for chains, everything is in world coordinates about the world
 //! origin; a body's velocity and acceleration come from its parent's, and
-//! its forces and composite inertias go to its parent.
+//! its forces and composite inertias go to its parent. A floating base is
+//! one more body, at the root, moved by six motion columns fixed in it.
 
 use manip_kinematics::{FrameParent, JointKind, SpatialTree, TreeWorkspace, Vec3};
 use nalgebra::{DMatrix, Matrix6};
@@ -15,8 +16,12 @@ use crate::spatial_algebra::{
 use crate::{BodyInertia, DynamicsError, STANDARD_GRAVITY};
 
 /// The dynamic model of a [`SpatialTree`]:
-/// `H(q) q̈ + C(q, q̇) q̇ + g(q) = τ`, one coordinate per body (trees with
-/// mimic joints are refused).
+/// `H(q) v̇ + C(q, v) v + g(q) = τ`, one velocity per joint (trees with
+/// mimic joints are refused), and on a floating base six more first: the
+/// base's local linear and angular velocity (see
+/// [`SpatialTree::with_floating_base`]), whose `τ` is the wrench on the
+/// base in its own axes (force, then moment about its origin). Without a
+/// floating base `v` is `q̇`.
 ///
 /// # Examples
 /// ```
@@ -37,6 +42,10 @@ pub struct TreeDynamics {
     armature: Vec<f64>,
     gravity: Vec3,
     body_rotational: Vec<nalgebra::Matrix3<f64>>,
+    /// The inertia of the base body (what is fixed to the base), moved by a
+    /// floating base, and its rotational inertia about its origin.
+    base: BodyInertia,
+    base_rotational: nalgebra::Matrix3<f64>,
 }
 
 /// Everything that depends on the state, and the results of the last call
@@ -66,6 +75,24 @@ pub struct TreeDynamicsWorkspace {
     mat6: Vec<Matrix6<f64>>,
     vec6: Vec<Spatial>,
     scalars: Vec<f64>,
+    base: BaseBody,
+}
+
+/// The floating base's body: its six motion columns, their rates, and what
+/// the algorithms gather on it.
+#[derive(Debug, Clone)]
+struct BaseBody {
+    /// Columns: linear then angular unit motions along the base's axes.
+    s: Matrix6<f64>,
+    sdot: Matrix6<f64>,
+    v: Spatial,
+    a: Spatial,
+    inertia: SpatialInertia,
+    force: Spatial,
+    composite: SpatialInertia,
+    rates: InertiaRates,
+    articulated: Matrix6<f64>,
+    bias: Spatial,
 }
 
 impl TreeDynamics {
@@ -78,11 +105,12 @@ impl TreeDynamics {
     /// [`DynamicsError::InvalidParameter`] for a tree with mimic joints.
     pub fn new(tree: SpatialTree, bodies: Vec<BodyInertia>) -> Result<TreeDynamics, DynamicsError> {
         let n = tree.joints().len();
-        if tree.dof() != n {
+        let coordinates = tree.dof() - tree.base_velocities();
+        if coordinates != n {
             return Err(DynamicsError::InvalidParameter {
                 what: "mimic joints",
                 index: 0,
-                value: (n - tree.dof()) as f64,
+                value: (n - coordinates) as f64,
                 reason: "the tree dynamics need one coordinate per body",
             });
         }
@@ -106,12 +134,40 @@ impl TreeDynamics {
             armature: vec![0.0; n],
             gravity: STANDARD_GRAVITY,
             body_rotational,
+            base: BodyInertia::ZERO,
+            base_rotational: nalgebra::Matrix3::zeros(),
         })
+    }
+
+    /// The same model with `base` the inertia of the base body (in the
+    /// base's frame), which a floating base carries; a fixed base ignores it.
+    ///
+    /// # Errors
+    /// [`DynamicsError::InvalidInertia`] for an invalid inertia.
+    pub fn with_base_inertia(mut self, base: BodyInertia) -> Result<TreeDynamics, DynamicsError> {
+        base.check("the base", false)?;
+        self.base_rotational = base.inertia_about_origin();
+        self.base = base;
+        Ok(self)
+    }
+
+    /// The same model on a floating base ([`SpatialTree::with_floating_base`]):
+    /// the base body's inertia ([`TreeDynamics::with_base_inertia`]; for a
+    /// URDF, its root link's and those fixed to it) moves with it.
+    pub fn with_floating_base(mut self) -> TreeDynamics {
+        self.tree = self.tree.with_floating_base();
+        self
+    }
+
+    /// The inertia of the base body, in the base's frame.
+    pub fn base_inertia(&self) -> &BodyInertia {
+        &self.base
     }
 
     /// The model of a URDF: the tree of [`SpatialTree::from_urdf_str`], each
     /// body's inertia the sum of the `<inertial>`s of the links that move
-    /// with it (links on the base add nothing).
+    /// with it; the links fixed to the base make the base body's inertia,
+    /// which moves only on a floating base ([`TreeDynamics::with_floating_base`]).
     ///
     /// # Errors
     /// As [`SpatialTree::from_urdf_str`]; an invalid inertia naming its
@@ -119,10 +175,12 @@ impl TreeDynamics {
     pub fn from_urdf_str(text: &str) -> Result<TreeDynamics, DynamicsError> {
         let tree = SpatialTree::from_urdf_str(text)?;
         let mut bodies = vec![BodyInertia::ZERO; tree.joints().len()];
+        let mut base = BodyInertia::ZERO;
         for (link, inertial) in manip_kinematics::urdf_link_inertials(text)? {
             let frame = &tree.frames()[tree.frame_id(&link)?.0];
-            let FrameParent::Body(b) = frame.parent else {
-                continue;
+            let on = match frame.parent {
+                FrameParent::Body(b) => &mut bodies[b],
+                FrameParent::Base => &mut base,
             };
             let in_link = BodyInertia {
                 mass: inertial.mass,
@@ -131,9 +189,9 @@ impl TreeDynamics {
             }
             .transformed(&inertial.link_from_inertial);
             in_link.check(&link, false)?;
-            bodies[b] = bodies[b].combine(&in_link.transformed(&frame.placement));
+            *on = on.combine(&in_link.transformed(&frame.placement));
         }
-        TreeDynamics::new(tree, bodies)
+        TreeDynamics::new(tree, bodies)?.with_base_inertia(base)
     }
 
     /// The same model with the gravity vector `gravity` (world, m/s²).
@@ -146,7 +204,8 @@ impl TreeDynamics {
         Ok(self)
     }
 
-    /// The same model with joint armature `I_a`, one per joint.
+    /// The same model with joint armature `I_a`, one per joint (none for a
+    /// floating base).
     ///
     /// # Errors
     /// Wrong length, non-finite or negative entries.
@@ -174,14 +233,20 @@ impl TreeDynamics {
         &self.bodies
     }
 
-    /// Number of coordinates.
+    /// Number of velocity coordinates (the size of `H`, `v`, `v̇` and `τ`).
     pub fn dof(&self) -> usize {
-        self.bodies.len()
+        self.tree.dof()
+    }
+
+    /// Number of configuration coordinates ([`SpatialTree::nq`]).
+    pub fn nq(&self) -> usize {
+        self.tree.nq()
     }
 
     /// A workspace sized for this model.
     pub fn new_workspace(&self) -> TreeDynamicsWorkspace {
         let n = self.dof();
+        let bodies = self.bodies.len();
         TreeDynamicsWorkspace {
             kinematics: self.tree.new_workspace(),
             mass_matrix: DMatrix::zeros(n, n),
@@ -189,18 +254,35 @@ impl TreeDynamics {
             tau: vec![0.0; n],
             gravity: vec![0.0; n],
             ddq: vec![0.0; n],
-            s: vec![Spatial::zeros(); n],
-            sdot: vec![Spatial::zeros(); n],
-            v: vec![Spatial::zeros(); n],
-            a: vec![Spatial::zeros(); n],
-            inertia: vec![SpatialInertia::ZERO; n],
-            force: vec![Spatial::zeros(); n],
-            composite: vec![SpatialInertia::ZERO; n],
-            rates: vec![InertiaRates::ZERO; n],
-            mat6: vec![Matrix6::zeros(); n],
-            vec6: vec![Spatial::zeros(); 3 * n],
-            scalars: vec![0.0; 2 * n],
+            s: vec![Spatial::zeros(); bodies],
+            sdot: vec![Spatial::zeros(); bodies],
+            v: vec![Spatial::zeros(); bodies],
+            a: vec![Spatial::zeros(); bodies],
+            inertia: vec![SpatialInertia::ZERO; bodies],
+            force: vec![Spatial::zeros(); bodies],
+            composite: vec![SpatialInertia::ZERO; bodies],
+            rates: vec![InertiaRates::ZERO; bodies],
+            mat6: vec![Matrix6::zeros(); bodies],
+            vec6: vec![Spatial::zeros(); 3 * bodies],
+            scalars: vec![0.0; 2 * bodies],
+            base: BaseBody {
+                s: Matrix6::zeros(),
+                sdot: Matrix6::zeros(),
+                v: Spatial::zeros(),
+                a: Spatial::zeros(),
+                inertia: SpatialInertia::ZERO,
+                force: Spatial::zeros(),
+                composite: SpatialInertia::ZERO,
+                rates: InertiaRates::ZERO,
+                articulated: Matrix6::zeros(),
+                bias: Spatial::zeros(),
+            },
         }
+    }
+
+    /// The velocity coordinates before the joints': 6 on a floating base.
+    fn offset(&self) -> usize {
+        self.tree.base_velocities()
     }
 
     /// The acceleration of the base: gravity, as an upward acceleration.
@@ -216,11 +298,43 @@ impl TreeDynamics {
         q: &[f64],
         dq: Option<&[f64]>,
     ) -> Result<(), DynamicsError> {
-        check("q", q, self.dof())?;
+        check("q", q, self.nq())?;
         if let Some(dq) = dq {
             check("dq", dq, self.dof())?;
         }
         self.tree.update(&mut ws.kinematics, q)?;
+        let o = self.offset();
+        let floating = self.tree.has_floating_base();
+        if floating {
+            let m = self.tree.floating_placement(&ws.kinematics);
+            let origin = m.translation.vector;
+            let base = &mut ws.base;
+            for k in 0..3 {
+                let axis = m.rotation.matrix().column(k).into_owned();
+                base.s.set_column(k, &spatial(Vec3::zeros(), axis));
+                base.s
+                    .set_column(k + 3, &spatial(axis, origin.cross(&axis)));
+            }
+            crate::spatial_dynamics::world_inertia(
+                &self.base,
+                Some(&self.base_rotational),
+                ws.kinematics.world_from_base(),
+                &mut base.inertia,
+            );
+            base.v = match dq {
+                Some(dq) => base.s * Spatial::from_column_slice(&dq[..6]),
+                None => Spatial::zeros(),
+            };
+            for k in 0..6 {
+                let rate = cross_motion(&base.v, &base.s.column(k).into_owned());
+                base.sdot.set_column(k, &rate);
+            }
+        }
+        let base_v = if floating {
+            ws.base.v
+        } else {
+            Spatial::zeros()
+        };
         let joints = self.tree.joints();
         for i in 0..joints.len() {
             let pose = &ws.kinematics.world_from_body()[i];
@@ -237,8 +351,8 @@ impl TreeDynamics {
                 &mut ws.inertia[i],
             );
             if let Some(dq) = dq {
-                let parent_v = self.tree.parents()[i].map_or(Spatial::zeros(), |p| ws.v[p]);
-                let v = parent_v + ws.s[i] * dq[i];
+                let parent_v = self.tree.parents()[i].map_or(base_v, |p| ws.v[p]);
+                let v = parent_v + ws.s[i] * dq[o + i];
                 ws.v[i] = v;
                 ws.sdot[i] = cross_motion(&v, &ws.s[i]);
             }
@@ -258,25 +372,43 @@ impl TreeDynamics {
     pub fn crba(&self, ws: &mut TreeDynamicsWorkspace, q: &[f64]) -> Result<(), DynamicsError> {
         self.update_state(ws, q, None)?;
         let n = self.dof();
+        let o = self.offset();
         let parents = self.tree.parents();
         let h = ws.mass_matrix.as_mut_slice();
         h.fill(0.0);
-        let (s, composite) = (&ws.s, &mut ws.composite);
+        let (s, composite, base) = (&ws.s, &mut ws.composite, &mut ws.base);
         composite.copy_from_slice(&ws.inertia);
-        for j in (0..n).rev() {
+        base.composite = base.inertia;
+        for j in (0..self.bodies.len()).rev() {
             let f = composite[j].apply(&s[j]);
             let mut at = Some(j);
+            let cj = o + j;
             // Column-major storage: (i, j) is h[i + j n].
             while let Some(i) = at {
                 let value = s[i].dot(&f);
-                h[i + j * n] = value;
-                h[j + i * n] = value;
+                let ci = o + i;
+                h[ci + cj * n] = value;
+                h[cj + ci * n] = value;
                 at = parents[i];
             }
-            h[j + j * n] += self.armature[j];
-            if let Some(p) = parents[j] {
-                let child = composite[j];
-                composite[p].add(&child);
+            h[cj + cj * n] += self.armature[j];
+            // Every joint hangs below a floating base's six columns.
+            for k in 0..o {
+                let value = base.s.column(k).dot(&f);
+                h[k + cj * n] = value;
+                h[cj + k * n] = value;
+            }
+            let child = composite[j];
+            match parents[j] {
+                Some(p) => composite[p].add(&child),
+                None if o > 0 => base.composite.add(&child),
+                None => {}
+            }
+        }
+        for l in 0..o {
+            let f = base.composite.apply(&base.s.column(l).into_owned());
+            for k in 0..o {
+                h[k + l * n] = base.s.column(k).dot(&f);
             }
         }
         Ok(())
@@ -296,7 +428,7 @@ impl TreeDynamics {
         check("ddq", ddq, self.dof())?;
         self.update_state(ws, q, Some(dq))?;
         let mut tau = std::mem::take(&mut ws.tau);
-        self.rnea_from_state(ws, dq, ddq, &mut tau);
+        self.rnea_terms(ws, Some(dq), Some(ddq), &mut tau);
         ws.tau = tau;
         Ok(())
     }
@@ -313,45 +445,53 @@ impl TreeDynamics {
         self.update_state(ws, q, None)?;
         let mut out = std::mem::take(&mut ws.gravity);
         // At rest and without acceleration.
-        self.rnea_terms(ws, |_| 0.0, |_| 0.0, &mut out);
+        self.rnea_terms(ws, None, None, &mut out);
         ws.gravity = out;
         Ok(())
     }
 
-    fn rnea_from_state(
-        &self,
-        ws: &mut TreeDynamicsWorkspace,
-        dq: &[f64],
-        ddq: &[f64],
-        tau: &mut [f64],
-    ) {
-        self.rnea_terms(ws, |i| dq[i], |i| ddq[i], tau);
-    }
-
-    /// Outward accelerations and body forces, inward sums and torques.
+    /// Outward accelerations and body forces, inward sums and torques
+    /// (`None`: zero velocities or accelerations).
     fn rnea_terms(
         &self,
         ws: &mut TreeDynamicsWorkspace,
-        dq: impl Fn(usize) -> f64,
-        ddq: impl Fn(usize) -> f64,
+        dq: Option<&[f64]>,
+        ddq: Option<&[f64]>,
         tau: &mut [f64],
     ) {
-        let n = self.dof();
+        let o = self.offset();
+        let rate = |x: Option<&[f64]>, k: usize| x.map_or(0.0, |x| x[k]);
         let parents = self.tree.parents();
-        for i in 0..n {
-            let parent_a = parents[i].map_or_else(|| self.base_acceleration(), |p| ws.a[p]);
-            let vj = ws.s[i] * dq(i);
-            ws.a[i] = parent_a + ws.s[i] * ddq(i) + cross_motion(&ws.v[i], &vj);
+        // A floating base's acceleration has no velocity term (v × v = 0).
+        let mut base_a = self.base_acceleration();
+        for k in 0..o {
+            base_a += ws.base.s.column(k) * rate(ddq, k);
+        }
+        if o > 0 {
+            let base = &mut ws.base;
+            base.a = base_a;
+            let momentum = base.inertia.apply(&base.v);
+            base.force = base.inertia.apply(&base_a) + cross_force(&base.v, &momentum);
+        }
+        for i in 0..self.bodies.len() {
+            let parent_a = parents[i].map_or(base_a, |p| ws.a[p]);
+            let vj = ws.s[i] * rate(dq, o + i);
+            ws.a[i] = parent_a + ws.s[i] * rate(ddq, o + i) + cross_motion(&ws.v[i], &vj);
             let inertia = &ws.inertia[i];
             let momentum = inertia.apply(&ws.v[i]);
             ws.force[i] = inertia.apply(&ws.a[i]) + cross_force(&ws.v[i], &momentum);
         }
-        for i in (0..n).rev() {
-            tau[i] = ws.s[i].dot(&ws.force[i]) + self.armature[i] * ddq(i);
-            if let Some(p) = parents[i] {
-                let f = ws.force[i];
-                ws.force[p] += f;
+        for i in (0..self.bodies.len()).rev() {
+            tau[o + i] = ws.s[i].dot(&ws.force[i]) + self.armature[i] * rate(ddq, o + i);
+            let f = ws.force[i];
+            match parents[i] {
+                Some(p) => ws.force[p] += f,
+                None if o > 0 => ws.base.force += f,
+                None => {}
             }
+        }
+        for k in 0..o {
+            tau[k] = ws.base.s.column(k).dot(&ws.base.force);
         }
     }
 
@@ -369,7 +509,8 @@ impl TreeDynamics {
     ) -> Result<(), DynamicsError> {
         check("tau", tau, self.dof())?;
         self.update_state(ws, q, Some(dq))?;
-        let n = self.dof();
+        let n = self.bodies.len();
+        let o = self.offset();
         let parents = self.tree.parents();
         // mat6[i]: IA_i; vec6[3i..]: pA_i, c_i, U_i; scalars: D_i, u_i.
         for i in 0..n {
@@ -377,7 +518,12 @@ impl TreeDynamics {
             let v = ws.v[i];
             ws.mat6[i] = body.matrix();
             ws.vec6[3 * i] = cross_force(&v, &body.apply(&v));
-            ws.vec6[3 * i + 1] = cross_motion(&v, &(ws.s[i] * dq[i]));
+            ws.vec6[3 * i + 1] = cross_motion(&v, &(ws.s[i] * dq[o + i]));
+        }
+        if o > 0 {
+            let base = &mut ws.base;
+            base.articulated = base.inertia.matrix();
+            base.bias = cross_force(&base.v, &base.inertia.apply(&base.v));
         }
         for i in (0..n).rev() {
             let s = ws.s[i];
@@ -387,23 +533,46 @@ impl TreeDynamics {
             if d <= 0.0 || !d.is_finite() {
                 return Err(DynamicsError::SingularInertia);
             }
-            let u = tau[i] - s.dot(&ws.vec6[3 * i]);
+            let u = tau[o + i] - s.dot(&ws.vec6[3 * i]);
             ws.vec6[3 * i + 2] = u_vec;
             ws.scalars[2 * i] = d;
             ws.scalars[2 * i + 1] = u;
+            if parents[i].is_none() && o == 0 {
+                continue;
+            }
+            let articulated = ia - u_vec * (u_vec.transpose() / d);
+            let bias = ws.vec6[3 * i] + articulated * ws.vec6[3 * i + 1] + u_vec * (u / d);
             if let Some(p) = parents[i] {
-                let articulated = ia - u_vec * (u_vec.transpose() / d);
-                let bias = ws.vec6[3 * i] + articulated * ws.vec6[3 * i + 1] + u_vec * (u / d);
                 ws.mat6[p] += articulated;
                 ws.vec6[3 * p] += bias;
+            } else {
+                ws.base.articulated += articulated;
+                ws.base.bias += bias;
             }
         }
+        let mut base_a = self.base_acceleration();
+        if o > 0 {
+            // f_b = IA_b a_b + pA_b with a_b = a_0 + S_b v̇_b, and S_bᵀ f_b = τ_b.
+            let base = &mut ws.base;
+            let st_ia = base.s.transpose() * base.articulated;
+            let lhs = st_ia * base.s;
+            let rhs = Spatial::from_column_slice(&tau[..6])
+                - st_ia * base_a
+                - base.s.transpose() * base.bias;
+            let accel = lhs
+                .cholesky()
+                .ok_or(DynamicsError::SingularInertia)?
+                .solve(&rhs);
+            ws.ddq[..6].copy_from_slice(accel.as_slice());
+            base_a += base.s * accel;
+            base.a = base_a;
+        }
         for i in 0..n {
-            let parent_a = parents[i].map_or_else(|| self.base_acceleration(), |p| ws.a[p]);
+            let parent_a = parents[i].map_or(base_a, |p| ws.a[p]);
             let a = parent_a + ws.vec6[3 * i + 1];
             let (d, u) = (ws.scalars[2 * i], ws.scalars[2 * i + 1]);
-            ws.ddq[i] = (u - ws.vec6[3 * i + 2].dot(&a)) / d;
-            ws.a[i] = a + ws.s[i] * ws.ddq[i];
+            ws.ddq[o + i] = (u - ws.vec6[3 * i + 2].dot(&a)) / d;
+            ws.a[i] = a + ws.s[i] * ws.ddq[o + i];
         }
         if ws.ddq.iter().all(|x| x.is_finite()) {
             Ok(())
@@ -426,13 +595,16 @@ impl TreeDynamics {
         dq: &[f64],
     ) -> Result<(), DynamicsError> {
         self.update_state(ws, q, Some(dq))?;
-        let n = self.dof();
+        let n = self.bodies.len();
+        let o = self.offset();
         let parents = self.tree.parents();
         ws.coriolis.fill(0.0);
         ws.composite.copy_from_slice(&ws.inertia);
         for i in 0..n {
             ws.rates[i] = InertiaRates::new(&ws.inertia[i], &ws.v[i]);
         }
+        ws.base.composite = ws.base.inertia;
+        ws.base.rates = InertiaRates::new(&ws.base.inertia, &ws.base.v);
         for j in (0..n).rev() {
             let (s, sdot) = (ws.s[j], ws.sdot[j]);
             let (composite, rates) = (ws.composite[j], ws.rates[j]);
@@ -440,17 +612,43 @@ impl TreeDynamics {
             let f1 = composite.apply(&s);
             let f2 = rates.coriolis_transpose_apply(&s);
             let f3 = composite.apply(&sdot) + rates.coriolis_apply(&s);
-            ws.coriolis[(j, j)] = s.dot(&f3);
+            let cj = o + j;
+            ws.coriolis[(cj, cj)] = s.dot(&f3);
             // For each joint i above j: C_ji = Ṡ_i·F1 + S_i·F2, C_ij = S_i·F3.
             let mut at = parents[j];
             while let Some(i) = at {
-                ws.coriolis[(j, i)] = ws.sdot[i].dot(&f1) + ws.s[i].dot(&f2);
-                ws.coriolis[(i, j)] = ws.s[i].dot(&f3);
+                ws.coriolis[(cj, o + i)] = ws.sdot[i].dot(&f1) + ws.s[i].dot(&f2);
+                ws.coriolis[(o + i, cj)] = ws.s[i].dot(&f3);
                 at = parents[i];
             }
-            if let Some(p) = parents[j] {
-                ws.composite[p].add(&composite);
-                ws.rates[p].add(&rates);
+            // A floating base's columns are above every joint.
+            for k in 0..o {
+                let (sk, sdk) = (ws.base.s.column(k), ws.base.sdot.column(k));
+                ws.coriolis[(cj, k)] = sdk.dot(&f1) + sk.dot(&f2);
+                ws.coriolis[(k, cj)] = sk.dot(&f3);
+            }
+            match parents[j] {
+                Some(p) => {
+                    ws.composite[p].add(&composite);
+                    ws.rates[p].add(&rates);
+                }
+                None if o > 0 => {
+                    ws.base.composite.add(&composite);
+                    ws.base.rates.add(&rates);
+                }
+                None => {}
+            }
+        }
+        // The base's own columns, all on one body: C_kl = S_k·(Ic Ṡ_l + Bc S_l).
+        let base = &ws.base;
+        for l in 0..o {
+            let (sl, sdl) = (
+                base.s.column(l).into_owned(),
+                base.sdot.column(l).into_owned(),
+            );
+            let f3 = base.composite.apply(&sdl) + base.rates.coriolis_apply(&sl);
+            for k in 0..o {
+                ws.coriolis[(k, l)] = base.s.column(k).dot(&f3);
             }
         }
         Ok(())

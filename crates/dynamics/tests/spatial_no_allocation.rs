@@ -39,12 +39,29 @@ fn spatial_algorithms_do_not_allocate() {
 
 #[test]
 fn tree_algorithms_do_not_allocate() {
-    let model = manip_dynamics::TreeDynamics::from_urdf_str(manip_models::DUAL_PANDA_URDF).unwrap();
+    let fixed = manip_dynamics::TreeDynamics::from_urdf_str(manip_models::DUAL_PANDA_URDF).unwrap();
+    tree_algorithms_allocate_nothing(&fixed);
+    // A floating base with a body of its own (the URDF's root is massless).
+    let base = manip_dynamics::BodyInertia {
+        mass: 10.0,
+        com: manip_kinematics::Vec3::new(0.0, 0.0, 0.1),
+        inertia: nalgebra::Matrix3::from_diagonal_element(0.2),
+    };
+    let floating = fixed.with_base_inertia(base).unwrap().with_floating_base();
+    tree_algorithms_allocate_nothing(&floating);
+}
+
+fn tree_algorithms_allocate_nothing(model: &manip_dynamics::TreeDynamics) {
     let mut ws = model.new_workspace();
-    let q: Vec<f64> = (0..15).map(|i| 0.1 * f64::from(i) - 0.6).collect();
-    let dq: Vec<f64> = (0..15).map(|i| 0.05 * f64::from(i) - 0.3).collect();
-    let ddq = vec![0.5; 15];
-    let tau = vec![1.0; 15];
+    let n = model.dof();
+    let mut q = model.tree().neutral();
+    let base = model.tree().base_coordinates();
+    for (i, x) in q[base..].iter_mut().enumerate() {
+        *x = 0.1 * i as f64 - 0.6;
+    }
+    let dq: Vec<f64> = (0..n).map(|i| 0.05 * i as f64 - 0.3).collect();
+    let ddq = vec![0.5; n];
+    let tau = vec![1.0; n];
     let before = allocations();
     for _ in 0..10 {
         model.crba(&mut ws, &q).unwrap();

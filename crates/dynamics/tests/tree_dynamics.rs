@@ -5,9 +5,9 @@
 
 use manip_dynamics::{SpatialDynamics, TreeDynamics};
 
-fn reference() -> serde_json::Value {
+fn reference(robot: &str) -> serde_json::Value {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../tests/data/dynamics/dual_panda.json");
+        .join(format!("../../tests/data/dynamics/{robot}.json"));
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
@@ -33,23 +33,61 @@ fn close(what: &str, ours: &[f64], theirs: &[f64]) {
 #[test]
 fn dual_panda_dynamics_equal_pinocchios() {
     let model = TreeDynamics::from_urdf_str(manip_models::DUAL_PANDA_URDF).unwrap();
-    let data = reference();
+    compare("dual_panda", &model);
+}
+
+/// The inertial `tools/tree_dynamics_reference.py` gives the dual Panda's
+/// root link for the floating-base reference.
+const BASE_INERTIAL: &str = r#"<link name="world_base">
+    <inertial>
+      <origin xyz="0.05 -0.02 0.1" rpy="0.1 0.2 0.3"/>
+      <mass value="20.0"/>
+      <inertia ixx="0.6" ixy="0.01" ixz="-0.02" iyy="0.5" iyz="0.03" izz="0.4"/>
+    </inertial>
+  </link>"#;
+
+/// On a floating base (Pinocchio's free-flyer): the base's seven
+/// configuration and six velocity coordinates first, its root link's
+/// inertia moving with it.
+#[test]
+fn floating_dual_panda_dynamics_equal_pinocchios() {
+    let urdf = manip_models::DUAL_PANDA_URDF.replace(r#"<link name="world_base"/>"#, BASE_INERTIAL);
+    let model = TreeDynamics::from_urdf_str(&urdf)
+        .unwrap()
+        .with_floating_base();
+    assert_eq!((model.nq(), model.dof()), (22, 21));
+    assert!(model.base_inertia().mass > 0.0);
+    compare("dual_panda_floating", &model);
+}
+
+fn compare(robot: &str, model: &TreeDynamics) {
+    let data = reference(robot);
     let n = model.dof();
     assert_eq!(data["nv"].as_u64().unwrap() as usize, n);
-    // Pinocchio's coordinate k is ours order[k].
-    let order: Vec<usize> = data["joints"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|j| {
+    let (nb, vb) = (
+        model.tree().base_coordinates(),
+        model.tree().base_velocities(),
+    );
+    // Pinocchio's joint coordinate k is our velocity coordinate
+    // order[vb + k]; a floating base's come first in both.
+    let order: Vec<usize> = (0..vb)
+        .chain(data["joints"].as_array().unwrap().iter().map(|j| {
             let name = j.as_str().unwrap();
-            model
+            vb + model
                 .tree()
                 .coordinate_names()
                 .position(|c| c == name)
                 .unwrap()
-        })
+        }))
         .collect();
+    let configuration = |v: &[f64]| {
+        let mut out = vec![0.0; model.nq()];
+        out[..nb].copy_from_slice(&v[..nb]);
+        for (k, &i) in order[vb..].iter().enumerate() {
+            out[nb + i - vb] = v[nb + k];
+        }
+        out
+    };
     let ours = |v: &[f64]| {
         let mut out = vec![0.0; n];
         for (k, &i) in order.iter().enumerate() {
@@ -69,7 +107,7 @@ fn dual_panda_dynamics_equal_pinocchios() {
     };
     let mut ws = model.new_workspace();
     for (k, state) in data["states"].as_array().unwrap().iter().enumerate() {
-        let q = ours(&numbers(&state["q"]));
+        let q = configuration(&numbers(&state["q"]));
         let dq = ours(&numbers(&state["dq"]));
         let ddq = ours(&numbers(&state["ddq"]));
         let tau = ours(&numbers(&state["tau"]));
@@ -167,4 +205,50 @@ fn the_tree_algorithms_agree_with_each_other() {
     }
     // A tree with a mimic joint is refused.
     assert!(TreeDynamics::from_urdf_str(manip_models::PANDA_HAND_URDF).is_err());
+}
+
+/// On a floating base: `C v + g` is RNEA without acceleration, ABA inverts
+/// RNEA, `H` is RNEA's linear part, and with no joint torque and no
+/// gravity the base wrench of RNEA is the rate of the total momentum (zero
+/// when the accelerations are ABA's of zero forces).
+#[test]
+fn the_floating_base_algorithms_agree_with_each_other() {
+    let urdf = manip_models::DUAL_PANDA_URDF.replace(r#"<link name="world_base"/>"#, BASE_INERTIAL);
+    let model = TreeDynamics::from_urdf_str(&urdf)
+        .unwrap()
+        .with_floating_base();
+    let n = model.dof();
+    let mut ws = model.new_workspace();
+    let mut q = model.tree().neutral();
+    let (s, c) = (0.3f64.sin(), 0.3f64.cos());
+    q[..7].copy_from_slice(&[0.2, -0.1, 0.4, 0.6 * s, 0.0, 0.8 * s, c]);
+    for (i, x) in q[7..].iter_mut().enumerate() {
+        *x = 0.2 * i as f64 - 1.3;
+    }
+    let dq: Vec<f64> = (0..n).map(|i| (0.7 * i as f64).sin()).collect();
+    let ddq: Vec<f64> = (0..n).map(|i| (1.3 * i as f64).cos()).collect();
+    model.rnea(&mut ws, &q, &dq, &vec![0.0; n]).unwrap();
+    let bias = ws.tau.clone();
+    model.coriolis_matrix(&mut ws, &q, &dq).unwrap();
+    model.gravity_torque(&mut ws, &q).unwrap();
+    for i in 0..n {
+        let c_dq: f64 = (0..n).map(|j| ws.coriolis[(i, j)] * dq[j]).sum();
+        assert!((c_dq + ws.gravity[i] - bias[i]).abs() < 1e-9, "{i}");
+    }
+    model.rnea(&mut ws, &q, &dq, &ddq).unwrap();
+    let tau = ws.tau.clone();
+    model.crba(&mut ws, &q).unwrap();
+    for i in 0..n {
+        let h_ddq: f64 = (0..n).map(|j| ws.mass_matrix[(i, j)] * ddq[j]).sum();
+        assert!((h_ddq + bias[i] - tau[i]).abs() < 1e-9, "{i}");
+    }
+    model.aba(&mut ws, &q, &dq, &tau).unwrap();
+    for i in 0..n {
+        assert!((ws.ddq[i] - ddq[i]).abs() < 1e-9, "{i}");
+    }
+    // A massless tree cannot be accelerated from its base.
+    let bodies = vec![manip_dynamics::BodyInertia::ZERO; model.bodies().len()];
+    let empty = TreeDynamics::new(model.tree().clone(), bodies).unwrap();
+    let mut ws = empty.new_workspace();
+    assert!(empty.aba(&mut ws, &q, &dq, &tau).is_err());
 }

@@ -8,6 +8,7 @@ mod collision_distances;
 mod collision_model;
 mod dh;
 mod error;
+mod floating_base;
 mod frame;
 mod gradients;
 mod joint_limits;

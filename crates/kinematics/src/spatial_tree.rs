@@ -4,6 +4,7 @@
 
 use nalgebra::Translation3;
 
+use crate::floating_base::{base_motion, integrate_base};
 use crate::planar_chain::check_limits;
 use crate::validate::check_vector;
 use crate::{
@@ -64,16 +65,26 @@ pub struct SpatialTree {
     /// The independent joints (one per coordinate) and their limits.
     independent: Vec<usize>,
     limits: Vec<JointLimits>,
+    /// Whether the base floats (six more velocity coordinates, seven more
+    /// configuration coordinates, first).
+    floating: bool,
 }
 
 /// The configuration-dependent data of a [`SpatialTree`].
 #[derive(Debug, Clone)]
 pub struct TreeWorkspace {
+    world_from_base: Pose3,
     world_from_body: Vec<Pose3>,
     axes: Vec<Vec3>,
 }
 
 impl TreeWorkspace {
+    /// The base's placement in the world: fixed, or set by the floating
+    /// base's coordinates.
+    pub fn world_from_base(&self) -> &Pose3 {
+        &self.world_from_base
+    }
+
     /// `world_from_body_i` of every body, after its joint's motion.
     pub fn world_from_body(&self) -> &[Pose3] {
         &self.world_from_body
@@ -160,7 +171,35 @@ impl SpatialTree {
             mimics: vec![None; n],
             independent: (0..n).collect(),
             limits,
+            floating: false,
         })
+    }
+
+    /// The same tree on a floating base (a free-flyer): the base moves
+    /// freely in space, placed by seven configuration coordinates before the
+    /// joints' and moved by six velocity coordinates before the joints'.
+    ///
+    /// - Configuration `q = (x, y, z, qx, qy, qz, qw, joints…)`: the
+    ///   free-flyer's position and its orientation as a unit quaternion
+    ///   (vector part first, as Pinocchio orders it). The base sits at
+    ///   `world_from_base = M(q) · P`, `P` the placement given to
+    ///   [`SpatialTree::new`] (identity for a URDF tree).
+    /// - Velocity `v = (v_x, v_y, v_z, ω_x, ω_y, ω_z, joint rates…)`: the
+    ///   free-flyer's linear and angular velocity in its own axes (the
+    ///   local frame of `M(q)`), as Pinocchio's free-flyer.
+    ///
+    /// [`SpatialTree::nq`] counts the configuration, [`SpatialTree::dof`] the
+    /// velocity coordinates (and Jacobian columns); [`SpatialTree::integrate`]
+    /// moves a configuration along a velocity, [`SpatialTree::neutral`] is
+    /// the base at `P` with every joint at 0.
+    pub fn with_floating_base(mut self) -> SpatialTree {
+        self.floating = true;
+        self
+    }
+
+    /// Whether the base floats ([`SpatialTree::with_floating_base`]).
+    pub fn has_floating_base(&self) -> bool {
+        self.floating
     }
 
     /// The same tree with joint `follower` mimicking joint `leader`:
@@ -246,9 +285,77 @@ impl SpatialTree {
         Ok(())
     }
 
-    /// Number of coordinates: one per body, less the mimic joints.
+    /// Number of velocity coordinates (Jacobian columns): one per body,
+    /// less the mimic joints, and six for a floating base.
     pub fn dof(&self) -> usize {
-        self.independent.len()
+        self.base_velocities() + self.independent.len()
+    }
+
+    /// Number of configuration coordinates: [`SpatialTree::dof`], or seven
+    /// for the floating base where it has six velocities.
+    pub fn nq(&self) -> usize {
+        self.base_coordinates() + self.independent.len()
+    }
+
+    /// The floating base's configuration coordinates: 7 or 0.
+    pub fn base_coordinates(&self) -> usize {
+        if self.floating { 7 } else { 0 }
+    }
+
+    /// The floating base's velocity coordinates: 6 or 0.
+    pub fn base_velocities(&self) -> usize {
+        if self.floating { 6 } else { 0 }
+    }
+
+    /// The configuration with every joint at 0 and a floating base at its
+    /// fixed placement (identity quaternion).
+    pub fn neutral(&self) -> Vec<f64> {
+        let mut q = vec![0.0; self.nq()];
+        if self.floating {
+            q[6] = 1.0;
+        }
+        q
+    }
+
+    /// `out = q ⊕ v dt`: the joints move by `v dt`, a floating base along
+    /// the screw of its local velocity (`M(q) · exp(v dt)`, its quaternion
+    /// normalised).
+    ///
+    /// # Errors
+    /// Lengths other than [`SpatialTree::nq`] (`q`, `out`) and
+    /// [`SpatialTree::dof`] (`v`), non-finite values, a base quaternion that
+    /// is not unit (see [`SpatialTree::update`]).
+    pub fn integrate(
+        &self,
+        q: &[f64],
+        v: &[f64],
+        dt: f64,
+        out: &mut [f64],
+    ) -> Result<(), KinematicsError> {
+        check_vector("q", q, self.nq())?;
+        check_vector("v", v, self.dof())?;
+        crate::validate::check_finite("dt", &[dt])?;
+        if out.len() != self.nq() {
+            return Err(KinematicsError::WrongLength {
+                what: "out",
+                expected: self.nq(),
+                got: out.len(),
+            });
+        }
+        let (nb, vb) = (self.base_coordinates(), self.base_velocities());
+        if self.floating {
+            base_motion(q)?;
+            integrate_base(
+                q,
+                &(Vec3::new(v[0], v[1], v[2]) * dt),
+                &(Vec3::new(v[3], v[4], v[5]) * dt),
+                out,
+            );
+        }
+        for (k, o) in out[nb..].iter_mut().enumerate() {
+            *o = q[nb + k] + v[vb + k] * dt;
+        }
+        Ok(())
     }
 
     /// The joints, one per body, parents first.
@@ -350,17 +457,26 @@ impl SpatialTree {
     pub fn new_workspace(&self) -> TreeWorkspace {
         let n = self.joints.len();
         TreeWorkspace {
+            world_from_base: self.world_from_base,
             world_from_body: vec![Pose3::identity(); n],
             axes: vec![Vec3::z(); n],
         }
     }
 
-    /// Places every body for the coordinates `q` (no allocation).
+    /// Places every body for the configuration `q` ([`SpatialTree::nq`]
+    /// values; no allocation).
     ///
     /// # Errors
-    /// `q` of the wrong length or not finite.
+    /// `q` of the wrong length or not finite; a floating base's quaternion
+    /// whose norm is off 1 by more than 1e-6 (one within is normalised).
     pub fn update(&self, ws: &mut TreeWorkspace, q: &[f64]) -> Result<(), KinematicsError> {
-        check_vector("q", q, self.dof())?;
+        check_vector("q", q, self.nq())?;
+        ws.world_from_base = if self.floating {
+            base_motion(q)? * self.world_from_base
+        } else {
+            self.world_from_base
+        };
+        let q = &q[self.base_coordinates()..];
         let plain = self.independent.len() == self.joints.len();
         for (i, joint) in self.joints.iter().enumerate() {
             let position = if plain {
@@ -370,7 +486,7 @@ impl SpatialTree {
             };
             let world_from_parent = match self.parents[i] {
                 Some(p) => ws.world_from_body[p],
-                None => self.world_from_base,
+                None => ws.world_from_base,
             };
             let world_from_joint = world_from_parent * joint.parent_from_joint;
             let a = joint.axis.into_inner();
@@ -385,7 +501,7 @@ impl SpatialTree {
                     crate::spatial_chain::rotate_about(
                         &world_from_joint.rotation,
                         &joint.axis,
-                        q[i],
+                        position,
                     ),
                 ),
                 JointKind::Prismatic => Pose3::from_parts(
@@ -405,16 +521,24 @@ impl SpatialTree {
     pub fn frame_placement(&self, ws: &TreeWorkspace, id: FrameId) -> Pose3 {
         let frame = &self.frames[id.0];
         match frame.parent {
-            FrameParent::Base => self.world_from_base * frame.placement,
+            FrameParent::Base => ws.world_from_base * frame.placement,
             FrameParent::Body(b) => ws.world_from_body[b] * frame.placement,
         }
+    }
+
+    /// The floating base's placement `M(q)` at the configuration `ws`
+    /// holds: the frame its velocity is expressed in (the base's placement
+    /// without the fixed `P`; the identity without a floating base).
+    pub fn floating_placement(&self, ws: &TreeWorkspace) -> Pose3 {
+        ws.world_from_base * self.world_from_base.inverse()
     }
 
     /// Writes the `6 × dof` Jacobian of frame `id`: rows `(v, ω)`, linear
     /// first, in `reference` axes ([`FrameReference`]); `v` is the velocity
     /// of the frame's origin. Joints that do not move the frame's body give
     /// zero columns; a mimic joint adds its column, times its multiplier,
-    /// to its leader's.
+    /// to its leader's. A floating base's six columns come first and move
+    /// every frame.
     ///
     /// # Panics
     /// If `id` is not a frame of this tree or `out` is not `6 × dof()`.
@@ -434,16 +558,7 @@ impl SpatialTree {
         };
         let p = world_from_frame.translation.vector;
         let frame_from_world = world_from_frame.rotation.inverse();
-        let plain = self.independent.len() == self.joints.len();
-        if !plain {
-            out.fill(0.0);
-        }
-        for j in 0..self.joints.len() {
-            let (mut v, mut w) = match body {
-                Some(b) if self.supports(j, b) => self.column(ws, j, &p),
-                _ if plain => (Vec3::zeros(), Vec3::zeros()),
-                _ => continue,
-            };
+        let express = |mut v: Vec3, mut w: Vec3| {
             match reference {
                 FrameReference::WorldAligned => {}
                 FrameReference::Local => {
@@ -452,6 +567,38 @@ impl SpatialTree {
                 }
                 FrameReference::World => v -= w.cross(&p),
             }
+            (v, w)
+        };
+        if self.floating {
+            let m = self.floating_placement(ws);
+            let r = m.rotation;
+            let arm = p - m.translation.vector;
+            for k in 0..3 {
+                let axis = r.matrix().column(k).into_owned();
+                let (v, w) = express(axis, Vec3::zeros());
+                let (vr, wr) = express(axis.cross(&arm), axis);
+                for row in 0..3 {
+                    out[(row, k)] = v[row];
+                    out[(row + 3, k)] = w[row];
+                    out[(row, k + 3)] = vr[row];
+                    out[(row + 3, k + 3)] = wr[row];
+                }
+            }
+        }
+        let mut out = out.columns_mut(self.base_velocities(), self.independent.len());
+        let plain = self.independent.len() == self.joints.len();
+        if !plain {
+            out.fill(0.0);
+        }
+        for j in 0..self.joints.len() {
+            let (v, w) = match body {
+                Some(b) if self.supports(j, b) => {
+                    let (v, w) = self.column(ws, j, &p);
+                    express(v, w)
+                }
+                _ if plain => (Vec3::zeros(), Vec3::zeros()),
+                _ => continue,
+            };
             if plain {
                 for r in 0..3 {
                     out[(r, j)] = v[r];

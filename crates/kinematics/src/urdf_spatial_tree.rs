@@ -78,7 +78,7 @@ impl SpatialTree {
                 let child = tree.link_index[joint.child.link.as_str()];
                 let kind = moving_kind(
                     joint,
-                    "a tree has revolute, continuous, prismatic and fixed joints (a floating base is not supported yet)",
+                    "a tree has revolute, continuous, prismatic and fixed joints; for a floating base, load the URDF from the floating joint's child link down and call `SpatialTree::with_floating_base`",
                 )?;
                 match kind {
                     None => stack.push((child, body, body_from_link * pose_of(&joint.origin))),

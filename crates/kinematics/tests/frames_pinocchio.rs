@@ -170,12 +170,23 @@ fn panda_hand_tree_frames_equal_pinocchios() {
     compare_tree("panda_hand", &tree, 25);
 }
 
+/// The dual Panda on a floating base: the free-flyer's seven configuration
+/// and six velocity coordinates first, as Pinocchio's `JointModelFreeFlyer`.
+#[test]
+fn floating_dual_panda_frames_equal_pinocchios() {
+    let tree = manip_models::dual_panda_tree().with_floating_base();
+    assert_eq!((tree.nq(), tree.dof()), (22, 21));
+    compare_tree("dual_panda_floating", &tree, 20);
+}
+
 fn compare_tree(robot: &str, tree: &manip_kinematics::SpatialTree, frames: usize) {
     let data = reference(robot);
     let n = tree.dof();
     assert_eq!(data["nv"].as_u64().unwrap() as usize, n);
-    // Pinocchio's coordinate k is our coordinate order[k].
-    let order: Vec<usize> = data["joints"]
+    // The floating base's coordinates come first in both.
+    let (nb, vb) = (tree.base_coordinates(), tree.base_velocities());
+    // Pinocchio's joint coordinate k is our joint coordinate order[k].
+    let joint_order: Vec<usize> = data["joints"]
         .as_array()
         .unwrap()
         .iter()
@@ -184,14 +195,17 @@ fn compare_tree(robot: &str, tree: &manip_kinematics::SpatialTree, frames: usize
             tree.coordinate_names().position(|n| n == name).unwrap()
         })
         .collect();
+    // Velocity columns in Pinocchio's order.
+    let order: Vec<usize> = (0..vb).chain(joint_order.iter().map(|&i| vb + i)).collect();
     let mut ws = tree.new_workspace();
     let mut jacobian = DMatrix::zeros(6, n);
     let mut checked = 0;
     for state in data["states"].as_array().unwrap() {
         let theirs = numbers(&state["q"]);
-        let mut q = vec![0.0; n];
-        for (k, &i) in order.iter().enumerate() {
-            q[i] = theirs[k];
+        let mut q = vec![0.0; tree.nq()];
+        q[..nb].copy_from_slice(&theirs[..nb]);
+        for (k, &i) in joint_order.iter().enumerate() {
+            q[nb + i] = theirs[nb + k];
         }
         tree.update(&mut ws, &q).unwrap();
         for (name, frame) in state["frames"].as_object().unwrap() {

@@ -206,20 +206,28 @@ fn self_distances_do_not_allocate() {
     assert!(found > 0);
 }
 
-/// A tree's placements and frame Jacobians allocate nothing.
+/// A tree's placements and frame Jacobians allocate nothing, on a fixed
+/// and on a floating base (with its integration).
 #[test]
 fn tree_queries_do_not_allocate() {
-    let tree = manip_models::dual_panda_tree();
+    tree_queries_allocate_nothing(&manip_models::dual_panda_tree());
+    tree_queries_allocate_nothing(&manip_models::dual_panda_tree().with_floating_base());
+}
+
+fn tree_queries_allocate_nothing(tree: &manip_kinematics::SpatialTree) {
     let mut ws = tree.new_workspace();
     let mut j = DMatrix::zeros(6, tree.dof());
     let hands = [
         tree.frame_id("left_panda_link8").unwrap(),
         tree.frame_id("right_panda_link8").unwrap(),
     ];
-    let mut q = vec![0.1; tree.dof()];
+    let mut q = tree.neutral();
+    let mut next = q.clone();
+    let v = vec![0.1; tree.dof()];
     let before = allocations();
-    for k in 0..100 {
-        q[k % 15] += 0.01;
+    for _ in 0..100 {
+        tree.integrate(&q, &v, 0.01, &mut next).unwrap();
+        q.copy_from_slice(&next);
         tree.update(&mut ws, &q).unwrap();
         for &hand in &hands {
             std::hint::black_box(tree.frame_placement(&ws, hand));

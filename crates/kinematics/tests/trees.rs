@@ -163,6 +163,111 @@ proptest! {
     }
 }
 
+/// A floating-base configuration: the joints as [`random_q`], the base
+/// anywhere in a 2 m cube with any orientation.
+fn random_floating_q(tree: &SpatialTree, seed: u64) -> Vec<f64> {
+    let joints = random_q(tree, seed);
+    let mut extra = random_q(tree, seed ^ 0x9e37_79b9_7f4a_7c15);
+    let quaternion = nalgebra::Vector4::new(extra[0], extra[1], extra[2], extra[3] + 0.1);
+    let quaternion = quaternion / quaternion.norm();
+    let mut q = vec![extra[4] / 3.0, extra[5] / 3.0, extra[6] / 3.0];
+    q.extend(quaternion.iter());
+    extra.clear();
+    q.extend(joints);
+    q
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// On a floating base, the Jacobian of any frame is the derivative of
+    /// its placement along each velocity coordinate (`integrate` by ±h).
+    #[test]
+    fn floating_base_jacobians_are_derivatives_of_the_placements(
+        seed in any::<u64>(),
+        pick in 0usize..1000,
+    ) {
+        let tree = dual().with_floating_base();
+        let q = random_floating_q(&tree, seed);
+        let id = manip_kinematics::FrameId(pick % tree.frames().len());
+        let mut ws = tree.new_workspace();
+        tree.update(&mut ws, &q).unwrap();
+        let mut j = DMatrix::zeros(6, tree.dof());
+        tree.frame_jacobian(&ws, id, FrameReference::WorldAligned, j.as_view_mut());
+        let h = 1e-6;
+        let mut moved = vec![0.0; tree.nq()];
+        for c in 0..tree.dof() {
+            let mut v = vec![0.0; tree.dof()];
+            v[c] = 1.0;
+            let mut place = |dt: f64| {
+                tree.integrate(&q, &v, dt, &mut moved).unwrap();
+                tree.update(&mut ws, &moved).unwrap();
+                tree.frame_placement(&ws, id)
+            };
+            let (plus, minus) = (place(h), place(-h));
+            let v = (plus.translation.vector - minus.translation.vector) / (2.0 * h);
+            let w = rotation_vector(&(plus.rotation * minus.rotation.inverse())) / (2.0 * h);
+            for r in 0..3 {
+                prop_assert!((j[(r, c)] - v[r]).abs() < 1e-6, "v ({r}, {c})");
+                prop_assert!((j[(r + 3, c)] - w[r]).abs() < 1e-6, "w ({r}, {c})");
+            }
+        }
+    }
+}
+
+#[test]
+fn a_floating_base_moves_the_whole_tree_and_integrates_along_its_screw() {
+    let fixed = dual();
+    let tree = dual().with_floating_base();
+    assert!(tree.has_floating_base() && !fixed.has_floating_base());
+    assert_eq!(tree.neutral()[..7], [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]);
+    // At the neutral base, every frame is where the fixed tree puts it.
+    let joints = random_q(&fixed, 7);
+    let mut q = tree.neutral();
+    q[7..].copy_from_slice(&joints);
+    let (mut ws, mut wf) = (tree.new_workspace(), fixed.new_workspace());
+    tree.update(&mut ws, &q).unwrap();
+    fixed.update(&mut wf, &joints).unwrap();
+    for k in 0..tree.frames().len() {
+        let id = manip_kinematics::FrameId(k);
+        assert_eq!(
+            tree.frame_placement(&ws, id),
+            fixed.frame_placement(&wf, id)
+        );
+    }
+    // A base moved up by 1 m and turned a quarter about z carries them.
+    let (s, c) = std::f64::consts::FRAC_PI_4.sin_cos();
+    q[..7].copy_from_slice(&[0.0, 0.0, 1.0, 0.0, 0.0, s, c]);
+    tree.update(&mut ws, &q).unwrap();
+    let hand = tree.frame_id("left_panda_link8").unwrap();
+    let (p, pf) = (
+        tree.frame_placement(&ws, hand).translation.vector,
+        fixed.frame_placement(&wf, hand).translation.vector,
+    );
+    assert!((p - nalgebra::Vector3::new(-pf.y, pf.x, pf.z + 1.0)).norm() < 1e-14);
+    // Integrating: a turn of π/2 about the local z in 1 s, with a local
+    // forward speed, ends a quarter circle on, the joints moved by rate × t.
+    let mut v = vec![0.0; tree.dof()];
+    v[0] = 1.0;
+    v[5] = std::f64::consts::FRAC_PI_2;
+    v[6] = 0.5;
+    let start = tree.neutral();
+    let mut end = vec![0.0; tree.nq()];
+    tree.integrate(&start, &v, 1.0, &mut end).unwrap();
+    let radius = 1.0 / std::f64::consts::FRAC_PI_2;
+    assert!((end[0] - radius).abs() < 1e-15 && (end[1] - radius).abs() < 1e-15);
+    assert!((end[5] - s).abs() < 1e-15 && (end[6] - c).abs() < 1e-15);
+    assert_eq!(end[7], 0.5);
+    // Bad input: lengths, a quaternion far from unit.
+    assert!(tree.update(&mut ws, &joints).is_err());
+    let mut bad = tree.neutral();
+    bad[6] = 0.5;
+    let e = tree.update(&mut ws, &bad).unwrap_err().to_string();
+    assert!(e.contains("quaternion"), "{e}");
+    assert!(tree.integrate(&bad, &v, 0.1, &mut end).is_err());
+    assert!(tree.integrate(&start, &v[1..], 0.1, &mut end).is_err());
+}
+
 fn refused(urdf: &str) -> KinematicsError {
     SpatialTree::from_urdf_str(urdf).unwrap_err()
 }
@@ -244,4 +349,35 @@ fn updating_a_tree_checks_q() {
     let mut q = vec![0.0; 15];
     q[3] = f64::NAN;
     assert!(tree.update(&mut ws, &q).is_err());
+}
+
+/// A revolute joint that mimics another turns by `multiplier · q + offset`,
+/// and so do the joints after it.
+#[test]
+fn a_revolute_mimic_turns_by_its_leaders_angle() {
+    use manip_kinematics::{Pose3, SpatialJoint};
+    let z = nalgebra::Unit::new_normalize(nalgebra::Vector3::z());
+    let at =
+        |x: f64| Pose3::from_parts(nalgebra::Translation3::new(x, 0.0, 0.0), Default::default());
+    let joints = vec![
+        SpatialJoint::revolute("a", Pose3::identity(), z),
+        SpatialJoint::revolute("b", at(1.0), z),
+        SpatialJoint::revolute("c", at(1.0), z),
+    ];
+    let parents = vec![None, Some(0), Some(1)];
+    let free = SpatialTree::new(joints.clone(), parents.clone(), Pose3::identity())
+        .unwrap()
+        .with_frame("end", "c", at(1.0))
+        .unwrap();
+    let mimic = free.clone().with_mimic("b", "a", 2.0, 0.1).unwrap();
+    let (mut wf, mut wm) = (free.new_workspace(), mimic.new_workspace());
+    free.update(&mut wf, &[0.3, 0.7, -0.4]).unwrap();
+    mimic.update(&mut wm, &[0.3, -0.4]).unwrap();
+    let end = free.frame_id("end").unwrap();
+    let (pf, pm) = (
+        free.frame_placement(&wf, end),
+        mimic.frame_placement(&wm, end),
+    );
+    assert!((pf.translation.vector - pm.translation.vector).norm() < 1e-15);
+    assert!((pf.rotation.matrix() - pm.rotation.matrix()).norm() < 1e-15);
 }
