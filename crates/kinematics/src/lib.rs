@@ -30,6 +30,7 @@ mod spatial_obstacle;
 mod spatial_tree;
 #[cfg(feature = "urdf")]
 mod srdf;
+mod tree_arm;
 #[cfg(feature = "urdf")]
 mod urdf_chain;
 mod urdf_collision;
@@ -77,6 +78,7 @@ pub use spatial_obstacle::{
     SpatialObstacle, SpatialShape, compute_spatial_link_clearances, distance_to_solids,
 };
 pub use spatial_tree::{SpatialTree, TreeWorkspace};
+pub use tree_arm::{LinkEnd, TreeArm, TreeLink};
 #[cfg(feature = "urdf")]
 pub use urdf_chain::{AttachedLink, LockedJoint, UrdfChain, UrdfInertial, UrdfOptions};
 #[doc(hidden)] // shared with manip-planning (its input checks); not part of the API

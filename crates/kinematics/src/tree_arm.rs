@@ -1,0 +1,292 @@
+//! A kinematic tree as an arm for the planners: its links are segments
+//! between joint origins, its tips the frames the planners drive.
+
+use crate::{
+    ArmModel, FrameId, FrameParent, JointKind, JointLimits, KinematicsError, MatrixViewMut,
+    PointForce, SpatialTree, TreeWorkspace, Vec3,
+};
+
+/// Where a [`TreeLink`] ends.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LinkEnd {
+    /// At the origin of a child body's joint.
+    Body(usize),
+    /// At a tip frame's origin.
+    Frame(FrameId),
+}
+
+/// One link of a [`TreeArm`]: a segment fixed in body `body`, from its
+/// joint's origin to `end`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TreeLink {
+    /// The body the segment moves with.
+    pub body: usize,
+    /// Its far end.
+    pub end: LinkEnd,
+}
+
+/// A [`SpatialTree`] with tip frames, as an [`ArmModel`]: the planners'
+/// view of several arms on one torso, each driven by a frame.
+///
+/// - **Links** are segments, one from each body's joint origin to each of
+///   its children's joint origins and to each tip frame on it (a torso with
+///   two arms has a segment to each shoulder), in body order. A body with
+///   neither has no link.
+/// - **Tips** are the frames the planners drive, one goal each;
+///   [`ArmModel::tip_position`] is the first.
+/// - Coordinates are the tree's ([`SpatialTree::coordinate_names`]); a
+///   floating base is refused (its configuration does not add up from
+///   rates).
+///
+/// # Examples
+/// ```
+/// use manip_kinematics::{ArmModel, TreeArm};
+/// let tree = manip_models::dual_panda_tree();
+/// let arm = TreeArm::new(tree, &["left_panda_link8", "right_panda_link8"])?;
+/// let mut ws = arm.new_workspace();
+/// arm.update(&mut ws, &[0.0; 15])?;
+/// let (left, right) = (arm.tip(&ws, 0), arm.tip(&ws, 1));
+/// assert!((left.y + right.y).abs() < 1e-12 && left.y > 0.3);
+/// # Ok::<(), manip_kinematics::KinematicsError>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct TreeArm {
+    tree: SpatialTree,
+    tips: Vec<FrameId>,
+    tip_names: Vec<String>,
+    links: Vec<TreeLink>,
+}
+
+impl TreeArm {
+    /// The arm of `tree` driven by the frames `tips` (one goal each).
+    ///
+    /// # Errors
+    /// [`KinematicsError::UnknownFrame`] naming the nearest frames;
+    /// [`KinematicsError::MalformedTree`] for no tips, a tip named twice, a
+    /// tip on the fixed base (no joint moves it) or a floating base.
+    pub fn new(tree: SpatialTree, tips: &[&str]) -> Result<TreeArm, KinematicsError> {
+        if tree.has_floating_base() {
+            return Err(KinematicsError::MalformedTree(
+                "the planners drive trees on a fixed base; this one floats".into(),
+            ));
+        }
+        if tips.is_empty() {
+            return Err(KinematicsError::MalformedTree(
+                "give at least one tip frame to drive".into(),
+            ));
+        }
+        let mut ids = Vec::with_capacity(tips.len());
+        for (k, name) in tips.iter().enumerate() {
+            let id = tree.frame_id(name)?;
+            if tips[..k].contains(name) {
+                return Err(KinematicsError::MalformedTree(format!(
+                    "tip frame `{name}` is given twice"
+                )));
+            }
+            if tree.frames()[id.0].parent == FrameParent::Base {
+                return Err(KinematicsError::MalformedTree(format!(
+                    "tip frame `{name}` is fixed to the base: no joint moves it"
+                )));
+            }
+            ids.push(id);
+        }
+        let mut links = Vec::new();
+        for body in 0..tree.joints().len() {
+            for child in (body + 1)..tree.joints().len() {
+                if tree.parents()[child] == Some(body) {
+                    links.push(TreeLink {
+                        body,
+                        end: LinkEnd::Body(child),
+                    });
+                }
+            }
+            for &id in &ids {
+                if tree.frames()[id.0].parent == FrameParent::Body(body) {
+                    links.push(TreeLink {
+                        body,
+                        end: LinkEnd::Frame(id),
+                    });
+                }
+            }
+        }
+        Ok(TreeArm {
+            tree,
+            tips: ids,
+            tip_names: tips.iter().map(|&t| t.to_owned()).collect(),
+            links,
+        })
+    }
+
+    /// The tree.
+    pub fn tree(&self) -> &SpatialTree {
+        &self.tree
+    }
+
+    /// The tip frames, in order.
+    pub fn tips(&self) -> &[FrameId] {
+        &self.tips
+    }
+
+    /// The tip frames' names, in order.
+    pub fn tip_names(&self) -> &[String] {
+        &self.tip_names
+    }
+
+    /// The links, in order.
+    pub fn links(&self) -> &[TreeLink] {
+        &self.links
+    }
+
+    /// The position of tip `k` (m).
+    ///
+    /// # Panics
+    /// If `k >= tips().len()`.
+    pub fn tip(&self, ws: &TreeWorkspace, k: usize) -> Vec3 {
+        self.tree
+            .frame_placement(ws, self.tips[k])
+            .translation
+            .vector
+    }
+
+    /// The body tip `k` is fixed to.
+    ///
+    /// # Panics
+    /// If `k >= tips().len()`.
+    pub fn tip_body(&self, k: usize) -> usize {
+        match self.tree.frames()[self.tips[k].0].parent {
+            FrameParent::Body(b) => b,
+            // `new` refuses tips on the base.
+            FrameParent::Base => unreachable!("a tip on the base"),
+        }
+    }
+
+    /// Whether links `a` and `b` touch through a joint or share a body:
+    /// on one body, or on a body and its parent.
+    ///
+    /// # Panics
+    /// If a link is out of range.
+    pub fn adjacent(&self, a: usize, b: usize) -> bool {
+        let (ba, bb) = (self.links[a].body, self.links[b].body);
+        let parents = self.tree.parents();
+        ba == bb || parents[ba] == Some(bb) || parents[bb] == Some(ba)
+    }
+
+    /// Calls `column(c, scale, v)` for every coordinate `c` that moves a
+    /// point `p` of body `body`, with `v` its linear velocity per unit
+    /// rate of the joint (a mimic joint's times its multiplier, `scale`).
+    fn for_each_column(
+        &self,
+        ws: &TreeWorkspace,
+        body: usize,
+        p: &Vec3,
+        mut column: impl FnMut(usize, Vec3),
+    ) {
+        let mut at = Some(body);
+        while let Some(j) = at {
+            let axis = ws.world_axes()[j];
+            let v = match self.tree.joints()[j].kind {
+                JointKind::Revolute => {
+                    axis.cross(&(p - ws.world_from_body()[j].translation.vector))
+                }
+                JointKind::Prismatic => axis,
+            };
+            let (c, scale, _) = self.tree.coordinate_of(j);
+            column(c, v * scale);
+            at = self.tree.parents()[j];
+        }
+    }
+
+    /// Writes the `3 × dof` Jacobian of the world point `p` fixed to body
+    /// `body` (linear velocity, world axes) into `out`.
+    ///
+    /// # Panics
+    /// If `body` is out of range or `out` is not `3 × dof`.
+    pub fn body_point_jacobian(
+        &self,
+        ws: &TreeWorkspace,
+        body: usize,
+        p: &Vec3,
+        mut out: MatrixViewMut<'_>,
+    ) {
+        let n = self.tree.dof();
+        assert_eq!(out.shape(), (3, n), "point Jacobian must be 3 x {n}");
+        out.fill(0.0);
+        self.for_each_column(ws, body, p, |c, v| {
+            for r in 0..3 {
+                out[(r, c)] += v[r];
+            }
+        });
+    }
+}
+
+impl ArmModel<3> for TreeArm {
+    type Workspace = TreeWorkspace;
+
+    fn dof(&self) -> usize {
+        self.tree.dof()
+    }
+
+    fn link_count(&self) -> usize {
+        self.links.len()
+    }
+
+    fn new_workspace(&self) -> TreeWorkspace {
+        self.tree.new_workspace()
+    }
+
+    fn update(&self, ws: &mut TreeWorkspace, q: &[f64]) -> Result<(), KinematicsError> {
+        self.tree.update(ws, q)
+    }
+
+    fn link_segment(&self, ws: &TreeWorkspace, link: usize) -> (Vec3, Vec3) {
+        let l = self.links[link];
+        let start = ws.world_from_body()[l.body].translation.vector;
+        let end = match l.end {
+            LinkEnd::Body(child) => ws.world_from_body()[child].translation.vector,
+            LinkEnd::Frame(id) => self.tree.frame_placement(ws, id).translation.vector,
+        };
+        (start, end)
+    }
+
+    fn tip_position(&self, ws: &TreeWorkspace) -> Vec3 {
+        self.tip(ws, 0)
+    }
+
+    fn point_jacobian(
+        &self,
+        ws: &TreeWorkspace,
+        link: usize,
+        point: &Vec3,
+        out: MatrixViewMut<'_>,
+    ) {
+        self.body_point_jacobian(ws, self.links[link].body, point, out);
+    }
+
+    fn jacobian_transpose_mul(
+        &self,
+        ws: &TreeWorkspace,
+        link: usize,
+        point: &Vec3,
+        f: &Vec3,
+        out: &mut [f64],
+    ) {
+        assert_eq!(out.len(), self.tree.dof(), "one entry per coordinate");
+        out.fill(0.0);
+        self.for_each_column(ws, self.links[link].body, point, |c, v| out[c] += v.dot(f));
+    }
+
+    fn generalised_forces(&self, ws: &TreeWorkspace, forces: &[PointForce<3>], out: &mut [f64]) {
+        assert_eq!(out.len(), self.tree.dof(), "one entry per coordinate");
+        out.fill(0.0);
+        for force in forces {
+            let body = self.links[force.link].body;
+            self.for_each_column(ws, body, &force.point, |c, v| {
+                out[c] += v.dot(&force.force);
+            });
+        }
+    }
+
+    fn joint_limits(&self) -> &[JointLimits] {
+        self.tree.joint_limits()
+    }
+}
