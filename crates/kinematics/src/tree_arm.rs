@@ -208,12 +208,28 @@ impl TreeArm {
         p: &Vec3,
         mut out: MatrixViewMut<'_>,
     ) {
+        out.fill(0.0);
+        self.add_body_point_jacobian(ws, body, p, 1.0, out);
+    }
+
+    /// Adds `weight` times the Jacobian of [`TreeArm::body_point_jacobian`]
+    /// to `out` (`weight = −1` for a relative velocity).
+    ///
+    /// # Panics
+    /// If `body` is out of range or `out` is not `3 × dof`.
+    pub fn add_body_point_jacobian(
+        &self,
+        ws: &TreeWorkspace,
+        body: usize,
+        p: &Vec3,
+        weight: f64,
+        mut out: MatrixViewMut<'_>,
+    ) {
         let n = self.tree.dof();
         assert_eq!(out.shape(), (3, n), "point Jacobian must be 3 x {n}");
-        out.fill(0.0);
         self.for_each_column(ws, body, p, |c, v| {
             for r in 0..3 {
-                out[(r, c)] += v[r];
+                out[(r, c)] += weight * v[r];
             }
         });
     }

@@ -63,6 +63,10 @@ pub struct Environment<const D: usize> {
     /// The solids' poses at `t = 0`, when their points are at their
     /// motions' starts.
     solid_poses: Vec<Pose3>,
+    /// The goals after the first (for the further tips of a tree), and
+    /// every goal now, the first one first.
+    more_goal_motions: Vec<LinearMotion<D>>,
+    goals: Vec<VecD<D>>,
 }
 
 impl<const D: usize> Environment<D> {
@@ -104,9 +108,41 @@ impl<const D: usize> Environment<D> {
             obstacles: positions,
             solids: Vec::new(),
             solid_poses: Vec::new(),
+            more_goal_motions: Vec::new(),
+            goals: vec![goal.position],
         };
         env.update(0.0);
         env
+    }
+
+    /// The same environment with more goals, one for each further tip of a
+    /// tree ([`crate::TreePlanner`]): [`Environment::goals`] gives the first
+    /// goal and then these, in order.
+    pub fn with_more_goals(mut self, goals: Vec<LinearMotion<D>>) -> Environment<D> {
+        self.more_goal_motions = goals;
+        self.goals
+            .resize(1 + self.more_goal_motions.len(), self.goal);
+        let t = self.time;
+        self.update(t);
+        self
+    }
+
+    /// Every goal now (m): [`Environment::goal`], then those of
+    /// [`Environment::with_more_goals`].
+    pub fn goals(&self) -> &[VecD<D>] {
+        &self.goals
+    }
+
+    /// The motions of the goals after the first.
+    pub fn more_goal_motions(&self) -> &[LinearMotion<D>] {
+        &self.more_goal_motions
+    }
+
+    fn place_goals(&mut self) {
+        self.goals[0] = self.goal;
+        for (g, m) in self.goals[1..].iter_mut().zip(&self.more_goal_motions) {
+            *g = m.at(self.time);
+        }
     }
 
     /// Moves everything to time `t` along its linear motion.
@@ -116,12 +152,13 @@ impl<const D: usize> Environment<D> {
         for (x, m) in self.obstacles.iter_mut().zip(&self.obstacle_motions) {
             *x = m.at(t);
         }
+        self.place_goals();
         self.place_solids();
     }
 
     /// Moves everything to time `t` with a user motion: `motion(t, goal,
     /// obstacles)` overwrites the positions in place (no allocation); the
-    /// solids follow their points.
+    /// solids follow their points, the further goals their linear motions.
     pub fn update_with(
         &mut self,
         t: f64,
@@ -129,6 +166,7 @@ impl<const D: usize> Environment<D> {
     ) {
         self.time = t;
         motion(t, &mut self.goal, &mut self.obstacles);
+        self.place_goals();
         self.place_solids();
     }
 

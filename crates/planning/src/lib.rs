@@ -37,6 +37,7 @@ mod task;
 mod task_priority;
 #[cfg(test)]
 mod test_random;
+mod tree_planner;
 
 pub use active_set::{
     HierarchicalQp, HqpLevel, HqpLevelReport, HqpRelaxation, HqpReport, HqpSettings,
@@ -85,3 +86,4 @@ pub use steepest_descent::{
 pub use steepest_descent_planner::{SteepestDescentPlanner, SteepestDescentReport};
 pub use task::{Task, TaskRows};
 pub use task_priority::{LevelReport, NullSpaceUpdate, TaskPriority, TaskPrioritySettings};
+pub use tree_planner::{LinkPairDistance, TreePlanner, TreePlannerReport};

@@ -520,3 +520,37 @@ fn self_collision_steps_do_not_allocate() {
         assert_eq!(per_step, vec![0; 300]);
     }
 }
+
+/// The tree planner's step, with an obstacle and its own pairs in reach.
+#[test]
+fn tree_planner_steps_do_not_allocate() {
+    use manip_planning::{Environment, LinearMotion, Planner, TreePlanner};
+    let arm = manip_kinematics::TreeArm::new(
+        manip_models::dual_panda_tree(),
+        &["left_panda_link8", "right_panda_link8"],
+    )
+    .unwrap();
+    let mut planner = TreePlanner::new(&arm, GAINS, PseudoInverseOptions::default(), 0.01)
+        .unwrap()
+        .with_link_radius(0.05)
+        .unwrap()
+        .with_self_influence(0.15)
+        .unwrap();
+    let ball = (LinearMotion::fixed(Vec3::new(0.5, 0.0, 1.0)), 0.1);
+    let env =
+        [
+            Environment::with_balls(LinearMotion::fixed(Vec3::new(0.55, -0.2, 0.8)), vec![ball])
+                .unwrap()
+                .with_more_goals(vec![LinearMotion::fixed(Vec3::new(0.55, 0.2, 0.5))]),
+        ];
+    let mut q = vec![0.0; 15];
+    q[4] = -2.0;
+    q[11] = -2.0;
+    let mut states = [PlannerState::at_rest(&q)];
+    planner.step(&env, &mut states).unwrap();
+    let before = allocations();
+    for _ in 0..300 {
+        planner.step(&env, &mut states).unwrap();
+    }
+    assert_eq!(allocations() - before, 0);
+}

@@ -1,0 +1,464 @@
+//! The pseudo-inverse planner on a kinematic tree: every tip to its own
+//! goal at the first priority, the nearest links kept off the obstacles and
+//! off each other below it.
+
+use manip_kinematics::{
+    ArmModel, ProximityWorkspace, TreeArm, TreeWorkspace, Vec3, closest_points_of_segments,
+    compute_spatial_link_clearances, distance_to_solids,
+};
+
+use crate::error::{check_finite, check_non_negative, check_positive};
+use crate::planner::check_arm_count;
+use crate::profiles::{avoidance_velocity, end_effector_avoidance, goal_velocity};
+use crate::spatial_scene::SpatialScene;
+use crate::{
+    AvoidanceTask, Environment, Planner, PlannerState, PlanningError, PseudoInverseGains,
+    PseudoInverseOptions, StepReport, Task, TaskPriority, TaskPrioritySettings, TaskResolver,
+    TaskRows,
+};
+
+/// The distance between two links of a tree, as capsules.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LinkPairDistance {
+    /// The two links ([`TreeArm::links`]), the first one first.
+    pub links: (usize, usize),
+    /// Their capsules' distance (m), negative for an overlap.
+    pub distance: f64,
+    /// The closest point of each segment (m).
+    pub points: (Vec3, Vec3),
+}
+
+/// What the [`TreePlanner`] saw and did in its last step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TreePlannerReport {
+    /// Each tip's distance to its goal (m), in tip order.
+    pub goal_distances: Vec<f64>,
+    /// Smallest link clearance to the obstacles (m), `+∞` without them.
+    pub clearance: f64,
+    /// The nearest link to an obstacle, `None` without obstacles.
+    pub nearest_link: Option<usize>,
+    /// Smallest distance of the tips to the obstacles (m).
+    pub tip_clearance: f64,
+    /// The nearest pair of the tree's own links, when one is within the
+    /// self influence distance.
+    pub nearest_pair: Option<LinkPairDistance>,
+    /// Priority levels solved: 1 (the tips), and one per avoidance task.
+    pub task_count: usize,
+    /// `|det(C_i C_iᵀ)|` of each level (0 for a level not solved).
+    pub dets: [f64; 3],
+}
+
+/// The thesis' pseudo-inverse planner on a [`TreeArm`]: several tips, each
+/// with its own goal, on one tree (two arms on a torso).
+///
+/// Each step, at the advanced configuration:
+/// 1. **Tips.** One task of `3 × tips` rows: each tip's velocity is the
+///    end-effector velocity of the single-arm planner (GetVe: `k1` towards
+///    its goal, `k2` away from its nearest obstacle), with the tip's rows of
+///    the Jacobian. The joints that carry several tips (the torso) serve
+///    them all.
+/// 2. **Avoidance.** The two nearest of: the links' clearances to the
+///    obstacles (when there are obstacles), and the pairs of the tree's own
+///    links within `self_influence` (links that share a body or a joint are
+///    not paired, nor links whose capsules touch at the zero configuration).
+///    A link task moves its closest point away from its obstacle, a pair
+///    task moves the pair's closest points apart (rows `J_a(p_a) − J_b(p_b)`),
+///    both at GetV0's speed (`k3` for the nearest, `k4` for the second,
+///    `dta`, `dug`). Each is solved in the null space of the ones above.
+///
+/// The environment's goals ([`Environment::goals`]) are the tips' goals, in
+/// order. The links are capsules of one radius; the QP resolution is not
+/// offered on trees.
+///
+/// # Examples
+/// Both hands of the dual Panda to their goals:
+/// ```
+/// use manip_kinematics::{TreeArm, Vec3};
+/// use manip_planning::{Environment, LinearMotion, Planner, PlannerState, PseudoInverseGains,
+///     PseudoInverseOptions, TreePlanner};
+/// let arm = TreeArm::new(manip_models::dual_panda_tree(), &["left_panda_link8", "right_panda_link8"])?;
+/// let mut planner = TreePlanner::new(&arm, PseudoInverseGains::THESIS_REFERENCE,
+///     PseudoInverseOptions::default(), 0.01)?;
+/// let left = LinearMotion::fixed(Vec3::new(0.5, 0.3, 0.6));
+/// let right = LinearMotion::fixed(Vec3::new(0.5, -0.2, 0.4));
+/// let env = [Environment::new(left, vec![]).with_more_goals(vec![right])];
+/// let mut q0 = [0.0; 15];
+/// q0[4] = -2.0;
+/// q0[11] = -2.0;
+/// let mut state = [PlannerState::at_rest(&q0)];
+/// for _ in 0..800 {
+///     planner.step(&env, &mut state)?;
+/// }
+/// assert!(planner.report().goal_distances.iter().all(|d| *d < 1e-3));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct TreePlanner<'a> {
+    arm: &'a TreeArm,
+    gains: PseudoInverseGains,
+    options: PseudoInverseOptions,
+    dt: f64,
+    ws: TreeWorkspace,
+    radius: f64,
+    self_influence: f64,
+    /// The link pairs that are measured.
+    pairs: Vec<(usize, usize)>,
+    /// The pairs within the self influence distance at the last step.
+    near_pairs: Vec<LinkPairDistance>,
+    /// The link that ends at each tip.
+    tip_links: Vec<usize>,
+    scene: SpatialScene,
+    proximity: ProximityWorkspace<3>,
+    solver: TaskPriority,
+    tasks: [TaskRows; 3],
+    report: TreePlannerReport,
+    step_report: [StepReport; 1],
+}
+
+impl<'a> TreePlanner<'a> {
+    /// A planner for `arm` with time step `dt` (s); its links are segments
+    /// (capsules of radius 0) and its pairs are acted on within `dug`
+    /// until [`TreePlanner::with_link_radius`] and
+    /// [`TreePlanner::with_self_influence`] say otherwise.
+    ///
+    /// # Errors
+    /// Invalid gains, options or time step; the QP resolver.
+    pub fn new(
+        arm: &'a TreeArm,
+        gains: PseudoInverseGains,
+        options: PseudoInverseOptions,
+        dt: f64,
+    ) -> Result<TreePlanner<'a>, PlanningError> {
+        gains.validate()?;
+        check_positive("dt", dt)?;
+        if !matches!(options.resolver, TaskResolver::PseudoInverse) {
+            return Err(PlanningError::InvalidSetting {
+                name: "resolver",
+                value: 0.0,
+                reason: "the tree planner resolves its tasks by pseudo-inverse only",
+            });
+        }
+        let n = arm.dof();
+        let tips = arm.tips().len();
+        let settings = TaskPrioritySettings {
+            null_update: options.null_update,
+            inverse: options.inverse,
+            singular_values: false,
+            ..TaskPrioritySettings::default()
+        };
+        let solver = TaskPriority::new(n, &[3 * tips, 3, 3], settings)?;
+        let links = arm.link_count();
+        let mut planner = TreePlanner {
+            arm,
+            gains,
+            options,
+            dt,
+            ws: arm.new_workspace(),
+            radius: 0.0,
+            self_influence: gains.dug,
+            pairs: Vec::new(),
+            near_pairs: Vec::new(),
+            tip_links: (0..tips)
+                .map(|k| {
+                    arm.links()
+                        .iter()
+                        .position(|l| l.end == manip_kinematics::LinkEnd::Frame(arm.tips()[k]))
+                        .unwrap_or(0)
+                })
+                .collect(),
+            scene: SpatialScene::new(links),
+            proximity: ProximityWorkspace::new(links),
+            solver,
+            tasks: [
+                TaskRows::new(3 * tips, n),
+                TaskRows::new(3, n),
+                TaskRows::new(3, n),
+            ],
+            report: TreePlannerReport {
+                goal_distances: vec![f64::NAN; tips],
+                clearance: f64::INFINITY,
+                nearest_link: None,
+                tip_clearance: f64::INFINITY,
+                nearest_pair: None,
+                task_count: 0,
+                dets: [0.0; 3],
+            },
+            step_report: [StepReport::NONE],
+        };
+        planner.choose_pairs()?;
+        Ok(planner)
+    }
+
+    /// The same planner with every link a capsule of `radius` (m).
+    ///
+    /// # Errors
+    /// A negative or non-finite radius.
+    pub fn with_link_radius(mut self, radius: f64) -> Result<TreePlanner<'a>, PlanningError> {
+        check_non_negative("link radius", radius)?;
+        self.radius = radius;
+        self.scene.link_radii.fill(radius);
+        self.choose_pairs()?;
+        Ok(self)
+    }
+
+    /// The same planner with the tree's own link pairs acted on within
+    /// `distance` (m), which takes the place of `dug` in their avoidance
+    /// speeds (they fade to zero there); 0 leaves the tree free to pass
+    /// through itself.
+    ///
+    /// # Errors
+    /// A negative or non-finite distance, or one not beyond `dta`.
+    pub fn with_self_influence(mut self, distance: f64) -> Result<TreePlanner<'a>, PlanningError> {
+        check_non_negative("self influence", distance)?;
+        if distance > 0.0 && distance <= self.gains.dta {
+            return Err(PlanningError::InvalidSetting {
+                name: "self influence",
+                value: distance,
+                reason: "must exceed dta (the full-speed distance), or be 0",
+            });
+        }
+        self.self_influence = distance;
+        Ok(self)
+    }
+
+    /// The link pairs measured: not adjacent ([`TreeArm::adjacent`]) and
+    /// apart at the zero configuration.
+    fn choose_pairs(&mut self) -> Result<(), PlanningError> {
+        let arm = self.arm;
+        let mut ws = arm.new_workspace();
+        arm.update(&mut ws, &vec![0.0; arm.dof()])?;
+        self.pairs.clear();
+        for a in 0..arm.link_count() {
+            for b in (a + 1)..arm.link_count() {
+                if !arm.adjacent(a, b) && self.pair_distance(&ws, a, b).distance > 0.0 {
+                    self.pairs.push((a, b));
+                }
+            }
+        }
+        self.near_pairs = Vec::with_capacity(self.pairs.len());
+        Ok(())
+    }
+
+    fn pair_distance(&self, ws: &TreeWorkspace, a: usize, b: usize) -> LinkPairDistance {
+        let (p1, q1) = self.arm.link_segment(ws, a);
+        let (p2, q2) = self.arm.link_segment(ws, b);
+        let pair = closest_points_of_segments(&p1, &q1, &p2, &q2);
+        LinkPairDistance {
+            links: (a, b),
+            distance: (pair.second - pair.first).norm() - 2.0 * self.radius,
+            points: (pair.first, pair.second),
+        }
+    }
+
+    /// The link pairs the planner measures, in order.
+    pub fn pairs(&self) -> &[(usize, usize)] {
+        &self.pairs
+    }
+
+    /// The arm.
+    pub fn arm(&self) -> &'a TreeArm {
+        self.arm
+    }
+
+    /// The last step's report.
+    pub fn report(&self) -> &TreePlannerReport {
+        &self.report
+    }
+
+    /// The kinematics of the last step's advanced configuration.
+    pub fn workspace(&self) -> &TreeWorkspace {
+        &self.ws
+    }
+
+    /// One step towards `goals` (one per tip) among the obstacles of `env`.
+    fn step_tree(
+        &mut self,
+        state: &mut PlannerState,
+        env: &Environment<3>,
+    ) -> Result<(), PlanningError> {
+        let arm = self.arm;
+        let tips = arm.tips().len();
+        let goals = env.goals();
+        if goals.len() != tips {
+            return Err(PlanningError::WrongLength {
+                what: "goals (one per tip)",
+                expected: tips,
+                got: goals.len(),
+            });
+        }
+        state.validate(arm.dof())?;
+        for goal in goals {
+            check_finite("goal", goal.as_slice())?;
+        }
+        self.scene.update(env)?;
+        state.advance(self.dt);
+        arm.update(&mut self.ws, &state.q)?;
+        let solids = self.scene.solids(env);
+        let have_obstacles = !solids.is_empty();
+        compute_spatial_link_clearances(
+            arm,
+            &self.ws,
+            &self.scene.link_radii,
+            solids,
+            &mut self.proximity,
+        );
+        // The own pairs within reach.
+        self.near_pairs.clear();
+        for k in 0..self.pairs.len() {
+            let (a, b) = self.pairs[k];
+            let pair = self.pair_distance(&self.ws, a, b);
+            if self.self_influence > 0.0 && pair.distance <= self.self_influence {
+                self.near_pairs.push(pair);
+            }
+        }
+        // The tips' task.
+        let g = self.gains;
+        let tip_task = &mut self.tasks[0];
+        let mut tip_clearance = f64::INFINITY;
+        for (k, goal) in goals.iter().enumerate() {
+            let tip = arm.tip(&self.ws, k);
+            let ee = distance_to_solids(&tip, solids);
+            tip_clearance = tip_clearance.min(ee.distance);
+            // The tip keeps off the nearest obstacle, or off the nearest of
+            // the tree's own links where one of those is nearer.
+            let (mut to_obstacle, mut distance, mut reach) = (ee.to_obstacle, ee.distance, g.dug);
+            let link = self.tip_links[k];
+            for pair in &self.near_pairs {
+                let away = match pair.links {
+                    (a, _) if a == link => pair.points.1 - pair.points.0,
+                    (_, b) if b == link => pair.points.0 - pair.points.1,
+                    _ => continue,
+                };
+                if pair.distance < distance {
+                    (to_obstacle, distance, reach) = (away, pair.distance, self.self_influence);
+                }
+            }
+            let mut v = goal_velocity(&tip, goal, g.k1, self.options.goal_law);
+            if distance.is_finite() {
+                v += end_effector_avoidance(
+                    &to_obstacle,
+                    distance,
+                    g.k2,
+                    g.dta,
+                    reach,
+                    self.options.ee_avoid_law,
+                );
+            }
+            arm.body_point_jacobian(
+                &self.ws,
+                arm.tip_body(k),
+                &tip,
+                tip_task
+                    .jacobian
+                    .view_with_steps_mut((3 * k, 0), (3, arm.dof()), (0, 0)),
+            );
+            tip_task.rate.rows_mut(3 * k, 3).copy_from(&v);
+            self.report.goal_distances[k] = (goal - tip).norm();
+        }
+        // The two nearest of the obstacle clearances and the own pairs.
+        let mut nearest: [Option<LinkPairDistance>; 2] = [None, None];
+        for &pair in &self.near_pairs {
+            if nearest[0].is_none_or(|n| pair.distance < n.distance) {
+                nearest = [Some(pair), nearest[0]];
+            } else if nearest[1].is_none_or(|n| pair.distance < n.distance) {
+                nearest[1] = Some(pair);
+            }
+        }
+        let links = if have_obstacles {
+            arm.link_count().min(2)
+        } else {
+            0
+        };
+        let (mut used_link, mut used_pair, mut count) = (0, 0, 1);
+        for vmax in [g.k3, g.k4] {
+            let link = (used_link < links).then(|| *self.proximity.nearest(used_link));
+            let pair = nearest[used_pair];
+            let task = &mut self.tasks[count];
+            match (link, pair) {
+                (Some(c), p) if p.is_none_or(|p| c.distance <= p.distance) => {
+                    let avoid = AvoidanceTask {
+                        clearance: c,
+                        vmax,
+                        dta: g.dta,
+                        dug: g.dug,
+                    };
+                    avoid.write(arm, &self.ws, &state.q, task);
+                    used_link += 1;
+                }
+                (_, Some(p)) => {
+                    self.write_pair_task(&p, vmax, count);
+                    used_pair += 1;
+                }
+                _ => break,
+            }
+            count += 1;
+        }
+        let qdot = self.solver.solve(&self.tasks[..count]);
+        check_finite("dq", qdot)?;
+        state.set_rate(qdot, self.dt);
+        let mut dets = [0.0; 3];
+        for (i, r) in self.solver.reports().enumerate() {
+            dets[i] = r.inverse.det;
+        }
+        let report = &mut self.report;
+        report.clearance = self.proximity.min_distance();
+        report.nearest_link = have_obstacles.then(|| self.proximity.order()[0]);
+        report.tip_clearance = tip_clearance;
+        report.nearest_pair = nearest[0];
+        report.task_count = count;
+        report.dets = dets;
+        Ok(())
+    }
+
+    /// Level `level`: the pair's closest points apart at GetV0's speed.
+    fn write_pair_task(&mut self, pair: &LinkPairDistance, vmax: f64, level: usize) {
+        let arm = self.arm;
+        let (a, b) = pair.links;
+        let task = &mut self.tasks[level];
+        let (pa, pb) = pair.points;
+        let body_a = arm.links()[a].body;
+        let body_b = arm.links()[b].body;
+        // J_a(p_a) − J_b(p_b): the first point's velocity relative to the
+        // second's.
+        arm.body_point_jacobian(&self.ws, body_a, &pa, task.jacobian.as_view_mut());
+        arm.add_body_point_jacobian(&self.ws, body_b, &pb, -1.0, task.jacobian.as_view_mut());
+        let g = self.gains;
+        let v = avoidance_velocity(&(pb - pa), pair.distance, vmax, g.dta, self.self_influence);
+        task.rate.copy_from_slice(v.as_slice());
+    }
+}
+
+impl Planner<3> for TreePlanner<'_> {
+    fn dof(&self, arm: usize) -> usize {
+        assert!(arm == 0, "arm {arm} of a single-tree planner");
+        self.arm.dof()
+    }
+
+    fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// One step of the tree: `environments[0]` holds one goal per tip
+    /// ([`Environment::with_more_goals`]).
+    fn step(
+        &mut self,
+        environments: &[Environment<3>],
+        states: &mut [PlannerState],
+    ) -> Result<&[StepReport], PlanningError> {
+        check_arm_count(1, environments, states)?;
+        self.step_tree(&mut states[0], &environments[0])?;
+        let r = &self.report;
+        self.step_report = [StepReport {
+            goal_distance: r.goal_distances.iter().copied().fold(0.0, f64::max),
+            clearance: r.clearance,
+            end_effector_clearance: r.tip_clearance,
+            nearest_link: r.nearest_link,
+            determinants: Some(r.dets),
+        }];
+        Ok(&self.step_report)
+    }
+
+    fn reports(&self) -> &[StepReport] {
+        &self.step_report
+    }
+}
