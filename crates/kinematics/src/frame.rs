@@ -78,7 +78,6 @@ pub(crate) fn add_frame(
 
 /// Adds `frame` to `frames` unless one of that name exists (URDF links,
 /// then joints).
-#[cfg(feature = "urdf")]
 pub(crate) fn push_frame_if_new(frames: &mut Vec<Frame>, frame: Frame) {
     if !frames.iter().any(|f| f.name == frame.name) {
         frames.push(frame);

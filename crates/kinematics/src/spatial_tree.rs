@@ -202,6 +202,26 @@ impl SpatialTree {
         self.floating
     }
 
+    /// The tree of a chain: each body hangs from the one before, with the
+    /// chain's joints, limits, base placement and frames (its tip among
+    /// them).
+    ///
+    /// # Errors
+    /// As [`SpatialTree::new`] (a chain that was valid makes a valid tree).
+    pub fn from_chain(chain: &crate::SpatialChain) -> Result<SpatialTree, KinematicsError> {
+        use crate::ArmModel;
+        let mut joints = chain.joints().to_vec();
+        for (joint, limits) in joints.iter_mut().zip(chain.joint_limits()) {
+            joint.limits = *limits;
+        }
+        let parents = (0..joints.len()).map(|i| i.checked_sub(1)).collect();
+        let mut tree = SpatialTree::new(joints, parents, *chain.world_from_base())?;
+        for frame in chain.frames() {
+            crate::frame::push_frame_if_new(&mut tree.frames, frame.clone());
+        }
+        Ok(tree)
+    }
+
     /// The same tree with joint `follower` mimicking joint `leader`:
     /// `q_follower = multiplier · q_leader + offset` (a gripper's second
     /// finger). The follower loses its coordinate; a leader may itself

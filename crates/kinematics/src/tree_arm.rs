@@ -25,6 +25,17 @@ pub struct TreeLink {
     pub end: LinkEnd,
 }
 
+/// The distance between two links of a [`TreeArm`], as capsules.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LinkPairDistance {
+    /// The two links ([`TreeArm::links`]), the first one first.
+    pub links: (usize, usize),
+    /// Their capsules' distance (m), negative for an overlap.
+    pub distance: f64,
+    /// The closest point of each segment (m).
+    pub points: (Vec3, Vec3),
+}
+
 /// A [`SpatialTree`] with tip frames, as an [`ArmModel`]: the planners'
 /// view of several arms on one torso, each driven by a frame.
 ///
@@ -169,6 +180,64 @@ impl TreeArm {
         let (ba, bb) = (self.links[a].body, self.links[b].body);
         let parents = self.tree.parents();
         ba == bb || parents[ba] == Some(bb) || parents[bb] == Some(ba)
+    }
+
+    /// The capsules of links `a` and `b`, of radius `radius` (m): their
+    /// distance and closest points.
+    ///
+    /// # Panics
+    /// If a link is out of range.
+    pub fn link_pair_distance(
+        &self,
+        ws: &TreeWorkspace,
+        a: usize,
+        b: usize,
+        radius: f64,
+    ) -> LinkPairDistance {
+        let (p1, q1) = self.link_segment(ws, a);
+        let (p2, q2) = self.link_segment(ws, b);
+        let pair = crate::closest_points_of_segments(&p1, &q1, &p2, &q2);
+        LinkPairDistance {
+            links: (a, b),
+            distance: (pair.second - pair.first).norm() - 2.0 * radius,
+            points: (pair.first, pair.second),
+        }
+    }
+
+    /// The pairs of links that can collide, as capsules of `radius` (m):
+    /// not [`TreeArm::adjacent`], and apart with every joint at 0 (links
+    /// that overlap there meet through a joint and would in every pose).
+    pub fn link_pairs(&self, radius: f64) -> Vec<(usize, usize)> {
+        let mut ws = self.tree.new_workspace();
+        let zero = vec![0.0; self.tree.nq()];
+        if self.tree.update(&mut ws, &zero).is_err() {
+            return Vec::new();
+        }
+        let mut pairs = Vec::new();
+        for a in 0..self.links.len() {
+            for b in (a + 1)..self.links.len() {
+                if !self.adjacent(a, b) && self.link_pair_distance(&ws, a, b, radius).distance > 0.0
+                {
+                    pairs.push((a, b));
+                }
+            }
+        }
+        pairs
+    }
+
+    /// A name for link `link`: its body's joint, and where it ends.
+    ///
+    /// # Panics
+    /// If `link` is out of range.
+    pub fn link_name(&self, link: usize) -> String {
+        let l = self.links[link];
+        let joints = self.tree.joints();
+        match l.end {
+            LinkEnd::Body(child) => format!("{}→{}", joints[l.body].name, joints[child].name),
+            LinkEnd::Frame(id) => {
+                format!("{}→{}", joints[l.body].name, self.tree.frames()[id.0].name)
+            }
+        }
     }
 
     /// Calls `column(c, scale, v)` for every coordinate `c` that moves a

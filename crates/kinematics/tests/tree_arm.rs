@@ -118,3 +118,33 @@ proptest! {
         }
     }
 }
+
+/// A chain as a tree: the same placements and Jacobian columns for every
+/// frame of the chain, the tip among them.
+#[test]
+fn a_chain_as_a_tree_places_every_frame_alike() {
+    use manip_kinematics::{FrameReference, SpatialTree};
+    let chain = manip_models::panda_chain();
+    let tree = SpatialTree::from_chain(&chain).unwrap();
+    assert_eq!(tree.dof(), 7);
+    let q = [0.3, -0.5, 0.2, -2.0, 0.4, 1.5, -0.6];
+    let (mut wc, mut wt) = (chain.new_workspace(), tree.new_workspace());
+    chain.update(&mut wc, &q).unwrap();
+    tree.update(&mut wt, &q).unwrap();
+    let (mut jc, mut jt) = (DMatrix::zeros(6, 7), DMatrix::zeros(6, 7));
+    for frame in chain.frames() {
+        let (a, b) = (
+            chain.frame_id(&frame.name).unwrap(),
+            tree.frame_id(&frame.name).unwrap(),
+        );
+        let (pc, pt) = (chain.frame_placement(&wc, a), tree.frame_placement(&wt, b));
+        assert!(
+            (pc.to_homogeneous() - pt.to_homogeneous()).norm() < 1e-12,
+            "{}",
+            frame.name
+        );
+        chain.frame_id_jacobian(&wc, a, FrameReference::WorldAligned, jc.as_view_mut());
+        tree.frame_jacobian(&wt, b, FrameReference::WorldAligned, jt.as_view_mut());
+        assert!((&jc - &jt).norm() < 1e-12, "{}", frame.name);
+    }
+}

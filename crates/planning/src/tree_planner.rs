@@ -3,7 +3,7 @@
 //! off each other below it.
 
 use manip_kinematics::{
-    ArmModel, ProximityWorkspace, TreeArm, TreeWorkspace, Vec3, closest_points_of_segments,
+    ArmModel, LinkPairDistance, ProximityWorkspace, TreeArm, TreeWorkspace,
     compute_spatial_link_clearances, distance_to_solids,
 };
 
@@ -16,17 +16,6 @@ use crate::{
     PseudoInverseOptions, StepReport, Task, TaskPriority, TaskPrioritySettings, TaskResolver,
     TaskRows,
 };
-
-/// The distance between two links of a tree, as capsules.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LinkPairDistance {
-    /// The two links ([`TreeArm::links`]), the first one first.
-    pub links: (usize, usize),
-    /// Their capsules' distance (m), negative for an overlap.
-    pub distance: f64,
-    /// The closest point of each segment (m).
-    pub points: (Vec3, Vec3),
-}
 
 /// What the [`TreePlanner`] saw and did in its last step.
 #[derive(Debug, Clone, PartialEq)]
@@ -185,7 +174,7 @@ impl<'a> TreePlanner<'a> {
             },
             step_report: [StepReport::NONE],
         };
-        planner.choose_pairs()?;
+        planner.choose_pairs();
         Ok(planner)
     }
 
@@ -197,7 +186,7 @@ impl<'a> TreePlanner<'a> {
         check_non_negative("link radius", radius)?;
         self.radius = radius;
         self.scene.link_radii.fill(radius);
-        self.choose_pairs()?;
+        self.choose_pairs();
         Ok(self)
     }
 
@@ -221,33 +210,10 @@ impl<'a> TreePlanner<'a> {
         Ok(self)
     }
 
-    /// The link pairs measured: not adjacent ([`TreeArm::adjacent`]) and
-    /// apart at the zero configuration.
-    fn choose_pairs(&mut self) -> Result<(), PlanningError> {
-        let arm = self.arm;
-        let mut ws = arm.new_workspace();
-        arm.update(&mut ws, &vec![0.0; arm.dof()])?;
-        self.pairs.clear();
-        for a in 0..arm.link_count() {
-            for b in (a + 1)..arm.link_count() {
-                if !arm.adjacent(a, b) && self.pair_distance(&ws, a, b).distance > 0.0 {
-                    self.pairs.push((a, b));
-                }
-            }
-        }
+    /// The link pairs measured ([`TreeArm::link_pairs`]).
+    fn choose_pairs(&mut self) {
+        self.pairs = self.arm.link_pairs(self.radius);
         self.near_pairs = Vec::with_capacity(self.pairs.len());
-        Ok(())
-    }
-
-    fn pair_distance(&self, ws: &TreeWorkspace, a: usize, b: usize) -> LinkPairDistance {
-        let (p1, q1) = self.arm.link_segment(ws, a);
-        let (p2, q2) = self.arm.link_segment(ws, b);
-        let pair = closest_points_of_segments(&p1, &q1, &p2, &q2);
-        LinkPairDistance {
-            links: (a, b),
-            distance: (pair.second - pair.first).norm() - 2.0 * self.radius,
-            points: (pair.first, pair.second),
-        }
     }
 
     /// The link pairs the planner measures, in order.
@@ -306,7 +272,7 @@ impl<'a> TreePlanner<'a> {
         self.near_pairs.clear();
         for k in 0..self.pairs.len() {
             let (a, b) = self.pairs[k];
-            let pair = self.pair_distance(&self.ws, a, b);
+            let pair = self.arm.link_pair_distance(&self.ws, a, b, self.radius);
             if self.self_influence > 0.0 && pair.distance <= self.self_influence {
                 self.near_pairs.push(pair);
             }
