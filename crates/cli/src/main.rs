@@ -410,6 +410,7 @@ fn kinematics_tour() -> Result<(), Failure> {
         let q = match &arm {
             BundledArm::Planar(a) => sample_q(a.joint_limits()),
             BundledArm::Spatial(a) => sample_q(a.joint_limits()),
+            BundledArm::Tree(t) => sample_q(t.joint_limits()),
         };
         writeln!(
             stdout,
@@ -447,6 +448,16 @@ fn kinematics_tour() -> Result<(), Failure> {
                     sigma.min()
                 )
                 .map_err(stdout_failure)?;
+            }
+            BundledArm::Tree(tree) => {
+                let mut ws = tree.new_workspace();
+                tree.update(&mut ws, &q).map_err(Failure::run)?;
+                for leaf in tree.leaves() {
+                    let name = &tree.joints()[leaf].name;
+                    let p = ws.world_from_body()[leaf].translation.vector;
+                    writeln!(stdout, "  {name:<8} = {}", format_vector(p.as_slice()))
+                        .map_err(stdout_failure)?;
+                }
             }
         }
         writeln!(stdout).map_err(stdout_failure)?;

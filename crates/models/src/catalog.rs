@@ -1,6 +1,6 @@
 //! The list of bundled arms and loading them by name.
 
-use manip_kinematics::{ArmModel, PlanarChain, SpatialChain};
+use manip_kinematics::{ArmModel, PlanarChain, SpatialChain, SpatialTree};
 use thiserror::Error;
 
 /// One bundled arm, as listed by `manip models`.
@@ -12,12 +12,12 @@ pub struct ModelInfo {
     pub description: &'static str,
     /// Number of coordinates.
     pub dof: usize,
-    /// `planar` or `spatial`.
+    /// `planar`, `spatial` (a chain) or `tree` (a spatial tree).
     pub space: &'static str,
 }
 
 /// Every bundled arm.
-pub const MODELS: [ModelInfo; 6] = [
+pub const MODELS: [ModelInfo; 8] = [
     ModelInfo {
         name: "thesis-8link",
         description: "the thesis' 8-link planar planner arm (docs/thesis-notes.md §11), absolute angles",
@@ -54,6 +54,18 @@ pub const MODELS: [ModelInfo; 6] = [
         dof: 7,
         space: "spatial",
     },
+    ModelInfo {
+        name: "dual-panda",
+        description: "two Pandas (their URDF) on a torso turning about the vertical, one URDF tree",
+        dof: 15,
+        space: "tree",
+    },
+    ModelInfo {
+        name: "panda-hand",
+        description: "the Panda URDF with Franka's hand and two fingers, the second a mimic of the first",
+        dof: 8,
+        space: "tree",
+    },
 ];
 
 /// A bundled arm of either kind.
@@ -63,6 +75,8 @@ pub enum BundledArm {
     Planar(PlanarChain),
     /// A spatial chain.
     Spatial(SpatialChain),
+    /// A spatial tree.
+    Tree(SpatialTree),
 }
 
 impl BundledArm {
@@ -71,6 +85,7 @@ impl BundledArm {
         match self {
             BundledArm::Planar(a) => a.dof(),
             BundledArm::Spatial(a) => a.dof(),
+            BundledArm::Tree(t) => t.dof(),
         }
     }
 }
@@ -85,8 +100,9 @@ pub enum ModelError {
         /// The name asked for.
         name: String,
     },
-    /// A planar arm asked for as a [`manip_robot::Robot`].
-    #[error("model `{name}` is planar; robots are: panda, ur5, iiwa14, planar3-urdf")]
+    /// A planar arm or a tree asked for as a [`manip_robot::Robot`] (a
+    /// robot is a chain).
+    #[error("model `{name}` is not a spatial chain; robots are: panda, ur5, iiwa14, planar3-urdf")]
     NotSpatial {
         /// The name asked for.
         name: String,
@@ -117,7 +133,7 @@ pub fn robot(name: &str) -> Result<manip_robot::Robot, ModelError> {
         "iiwa14" => crate::iiwa14(),
         "planar3-urdf" => manip_robot::Robot::from_urdf_chain(name, &crate::planar3_urdf())
             .expect("the bundled URDF is valid"),
-        "thesis-8link" | "thesis-4link" => {
+        "thesis-8link" | "thesis-4link" | "dual-panda" | "panda-hand" => {
             return Err(ModelError::NotSpatial {
                 name: name.to_owned(),
             });
@@ -142,6 +158,8 @@ pub fn load(name: &str) -> Result<BundledArm, ModelError> {
         "ur5" => BundledArm::Spatial(crate::ur5_chain()),
         "panda" => BundledArm::Spatial(crate::panda_chain()),
         "iiwa14" => BundledArm::Spatial(crate::iiwa14_chain()),
+        "dual-panda" => BundledArm::Tree(crate::dual_panda_tree()),
+        "panda-hand" => BundledArm::Tree(crate::panda_hand_tree()),
         _ => {
             return Err(ModelError::Unknown {
                 name: name.to_owned(),

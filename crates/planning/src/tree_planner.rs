@@ -9,12 +9,11 @@ use manip_kinematics::{
 
 use crate::error::{check_finite, check_non_negative, check_positive};
 use crate::planner::check_arm_count;
-use crate::profiles::{avoidance_velocity, end_effector_avoidance, goal_velocity};
+use crate::profiles::{avoidance_speed, end_effector_avoidance, goal_velocity};
 use crate::spatial_scene::SpatialScene;
 use crate::{
-    AvoidanceTask, Environment, Planner, PlannerState, PlanningError, PseudoInverseGains,
-    PseudoInverseOptions, StepReport, Task, TaskPriority, TaskPrioritySettings, TaskResolver,
-    TaskRows,
+    Environment, Planner, PlannerState, PlanningError, PseudoInverseGains, PseudoInverseOptions,
+    StepReport, TaskPriority, TaskPrioritySettings, TaskResolver, TaskRows,
 };
 
 /// What the [`TreePlanner`] saw and did in its last step.
@@ -35,6 +34,9 @@ pub struct TreePlannerReport {
     pub task_count: usize,
     /// `|det(C_i C_iᵀ)|` of each level (0 for a level not solved).
     pub dets: [f64; 3],
+    /// The factor (at most 1) the rates were scaled by to keep within the
+    /// joints' speed limits.
+    pub rate_scale: f64,
 }
 
 /// The thesis' pseudo-inverse planner on a [`TreeArm`]: several tips, each
@@ -47,13 +49,19 @@ pub struct TreePlannerReport {
 ///    the Jacobian. The joints that carry several tips (the torso) serve
 ///    them all.
 /// 2. **Avoidance.** The two nearest of: the links' clearances to the
-///    obstacles (when there are obstacles), and the pairs of the tree's own
-///    links within `self_influence` (links that share a body or a joint are
-///    not paired, nor links whose capsules touch at the zero configuration).
-///    A link task moves its closest point away from its obstacle, a pair
-///    task moves the pair's closest points apart (rows `J_a(p_a) − J_b(p_b)`),
-///    both at GetV0's speed (`k3` for the nearest, `k4` for the second,
-///    `dta`, `dug`). Each is solved in the null space of the ones above.
+///    obstacles within `dug`, and the pairs of the tree's own links within
+///    the self influence distance (links that share a body or a joint are
+///    not paired, nor links whose capsules touch at the zero
+///    configuration). Each is one row: the velocity of the closest point
+///    (for a pair, of one closest point relative to the other,
+///    `J_a(p_a) − J_b(p_b)`) along the direction that parts them, at
+///    GetV0's speed away (`k3` for the nearest, `k4` for the second, `dta`,
+///    and `dug` or the self influence distance). Sliding past is left free.
+///    A task acts only when the tips' level alone would close its distance
+///    faster than that (an inequality), in the null space of the levels
+///    above it.
+/// 3. **Speed limits.** The rates are scaled down as a whole to the joints'
+///    speed limits (the same direction: every task is slowed alike).
 ///
 /// The environment's goals ([`Environment::goals`]) are the tips' goals, in
 /// order. The links are capsules of one radius; the QP resolution is not
@@ -68,14 +76,14 @@ pub struct TreePlannerReport {
 /// let arm = TreeArm::new(manip_models::dual_panda_tree(), &["left_panda_link8", "right_panda_link8"])?;
 /// let mut planner = TreePlanner::new(&arm, PseudoInverseGains::THESIS_REFERENCE,
 ///     PseudoInverseOptions::default(), 0.01)?;
-/// let left = LinearMotion::fixed(Vec3::new(0.5, 0.3, 0.6));
-/// let right = LinearMotion::fixed(Vec3::new(0.5, -0.2, 0.4));
+/// let left = LinearMotion::fixed(Vec3::new(0.6, 0.35, 0.35));
+/// let right = LinearMotion::fixed(Vec3::new(0.5, -0.3, 0.6));
 /// let env = [Environment::new(left, vec![]).with_more_goals(vec![right])];
-/// let mut q0 = [0.0; 15];
-/// q0[4] = -2.0;
-/// q0[11] = -2.0;
+/// // The torso, then each arm's seven joints: elbows bent, hands in front.
+/// let arm_q = [0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.8];
+/// let q0: Vec<f64> = std::iter::once(0.0).chain(arm_q).chain(arm_q).collect();
 /// let mut state = [PlannerState::at_rest(&q0)];
-/// for _ in 0..800 {
+/// for _ in 0..1500 {
 ///     planner.step(&env, &mut state)?;
 /// }
 /// assert!(planner.report().goal_distances.iter().all(|d| *d < 1e-3));
@@ -100,14 +108,18 @@ pub struct TreePlanner<'a> {
     proximity: ProximityWorkspace<3>,
     solver: TaskPriority,
     tasks: [TaskRows; 3],
+    /// Scratch: the 3 × dof Jacobian of an avoidance task's point.
+    point_jacobian: nalgebra::DMatrix<f64>,
+    /// Scratch: the rates of the tips' level alone.
+    first: Vec<f64>,
     report: TreePlannerReport,
     step_report: [StepReport; 1],
 }
 
 impl<'a> TreePlanner<'a> {
     /// A planner for `arm` with time step `dt` (s); its links are segments
-    /// (capsules of radius 0) and its pairs are acted on within `dug`
-    /// until [`TreePlanner::with_link_radius`] and
+    /// (capsules of radius 0), free to pass through each other, until
+    /// [`TreePlanner::with_link_radius`] and
     /// [`TreePlanner::with_self_influence`] say otherwise.
     ///
     /// # Errors
@@ -135,7 +147,7 @@ impl<'a> TreePlanner<'a> {
             singular_values: false,
             ..TaskPrioritySettings::default()
         };
-        let solver = TaskPriority::new(n, &[3 * tips, 3, 3], settings)?;
+        let solver = TaskPriority::new(n, &[3 * tips, 1, 1], settings)?;
         let links = arm.link_count();
         let mut planner = TreePlanner {
             arm,
@@ -144,7 +156,7 @@ impl<'a> TreePlanner<'a> {
             dt,
             ws: arm.new_workspace(),
             radius: 0.0,
-            self_influence: gains.dug,
+            self_influence: 0.0,
             pairs: Vec::new(),
             near_pairs: Vec::new(),
             tip_links: (0..tips)
@@ -160,9 +172,11 @@ impl<'a> TreePlanner<'a> {
             solver,
             tasks: [
                 TaskRows::new(3 * tips, n),
-                TaskRows::new(3, n),
-                TaskRows::new(3, n),
+                TaskRows::new(1, n),
+                TaskRows::new(1, n),
             ],
+            point_jacobian: nalgebra::DMatrix::zeros(3, n),
+            first: vec![0.0; n],
             report: TreePlannerReport {
                 goal_distances: vec![f64::NAN; tips],
                 clearance: f64::INFINITY,
@@ -171,6 +185,7 @@ impl<'a> TreePlanner<'a> {
                 nearest_pair: None,
                 task_count: 0,
                 dets: [0.0; 3],
+                rate_scale: 1.0,
             },
             step_report: [StepReport::NONE],
         };
@@ -330,25 +345,21 @@ impl<'a> TreePlanner<'a> {
                 nearest[1] = Some(pair);
             }
         }
-        let links = if have_obstacles {
-            arm.link_count().min(2)
-        } else {
-            0
-        };
+        // The links within dug of an obstacle.
+        let links = (0..arm.link_count().min(2))
+            .take_while(|&r| self.proximity.nearest(r).distance < g.dug)
+            .count();
         let (mut used_link, mut used_pair, mut count) = (0, 0, 1);
         for vmax in [g.k3, g.k4] {
             let link = (used_link < links).then(|| *self.proximity.nearest(used_link));
             let pair = nearest[used_pair];
-            let task = &mut self.tasks[count];
             match (link, pair) {
                 (Some(c), p) if p.is_none_or(|p| c.distance <= p.distance) => {
-                    let avoid = AvoidanceTask {
-                        clearance: c,
-                        vmax,
-                        dta: g.dta,
-                        dug: g.dug,
-                    };
-                    avoid.write(arm, &self.ws, &state.q, task);
+                    let body = arm.links()[c.link].body;
+                    let jacobian = self.point_jacobian.as_view_mut();
+                    arm.body_point_jacobian(&self.ws, body, &c.arm_point, jacobian);
+                    let speed = avoidance_speed(c.distance, vmax, g.dta, g.dug);
+                    self.write_normal_task(count, &c.arm_to_obstacle(), speed);
                     used_link += 1;
                 }
                 (_, Some(p)) => {
@@ -359,9 +370,47 @@ impl<'a> TreePlanner<'a> {
             }
             count += 1;
         }
+        // An avoidance task acts only where the levels above it would close
+        // its distance faster than its speed allows (an inequality): those
+        // that act move up, in order, and the step is solved again.
+        let mut active = 1;
+        if count > 1 {
+            let first = self.solver.solve(&self.tasks[..1]);
+            self.first.copy_from_slice(first);
+            for level in 1..count {
+                let task = &self.tasks[level];
+                let closing: f64 = (0..self.first.len())
+                    .map(|c| task.jacobian[(0, c)] * self.first[c])
+                    .sum();
+                if closing > task.rate[0] {
+                    self.tasks.swap(active, level);
+                    active += 1;
+                }
+            }
+        }
+        let count = active;
         let qdot = self.solver.solve(&self.tasks[..count]);
         check_finite("dq", qdot)?;
-        state.set_rate(qdot, self.dt);
+        // Scaled down as a whole to the joints' speed limits: the same
+        // direction, every task slowed alike.
+        let limits = arm.joint_limits();
+        let scale = qdot
+            .iter()
+            .zip(limits)
+            .map(|(v, l)| {
+                if v.abs() > l.velocity {
+                    l.velocity / v.abs()
+                } else {
+                    1.0
+                }
+            })
+            .fold(1.0, f64::min);
+        self.first.copy_from_slice(qdot);
+        for v in &mut self.first {
+            *v *= scale;
+        }
+        state.set_rate(&self.first, self.dt);
+        self.report.rate_scale = scale;
         let mut dets = [0.0; 3];
         for (i, r) in self.solver.reports().enumerate() {
             dets[i] = r.inverse.det;
@@ -380,17 +429,38 @@ impl<'a> TreePlanner<'a> {
     fn write_pair_task(&mut self, pair: &LinkPairDistance, vmax: f64, level: usize) {
         let arm = self.arm;
         let (a, b) = pair.links;
-        let task = &mut self.tasks[level];
         let (pa, pb) = pair.points;
-        let body_a = arm.links()[a].body;
-        let body_b = arm.links()[b].body;
         // J_a(p_a) − J_b(p_b): the first point's velocity relative to the
         // second's.
-        arm.body_point_jacobian(&self.ws, body_a, &pa, task.jacobian.as_view_mut());
-        arm.add_body_point_jacobian(&self.ws, body_b, &pb, -1.0, task.jacobian.as_view_mut());
-        let g = self.gains;
-        let v = avoidance_velocity(&(pb - pa), pair.distance, vmax, g.dta, self.self_influence);
-        task.rate.copy_from_slice(v.as_slice());
+        let jacobian = &mut self.point_jacobian;
+        arm.body_point_jacobian(&self.ws, arm.links()[a].body, &pa, jacobian.as_view_mut());
+        arm.add_body_point_jacobian(
+            &self.ws,
+            arm.links()[b].body,
+            &pb,
+            -1.0,
+            jacobian.as_view_mut(),
+        );
+        let speed = avoidance_speed(pair.distance, vmax, self.gains.dta, self.self_influence);
+        self.write_normal_task(level, &(pb - pa), speed);
+    }
+
+    /// Level `level`: one row, the velocity of the point of
+    /// `point_jacobian` along `towards` (unit) at `−speed`: away from what
+    /// it faces, free to slide past it.
+    fn write_normal_task(&mut self, level: usize, towards: &manip_kinematics::Vec3, speed: f64) {
+        let task = &mut self.tasks[level];
+        let norm = towards.norm();
+        let n = if norm > 0.0 {
+            towards / norm
+        } else {
+            manip_kinematics::Vec3::zeros()
+        };
+        for c in 0..self.point_jacobian.ncols() {
+            let column = self.point_jacobian.column(c);
+            task.jacobian[(0, c)] = n.x * column[0] + n.y * column[1] + n.z * column[2];
+        }
+        task.rate[0] = -speed;
     }
 }
 

@@ -10,7 +10,7 @@ pub struct BundledScenario {
 }
 
 /// Every bundled scenario, in the order `manip demo` runs them.
-pub const BUNDLED: [BundledScenario; 27] = [
+pub const BUNDLED: [BundledScenario; 28] = [
     BundledScenario {
         name: "thesis-pi-corrected",
         text: include_str!("../scenarios/thesis-pi-corrected.toml"),
@@ -86,6 +86,10 @@ pub const BUNDLED: [BundledScenario; 27] = [
     BundledScenario {
         name: "panda-self-pi",
         text: include_str!("../scenarios/panda-self-pi.toml"),
+    },
+    BundledScenario {
+        name: "dual-panda-cross",
+        text: include_str!("../scenarios/dual-panda-cross.toml"),
     },
     BundledScenario {
         name: "thesis-track-sliding-0",

@@ -287,7 +287,7 @@ pub fn animation(scenario: &Scenario, run: &RunOutput) -> Option<Animation> {
     let t: Vec<f64> = rows.iter().map(|&r| t_column[r]).collect();
     let dim = match scenario.arms.first()?.arm {
         ScenarioArm::Planar(_) => 2,
-        ScenarioArm::Spatial(..) => 3,
+        ScenarioArm::Spatial(..) | ScenarioArm::Tree(..) => 3,
     };
     let mut arms = Vec::new();
     let mut obstacles: Vec<&MovingPoint> = Vec::new();
@@ -297,10 +297,11 @@ pub fn animation(scenario: &Scenario, run: &RunOutput) -> Option<Animation> {
         let (links, segments) = match &setup.arm {
             ScenarioArm::Planar(arm) => arm_segments::<2, _>(arm, trajectory, &rows),
             ScenarioArm::Spatial(arm, _) => arm_segments::<3, _>(arm, trajectory, &rows),
+            ScenarioArm::Tree(arm, _) => arm_segments::<3, _>(arm, trajectory, &rows),
         };
         let radius = match &setup.arm {
             ScenarioArm::Planar(_) => 0.0,
-            ScenarioArm::Spatial(_, r) => *r,
+            ScenarioArm::Spatial(_, r) | ScenarioArm::Tree(_, r) => *r,
         };
         arms.push(AnimatedArm {
             radius,
@@ -340,7 +341,8 @@ pub fn animation(scenario: &Scenario, run: &RunOutput) -> Option<Animation> {
         goals: scenario
             .arms
             .iter()
-            .map(|a: &ArmSetup| track(&a.goal))
+            .flat_map(|a: &ArmSetup| std::iter::once(&a.goal).chain(&a.more_goals))
+            .map(track)
             .collect(),
         t,
         arms,

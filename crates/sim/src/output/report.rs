@@ -319,7 +319,7 @@ pub fn figures(scenario: &Scenario, run: &RunOutput) -> Vec<Figure> {
                 .find(|(k, _)| *k != a)
                 .and_then(|(_, (s, r))| match &s.arm {
                     ScenarioArm::Planar(other) => Some((other, &r.trajectory)),
-                    ScenarioArm::Spatial(..) => None,
+                    ScenarioArm::Spatial(..) | ScenarioArm::Tree(..) => None,
                 });
             let caption = if other.is_some() {
                 format!(

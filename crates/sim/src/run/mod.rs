@@ -13,7 +13,7 @@ mod trajectory;
 use manip_kinematics::{ArmModel, SpatialChain};
 use manip_planning::{
     DualArmPlanner, Environment, Planner, PlannerState, PseudoInversePlanner, SelfCollision,
-    SteepestDescentPlanner, StepReport,
+    SteepestDescentPlanner, StepReport, TreePlanner,
 };
 
 use crate::error::{RunFailure, ScenarioError};
@@ -311,12 +311,19 @@ fn self_collision(
 /// No arm starts in collision with itself, unless its scenario allows it.
 fn check_start_off_itself(setups: &[&ArmSetup]) -> Result<(), ScenarioError> {
     for (k, setup) in setups.iter().enumerate() {
-        let (Some(sc), ScenarioArm::Spatial(chain, _), false) =
-            (&setup.self_collision, &setup.arm, setup.allow_collision)
-        else {
+        if setup.allow_collision {
             continue;
+        }
+        let nearest = match (&setup.self_collision, &setup.arm) {
+            (Some(sc), ScenarioArm::Spatial(chain, _)) => {
+                recorder::nearest_self_pair(chain, &sc.model, &setup.initial.q)?
+            }
+            (_, ScenarioArm::Tree(arm, radius)) if setup.tree_self_influence.is_some() => {
+                recorder::nearest_tree_pair(arm, *radius, &setup.initial.q)?
+            }
+            _ => None,
         };
-        if let Some(pair) = recorder::nearest_self_pair(chain, &sc.model, &setup.initial.q)?
+        if let Some(pair) = nearest
             && pair.distance <= crate::scenario::COLLISION_TOLERANCE
         {
             return Err(start_failure(format!(
@@ -424,6 +431,25 @@ fn run_single(
                 .map_err(run_error(0))?;
             let env = vec![spatial_environment(setup)?];
             drive::<3>(name, &mut planner, &setups, env, dir, progress)?
+        }
+        (ScenarioArm::Tree(arm, radius), PlannerChoice::PseudoInverse(gains, options)) => {
+            let mut planner = TreePlanner::new(arm, *gains, options.clone(), dt)
+                .and_then(|p| p.with_link_radius(*radius))
+                .and_then(|p| p.with_self_influence(setup.tree_self_influence.unwrap_or(0.0)))
+                .map_err(run_error(0))?;
+            let more = setup
+                .more_goals
+                .iter()
+                .map(crate::scenario::MovingPoint::motion::<3>)
+                .collect();
+            let env = vec![spatial_environment(setup)?.with_more_goals(more)];
+            drive::<3>(name, &mut planner, &setups, env, dir, progress)?
+        }
+        (ScenarioArm::Tree(..), PlannerChoice::SteepestDescent(..)) => {
+            return Err(ScenarioError::Unsupported {
+                key: "planner.method".into(),
+                message: "a tree plans with method = \"pseudo-inverse\"".into(),
+            });
         }
     };
     Ok(runs.remove(0))

@@ -4,7 +4,8 @@
 use std::path::Path;
 
 use manip_kinematics::{
-    ArmModel, CollisionModel, CollisionWorkspace, SpatialChain, SpatialWorkspace,
+    ArmModel, CollisionModel, CollisionWorkspace, SpatialChain, SpatialWorkspace, TreeArm,
+    TreeWorkspace,
 };
 use manip_planning::{PlannerState, PseudoInverseOptions, StepReport, TaskResolver};
 
@@ -89,12 +90,29 @@ const ALL_PAIRS: f64 = 10.0;
 /// Measures every pair of an arm's own shapes each step, apart from the
 /// planner (which sees only the pairs within its influence distance).
 struct SelfMonitor {
-    model: CollisionModel,
-    ws: SpatialWorkspace,
-    pairs: CollisionWorkspace,
-    /// The smallest distance so far and its pair of shapes.
+    shapes: OwnShapes,
+    /// The smallest distance so far and its pair of shapes (of links, for
+    /// a tree).
     min: f64,
     min_pair: Option<(usize, usize)>,
+}
+
+/// What a [`SelfMonitor`] measures.
+enum OwnShapes {
+    /// A chain's collision shapes.
+    Chain {
+        model: CollisionModel,
+        ws: SpatialWorkspace,
+        pairs: Box<CollisionWorkspace>,
+    },
+    /// A tree's link capsules of one radius, their pairs and the links'
+    /// names.
+    Tree {
+        ws: TreeWorkspace,
+        pairs: Vec<(usize, usize)>,
+        radius: f64,
+        names: Vec<String>,
+    },
 }
 
 /// A pair of an arm's own shapes by their links' names, and its distance.
@@ -132,39 +150,87 @@ pub(super) fn nearest_self_pair(
     }))
 }
 
+/// The nearest pair of a tree's link capsules at `q`.
+pub(super) fn nearest_tree_pair(
+    arm: &TreeArm,
+    radius: f64,
+    q: &[f64],
+) -> Result<Option<NamedPair>, ScenarioError> {
+    let mut ws = arm.new_workspace();
+    arm.update(&mut ws, q).map_err(|e| ScenarioError::Run {
+        step: 0,
+        source: crate::error::RunFailure::State(e.to_string()),
+    })?;
+    Ok(arm
+        .link_pairs(radius)
+        .into_iter()
+        .map(|(a, b)| arm.link_pair_distance(&ws, a, b, radius))
+        .min_by(|x, y| x.distance.total_cmp(&y.distance))
+        .map(|p| NamedPair {
+            first: arm.link_name(p.links.0),
+            second: arm.link_name(p.links.1),
+            distance: p.distance,
+        }))
+}
+
 impl SelfMonitor {
+    fn new(shapes: OwnShapes) -> SelfMonitor {
+        SelfMonitor {
+            shapes,
+            min: f64::INFINITY,
+            min_pair: None,
+        }
+    }
+
     /// The nearest pair's distance at `q` (`+∞` without pairs).
-    fn measure(
-        &mut self,
-        chain: &SpatialChain,
-        q: &[f64],
-        step: usize,
-    ) -> Result<f64, ScenarioError> {
+    fn measure(&mut self, arm: &ScenarioArm, q: &[f64], step: usize) -> Result<f64, ScenarioError> {
         let fail = |e: manip_kinematics::KinematicsError| ScenarioError::Run {
             step,
             source: crate::error::RunFailure::State(e.to_string()),
         };
-        chain.update(&mut self.ws, q).map_err(fail)?;
-        let nearest = self
-            .model
-            .self_distances_all_pairs(chain, &self.ws, ALL_PAIRS, &mut self.pairs)
-            .map_err(fail)?
-            .first()
-            .copied();
-        let Some(p) = nearest else {
+        let nearest = match (&mut self.shapes, arm) {
+            (OwnShapes::Chain { model, ws, pairs }, ScenarioArm::Spatial(chain, _)) => {
+                chain.update(ws, q).map_err(fail)?;
+                model
+                    .self_distances_all_pairs(chain, ws, ALL_PAIRS, pairs)
+                    .map_err(fail)?
+                    .first()
+                    .map(|p| (p.distance, p.shapes))
+            }
+            (
+                OwnShapes::Tree {
+                    ws, pairs, radius, ..
+                },
+                ScenarioArm::Tree(tree, _),
+            ) => {
+                tree.update(ws, q).map_err(fail)?;
+                pairs
+                    .iter()
+                    .map(|&(a, b)| tree.link_pair_distance(ws, a, b, *radius))
+                    .min_by(|x, y| x.distance.total_cmp(&y.distance))
+                    .map(|p| (p.distance, p.links))
+            }
+            _ => None,
+        };
+        let Some((distance, pair)) = nearest else {
             return Ok(f64::INFINITY);
         };
-        if p.distance < self.min {
-            self.min = p.distance;
-            self.min_pair = Some(p.shapes);
+        if distance < self.min {
+            self.min = distance;
+            self.min_pair = Some(pair);
         }
-        Ok(p.distance)
+        Ok(distance)
     }
 
     fn pair_names(&self) -> Option<[String; 2]> {
-        let shapes = self.model.shapes();
-        self.min_pair
-            .map(|(a, b)| [shapes[a].link.clone(), shapes[b].link.clone()])
+        let (a, b) = self.min_pair?;
+        Some(match &self.shapes {
+            OwnShapes::Chain { model, .. } => {
+                let shapes = model.shapes();
+                [shapes[a].link.clone(), shapes[b].link.clone()]
+            }
+            OwnShapes::Tree { names, .. } => [names[a].clone(), names[b].clone()],
+        })
     }
 }
 
@@ -191,13 +257,21 @@ impl<'a> Recorder<'a> {
             Some(_) => (Thinning::at_most(FIGURE_ROWS), FIGURE_ROWS),
         };
         let self_monitor = match (&setup.self_collision, &setup.arm) {
-            (Some(sc), ScenarioArm::Spatial(chain, _)) => Some(SelfMonitor {
-                ws: chain.new_workspace(),
-                pairs: sc.model.new_workspace(),
-                model: sc.model.clone(),
-                min: f64::INFINITY,
-                min_pair: None,
-            }),
+            (Some(sc), ScenarioArm::Spatial(chain, _)) => {
+                Some(SelfMonitor::new(OwnShapes::Chain {
+                    ws: chain.new_workspace(),
+                    pairs: Box::new(sc.model.new_workspace()),
+                    model: sc.model.clone(),
+                }))
+            }
+            (_, ScenarioArm::Tree(arm, radius)) if setup.tree_self_influence.is_some() => {
+                Some(SelfMonitor::new(OwnShapes::Tree {
+                    ws: arm.new_workspace(),
+                    pairs: arm.link_pairs(*radius),
+                    radius: *radius,
+                    names: (0..arm.link_count()).map(|l| arm.link_name(l)).collect(),
+                }))
+            }
             _ => None,
         };
         let trajectory = Trajectory::new(setup.arm.dof(), dets, self_monitor.is_some(), rows);
@@ -247,8 +321,8 @@ impl<'a> Recorder<'a> {
         if let (true, Some(d)) = (self.dets, report.determinants) {
             v.extend_from_slice(&d);
         }
-        if let (Some(monitor), ScenarioArm::Spatial(chain, _)) = (&mut self.self_monitor, arm) {
-            v.push(monitor.measure(chain, &state.q, self.step)?);
+        if let Some(monitor) = &mut self.self_monitor {
+            v.push(monitor.measure(arm, &state.q, self.step)?);
         }
         if let Some(csv) = &mut self.csv {
             let link = self.link_column;

@@ -65,10 +65,13 @@ fn limits_of(
     Ok(limits)
 }
 
+/// The arm of `[arm]`; with `whole_tree` (several goals), a URDF arm is
+/// its whole tree.
 pub(super) fn build_model(
     prefix: &str,
     spec: &ArmSpec,
     base_dir: &Path,
+    whole_tree: bool,
 ) -> Result<ScenarioArm, ScenarioError> {
     let kk = |k: &str| key(prefix, k);
     let planar_only = |name: &str, present: bool| -> Result<(), ScenarioError> {
@@ -127,6 +130,11 @@ pub(super) fn build_model(
             let file = spec.urdf.as_ref().ok_or_else(|| {
                 ScenarioError::invalid(kk("arm.urdf"), "required for kind = \"urdf\"")
             })?;
+            if whole_tree && spec.base_link.is_none() && spec.tip_link.is_none() {
+                let tree = manip_kinematics::SpatialTree::from_urdf_file(&base_dir.join(file))
+                    .map_err(|e| kinematics_error("arm.urdf", e))?;
+                return bundled_tree(prefix, spec, tree, radius);
+            }
             let options = UrdfOptions {
                 base_link: spec.base_link.clone(),
                 tip_link: spec.tip_link.clone(),
@@ -193,6 +201,7 @@ pub(super) fn build_model(
             Ok(manip_models::BundledArm::Spatial(chain)) => {
                 spatial_with_limits(prefix, spec, chain, radius)
             }
+            Ok(manip_models::BundledArm::Tree(tree)) => bundled_tree(prefix, spec, tree, radius),
             Err(_) => Err(ScenarioError::invalid(
                 kk("arm.kind"),
                 format!(
@@ -219,18 +228,84 @@ fn spatial_with_limits(
     }
     for (i, frame) in spec.frames.iter().flatten().enumerate() {
         let at = key(prefix, &format!("arm.frames[{i}]"));
-        finite(&at, &frame.xyz)?;
-        let rpy = frame.rpy.unwrap_or([0.0; 3]);
-        finite(&at, &rpy)?;
-        let placement = Pose3::from_parts(
-            manip_kinematics::nalgebra::Translation3::new(frame.xyz[0], frame.xyz[1], frame.xyz[2]),
-            manip_kinematics::nalgebra::Rotation3::from_euler_angles(rpy[0], rpy[1], rpy[2]),
-        );
+        let placement = frame_placement(&at, frame)?;
         chain = chain
             .with_frame(&frame.name, &frame.parent, placement)
             .map_err(|e| ScenarioError::invalid(at, e.to_string()))?;
     }
     Ok(ScenarioArm::Spatial(chain, radius))
+}
+
+/// A tree from `[arm]` (its frames added), driven for now by its leaves'
+/// joint frames: the goals name the tips ([`tree_arm`]).
+fn bundled_tree(
+    prefix: &str,
+    spec: &ArmSpec,
+    tree: manip_kinematics::SpatialTree,
+    radius: f64,
+) -> Result<ScenarioArm, ScenarioError> {
+    for (name, given) in [
+        ("position_limits", spec.position_limits.is_some()),
+        ("velocity_limits", spec.velocity_limits.is_some()),
+    ] {
+        if given {
+            return Err(ScenarioError::Unsupported {
+                key: key(prefix, &format!("arm.{name}")),
+                message: "a tree keeps the limits of its model".into(),
+            });
+        }
+    }
+    let mut tree = tree;
+    for (i, frame) in spec.frames.iter().flatten().enumerate() {
+        let at = key(prefix, &format!("arm.frames[{i}]"));
+        tree = tree
+            .with_frame(&frame.name, &frame.parent, frame_placement(&at, frame)?)
+            .map_err(|e| ScenarioError::invalid(at, e.to_string()))?;
+    }
+    let leaves: Vec<String> = tree
+        .leaves()
+        .into_iter()
+        .map(|b| tree.joints()[b].name.clone())
+        .collect();
+    let names: Vec<&str> = leaves.iter().map(String::as_str).collect();
+    let arm = manip_kinematics::TreeArm::new(tree, &names)
+        .map_err(|e| ScenarioError::invalid(key(prefix, "arm"), e.to_string()))?;
+    Ok(ScenarioArm::Tree(arm, radius))
+}
+
+/// The placement of `[[arm.frames]]` entry `frame` (`at` its key).
+fn frame_placement(at: &str, frame: &super::file::FrameSpec) -> Result<Pose3, ScenarioError> {
+    finite(at, &frame.xyz)?;
+    let rpy = frame.rpy.unwrap_or([0.0; 3]);
+    finite(at, &rpy)?;
+    Ok(Pose3::from_parts(
+        manip_kinematics::nalgebra::Translation3::new(frame.xyz[0], frame.xyz[1], frame.xyz[2]),
+        manip_kinematics::nalgebra::Rotation3::from_euler_angles(rpy[0], rpy[1], rpy[2]),
+    ))
+}
+
+/// The tree driven by the goals' frames (`frames`: each goal's key and
+/// frame name), in order.
+pub(super) fn tree_arm(
+    at: &str,
+    tree: manip_kinematics::SpatialTree,
+    frames: &[(String, &String)],
+    radius: f64,
+) -> Result<ScenarioArm, ScenarioError> {
+    for (k, (key, name)) in frames.iter().enumerate() {
+        tree.frame_id(name)
+            .map_err(|e| ScenarioError::invalid(key.clone(), e.to_string()))?;
+        if frames[..k].iter().any(|(_, other)| other == name) {
+            return Err(ScenarioError::invalid(
+                key.clone(),
+                format!("frame `{name}` has a goal already"),
+            ));
+        }
+    }
+    let names: Vec<&str> = frames.iter().map(|(_, n)| n.as_str()).collect();
+    let arm = manip_kinematics::TreeArm::new(tree, &names)
+        .map_err(|e| ScenarioError::invalid(at, e.to_string()))?;
+    Ok(ScenarioArm::Tree(arm, radius))
 }
 
 /// The arm with the frame `name` as its tip, for a goal that names a frame:

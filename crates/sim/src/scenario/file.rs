@@ -23,6 +23,8 @@ pub struct ScenarioFile {
     pub initial: Option<InitialSpec>,
     /// The goal.
     pub goal: Option<PointMotionSpec>,
+    /// Several goals, each for a frame (instead of `goal`).
+    pub goals: Option<Vec<PointMotionSpec>>,
     /// Obstacle points, in order.
     #[serde(default)]
     pub obstacles: Vec<ObstacleSpec>,

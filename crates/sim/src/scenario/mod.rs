@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use manip_kinematics::{ArmModel, JointLimits, PlanarChain, SpatialChain, VecD};
+use manip_kinematics::{ArmModel, JointLimits, PlanarChain, SpatialChain, TreeArm, VecD};
 use manip_planning::{
     LinearMotion, PlannerState, PseudoInverseGains, PseudoInverseOptions, SteepestDescentGains,
     SteepestDescentOptions, TaskResolver,
@@ -32,6 +32,9 @@ pub enum ScenarioArm {
     Planar(PlanarChain),
     /// A spatial chain with the capsule radius of its links (m).
     Spatial(SpatialChain, f64),
+    /// A spatial tree driven by its goals' frames, with the capsule radius
+    /// of its links (m).
+    Tree(TreeArm, f64),
 }
 
 impl ScenarioArm {
@@ -40,6 +43,7 @@ impl ScenarioArm {
         match self {
             ScenarioArm::Planar(a) => a.dof(),
             ScenarioArm::Spatial(a, _) => a.dof(),
+            ScenarioArm::Tree(a, _) => a.dof(),
         }
     }
 
@@ -47,6 +51,7 @@ impl ScenarioArm {
         match self {
             ScenarioArm::Planar(a) => a.joint_limits(),
             ScenarioArm::Spatial(a, _) => a.joint_limits(),
+            ScenarioArm::Tree(a, _) => a.joint_limits(),
         }
     }
 
@@ -74,7 +79,7 @@ impl ScenarioArm {
     fn space(&self) -> usize {
         match self {
             ScenarioArm::Planar(_) => 2,
-            ScenarioArm::Spatial(..) => 3,
+            ScenarioArm::Spatial(..) | ScenarioArm::Tree(..) => 3,
         }
     }
 }
@@ -129,8 +134,10 @@ pub struct ArmSetup {
     pub arm: ScenarioArm,
     /// Its start.
     pub initial: PlannerState,
-    /// Its goal.
+    /// Its goal (of the first tip, for a tree).
     pub goal: MovingPoint,
+    /// A tree's goals after the first, one per further tip.
+    pub more_goals: Vec<MovingPoint>,
     /// Its obstacles, in order.
     pub obstacles: Vec<MovingPoint>,
     /// Its planner.
@@ -145,6 +152,9 @@ pub struct ArmSetup {
     pub allow_collision: bool,
     /// The arm's own shapes, when it keeps off itself.
     pub self_collision: Option<SelfCollisionSetup>,
+    /// A tree that keeps off itself: the distance (m) within which its own
+    /// link pairs are acted on.
+    pub tree_self_influence: Option<f64>,
 }
 
 /// A clearance at or below this (m) is a collision: contact up to rounding.
@@ -208,6 +218,7 @@ impl Scenario {
             for (key, present) in [
                 ("initial", file.initial.is_some()),
                 ("goal", file.goal.is_some()),
+                ("goals", file.goals.is_some()),
                 ("planner", file.planner.is_some()),
             ] {
                 if present {
@@ -219,11 +230,12 @@ impl Scenario {
             }
             Vec::new()
         } else if let Some(entries) = &file.arms {
-            for key in ["arm", "initial", "goal", "planner"] {
+            for key in ["arm", "initial", "goal", "goals", "planner"] {
                 let present = match key {
                     "arm" => file.arm.is_some(),
                     "initial" => file.initial.is_some(),
                     "goal" => file.goal.is_some(),
+                    "goals" => file.goals.is_some(),
                     _ => file.planner.is_some(),
                 };
                 if present {
@@ -251,7 +263,7 @@ impl Scenario {
                     &prefix,
                     &e.arm,
                     Some(&e.initial),
-                    Some(&e.goal),
+                    Goals::One(&e.goal),
                     &obstacles,
                     Some(&e.planner),
                     base_dir,
@@ -279,11 +291,27 @@ impl Scenario {
             let arm = file.arm.as_ref().ok_or_else(|| {
                 ScenarioError::invalid("arm", "missing [arm] table (or [[arms]] for two arms)")
             })?;
+            let goals = match (&file.goal, &file.goals) {
+                (Some(_), Some(_)) => {
+                    return Err(ScenarioError::invalid(
+                        "goals",
+                        "give [goal] or [[goals]] (one per frame), not both",
+                    ));
+                }
+                (Some(goal), None) => Goals::One(goal),
+                (None, Some(goals)) => Goals::Several(goals),
+                (None, None) => {
+                    return Err(ScenarioError::invalid(
+                        "goal",
+                        "missing [goal] table (or [[goals]], one per frame)",
+                    ));
+                }
+            };
             vec![build_arm(
                 "",
                 arm,
                 file.initial.as_ref(),
-                file.goal.as_ref(),
+                goals,
                 &file.obstacles,
                 file.planner.as_ref(),
                 base_dir,
@@ -390,16 +418,23 @@ pub(super) fn vector(
     Ok(values.to_vec())
 }
 
+/// The goal table of an arm: `[goal]`, or `[[goals]]` (one per frame).
+#[derive(Clone, Copy)]
+enum Goals<'a> {
+    One(&'a PointMotionSpec),
+    Several(&'a [PointMotionSpec]),
+}
+
 fn build_arm(
     prefix: &str,
     spec: &ArmSpec,
     initial: Option<&InitialSpec>,
-    goal: Option<&PointMotionSpec>,
+    goals: Goals<'_>,
     obstacles: &[ObstacleSpec],
     planner: Option<&PlannerSpec>,
     base_dir: &Path,
 ) -> Result<ArmSetup, ScenarioError> {
-    let arm = build_model(prefix, spec, base_dir)?;
+    let arm = build_model(prefix, spec, base_dir, matches!(goals, Goals::Several(_)))?;
     let n = arm.dof();
     let dim = arm.space();
     let initial = initial
@@ -422,18 +457,71 @@ fn build_arm(
         ddq: optional("initial.ddq", &initial.ddq)?,
         raw_rate: optional("initial.raw_rate", &initial.raw_rate)?,
     };
-    let goal =
-        goal.ok_or_else(|| ScenarioError::invalid(key(prefix, "goal"), "missing [goal] table"))?;
-    let arm = match &goal.frame {
-        Some(frame) => arm::tipped_at(prefix, arm, frame)?,
-        None => arm,
+    let (arm, goal, more_goals) = match goals {
+        Goals::One(goal) => {
+            let arm = match (&goal.frame, arm) {
+                (Some(frame), ScenarioArm::Tree(tree, radius)) => {
+                    let at = key(prefix, "goal.frame");
+                    arm::tree_arm(&at, tree.tree().clone(), &[(at.clone(), frame)], radius)?
+                }
+                (Some(frame), arm) => arm::tipped_at(prefix, arm, frame)?,
+                (None, ScenarioArm::Tree(..)) => {
+                    return Err(ScenarioError::invalid(
+                        key(prefix, "goal.frame"),
+                        format!(
+                            "the `{}` tree has several tips: name the frame the goal is for (or give [[goals]], one per frame)",
+                            spec.kind
+                        ),
+                    ));
+                }
+                (None, arm) => arm,
+            };
+            let goal = moving_point(
+                &key(prefix, "goal"),
+                &goal.position,
+                goal.velocity.as_deref(),
+                dim,
+            )?;
+            (arm, goal, Vec::new())
+        }
+        Goals::Several(goals) => {
+            let at = key(prefix, "goals");
+            if goals.is_empty() {
+                return Err(ScenarioError::invalid(at, "give at least one goal"));
+            }
+            let mut frames = Vec::with_capacity(goals.len());
+            let mut points = Vec::with_capacity(goals.len());
+            for (i, g) in goals.iter().enumerate() {
+                let gk = format!("{at}[{i}]");
+                let frame = g.frame.as_ref().ok_or_else(|| {
+                    ScenarioError::invalid(
+                        format!("{gk}.frame"),
+                        "each of several goals names the frame it is for",
+                    )
+                })?;
+                frames.push((format!("{gk}.frame"), frame));
+                points.push(moving_point(&gk, &g.position, g.velocity.as_deref(), dim)?);
+            }
+            let arm = match arm {
+                ScenarioArm::Tree(tree, radius) => {
+                    arm::tree_arm(&at, tree.tree().clone(), &frames, radius)?
+                }
+                ScenarioArm::Spatial(chain, radius) => {
+                    let tree = manip_kinematics::SpatialTree::from_chain(&chain)
+                        .map_err(|e| ScenarioError::invalid(key(prefix, "arm"), e.to_string()))?;
+                    arm::tree_arm(&at, tree, &frames, radius)?
+                }
+                ScenarioArm::Planar(_) => {
+                    return Err(ScenarioError::invalid(
+                        at,
+                        "a planar arm has one goal, for its tip: give [goal]",
+                    ));
+                }
+            };
+            let first = points.remove(0);
+            (arm, first, points)
+        }
     };
-    let goal = moving_point(
-        &key(prefix, "goal"),
-        &goal.position,
-        goal.velocity.as_deref(),
-        dim,
-    )?;
     let obstacles = obstacles
         .iter()
         .enumerate()
@@ -458,11 +546,34 @@ fn build_arm(
     }
     check_steps(&format!("{pk}.steps"), planner.steps)?;
     let choice = build_planner(&pk, planner)?;
-    let self_collision = build_self_collision(prefix, spec, &arm, planner, &choice, base_dir)?;
+    if matches!(arm, ScenarioArm::Tree(..))
+        && !matches!(
+            &choice,
+            PlannerChoice::PseudoInverse(_, o) if o.resolver == TaskResolver::PseudoInverse
+        )
+    {
+        return Err(ScenarioError::Unsupported {
+            key: format!("{pk}.method"),
+            message:
+                "a tree (several goals, or a bundled tree) plans with method = \"pseudo-inverse\""
+                    .into(),
+        });
+    }
+    let (self_collision, tree_self_influence) = match &arm {
+        ScenarioArm::Tree(..) => (
+            None,
+            self_collision::tree_self_influence(prefix, spec, planner, &choice)?,
+        ),
+        _ => (
+            build_self_collision(prefix, spec, &arm, planner, &choice, base_dir)?,
+            None,
+        ),
+    };
     Ok(ArmSetup {
         arm,
         initial: state,
         goal,
+        more_goals,
         obstacles,
         planner: choice,
         dt: planner.dt,
@@ -470,6 +581,7 @@ fn build_arm(
         allow_outside_limits: initial.allow_outside_limits.unwrap_or(false),
         allow_collision: initial.allow_collision.unwrap_or(false),
         self_collision,
+        tree_self_influence,
     })
 }
 

@@ -100,6 +100,56 @@ pub(super) fn build_self_collision(
     Ok(Some(SelfCollisionSetup { model, influence }))
 }
 
+/// A tree's self-collision: `None` unless `arm.self_collision = true`, then
+/// the distance within which its own link pairs (capsules of
+/// `arm.link_radius`) are acted on: `planner.self_influence`, or `dug`.
+pub(super) fn tree_self_influence(
+    prefix: &str,
+    spec: &ArmSpec,
+    planner: &PlannerSpec,
+    choice: &PlannerChoice,
+) -> Result<Option<f64>, ScenarioError> {
+    let kk = |k: &str| key(prefix, k);
+    if spec.self_collision != Some(true) {
+        if planner.self_influence.is_some() {
+            return Err(ScenarioError::invalid(
+                kk("planner.self_influence"),
+                "only with arm.self_collision = true (it would be unused)",
+            ));
+        }
+        return Ok(None);
+    }
+    if let Some(CollisionSpec::Urdf) = spec.collision {
+        return Err(ScenarioError::Unsupported {
+            key: kk("arm.collision"),
+            message: "a tree keeps its links apart as capsules of arm.link_radius; give collision = \"capsules\" or leave it out".into(),
+        });
+    }
+    if spec.srdf.is_some() {
+        return Err(ScenarioError::Unsupported {
+            key: kk("arm.srdf"),
+            message: "a tree pairs every two links that share no body or joint; an SRDF list does not apply to its capsules".into(),
+        });
+    }
+    let influence = match (planner.self_influence, choice) {
+        (Some(d), _) => d,
+        (None, PlannerChoice::PseudoInverse(gains, _)) => gains.dug,
+        (None, PlannerChoice::SteepestDescent(..)) => 0.0,
+    };
+    finite(&kk("planner.self_influence"), &[influence])?;
+    let dta = match choice {
+        PlannerChoice::PseudoInverse(gains, _) => gains.dta,
+        PlannerChoice::SteepestDescent(..) => 0.0,
+    };
+    if influence <= dta {
+        return Err(ScenarioError::invalid(
+            kk("planner.self_influence"),
+            format!("{influence} must exceed dta = {dta} m (the full-speed distance)"),
+        ));
+    }
+    Ok(Some(influence))
+}
+
 /// The `<collision>` shapes of the arm's URDF: the bundled Panda's, or a
 /// URDF file's (meshes read relative to it).
 fn urdf_shapes(
