@@ -10,6 +10,7 @@ use manip_kinematics::{
 use crate::error::{check_finite, check_non_negative, check_positive};
 use crate::planner::check_arm_count;
 use crate::profiles::{avoidance_speed, end_effector_avoidance, goal_velocity};
+use crate::pseudo_inverse::{DEFAULT_RANK_TOLERANCES, InverseMethod};
 use crate::spatial_scene::SpatialScene;
 use crate::{
     Environment, Planner, PlannerState, PlanningError, PseudoInverseGains, PseudoInverseOptions,
@@ -64,7 +65,9 @@ pub struct TreePlannerReport {
 ///    speed limits (the same direction: every task is slowed alike).
 ///
 /// The environment's goals ([`Environment::goals`]) are the tips' goals, in
-/// order. The links are capsules of one radius; the QP resolution is not
+/// order. Each level is inverted as the options say, except that the
+/// closed form (whose determinant test is the thesis' for a task of two or
+/// three rows) becomes the SVD pseudo-inverse. The links are capsules of one radius; the QP resolution is not
 /// offered on trees.
 ///
 /// # Examples
@@ -141,9 +144,18 @@ impl<'a> TreePlanner<'a> {
         }
         let n = arm.dof();
         let tips = arm.tips().len();
+        // The closed form's determinant test is the thesis' for a task of
+        // 2 or 3 rows; the tips' task has 3 per tip, so it is inverted by SVD.
+        let inverse = match options.inverse {
+            InverseMethod::Closed { .. } => InverseMethod::Svd {
+                rtol: DEFAULT_RANK_TOLERANCES.0,
+                atol: DEFAULT_RANK_TOLERANCES.1,
+            },
+            other => other,
+        };
         let settings = TaskPrioritySettings {
             null_update: options.null_update,
-            inverse: options.inverse,
+            inverse,
             singular_values: false,
             ..TaskPrioritySettings::default()
         };

@@ -69,6 +69,8 @@ fn every_table_documents_exactly_the_keys_the_parser_accepts() {
         ("arm", "thesis-pi-corrected", "[arm]"),
         ("initial", "thesis-pi-corrected", "[initial]"),
         ("goal", "thesis-pi-corrected", "[goal]"),
+        // `[[goals]]` takes the keys of `[goal]`.
+        ("goal", "dual-panda-cross", "[[goals]]"),
         ("[obstacles]", "thesis-pi-corrected", "[[obstacles]]"),
         ("planner", "thesis-pi-corrected", "[planner]"),
         (
