@@ -16,6 +16,10 @@ qw), the velocities with its local linear and angular velocity; `joints`
 leaves the base out. Its root link, massless in the URDF, is given the
 inertial of BASE_INERTIAL (the test does the same), so that the base body's
 own inertia counts.
+panda_hand: crates/models/urdf/panda_hand.urdf, the Panda with its hand and
+two fingers, the second a mimic of the first (Pinocchio's `mimic=True`
+model): H, C, g and RNEA; Pinocchio's ABA does not take mimic joints, so
+`aba` is null there.
 """
 import json
 import math
@@ -54,13 +58,20 @@ def reference(model, seed):
         c = pin.computeCoriolisMatrix(model, data, q, dq).copy()
         g = pin.computeGeneralizedGravity(model, data, q).copy()
         rnea = pin.rnea(model, data, q, dq, ddq).copy()
-        aba = pin.aba(model, data, q, dq, tau).copy()
+        try:
+            aba = pin.aba(model, data, q, dq, tau).copy().tolist()
+        except RuntimeError:
+            aba = None
         states.append({
             "q": q.tolist(), "dq": dq.tolist(), "ddq": ddq.tolist(), "tau": tau.tolist(),
             "mass_matrix": h.flatten().tolist(), "coriolis": c.flatten().tolist(),
-            "gravity": g.tolist(), "rnea": rnea.tolist(), "aba": aba.tolist(),
+            "gravity": g.tolist(), "rnea": rnea.tolist(), "aba": aba,
         })
-    joints = [model.names[i] for i in range(1, model.njoints) if model.names[i] != "root_joint"]
+    joints = [
+        model.names[i]
+        for i in range(1, model.njoints)
+        if model.names[i] != "root_joint" and model.joints[i].nv > 0
+    ]
     return {"nv": model.nv, "joints": joints, "states": states}
 
 
@@ -77,6 +88,12 @@ def main():
     with open(os.path.join(out, "dual_panda_floating.json"), "w") as f:
         json.dump(reference(floating, 2), f, separators=(",", ":"))
     print(f"dual_panda_floating: nv = {floating.nv}")
+    hand = pin.buildModelFromUrdf(
+        os.path.join(ROOT, "crates", "models", "urdf", "panda_hand.urdf"), mimic=True
+    )
+    with open(os.path.join(out, "panda_hand.json"), "w") as f:
+        json.dump(reference(hand, 3), f, separators=(",", ":"))
+    print(f"panda_hand: nv = {hand.nv}")
 
 
 if __name__ == "__main__":

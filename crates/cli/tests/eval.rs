@@ -274,3 +274,60 @@ fn eval_of_a_tree_is_the_whole_tree() {
         }
     }
 }
+
+/// A tree with a mimic joint: the hand's eight coordinates (the second
+/// finger follows the first), its mass matrix Pinocchio's (`mimic=True`)
+/// at the reference states of `tests/data/dynamics/panda_hand.json`.
+#[test]
+fn eval_of_a_tree_with_a_mimic_joint() {
+    let urdf = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../models/urdf/panda_hand.urdf"
+    );
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tests/data/dynamics/panda_hand.json"
+    );
+    let data: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let state = &data["states"][0];
+    let text = |key: &str| {
+        vector(&state[key])
+            .iter()
+            .map(|x| format!("{x:e}"))
+            .collect::<Vec<_>>()
+            .join(",")
+    };
+    let out = manip(&[
+        "eval",
+        "--urdf",
+        urdf,
+        "--q",
+        &text("q"),
+        "--dq",
+        &text("dq"),
+        "--ddq",
+        &text("ddq"),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let tree: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(tree["joint_names"].as_array().unwrap().len(), 8);
+    let h = rows(&tree["mass_matrix"]);
+    let theirs = vector(&state["mass_matrix"]);
+    for i in 0..8 {
+        for j in 0..8 {
+            let b = theirs[i * 8 + j];
+            assert!((h[i][j] - b).abs() <= 1e-9 * (1.0 + b.abs()), "H[{i}][{j}]");
+        }
+    }
+    for (a, b) in vector(&tree["rnea_torque"])
+        .iter()
+        .zip(vector(&state["rnea"]))
+    {
+        assert!((a - b).abs() <= 1e-9 * (1.0 + b.abs()), "{a} {b}");
+    }
+}

@@ -44,6 +44,7 @@ mod rnea;
 mod spatial_algebra;
 mod spatial_dynamics;
 mod tree_dynamics;
+mod tree_mimic;
 
 pub use arm_dynamics::{ArmDynamics, GearedPlanarListing};
 pub use body_inertia::BodyInertia;

@@ -13,11 +13,13 @@ use crate::error::check;
 use crate::spatial_algebra::{
     InertiaRates, Spatial, SpatialInertia, cross_force, cross_motion, spatial,
 };
+use crate::tree_mimic::{MimicFold, MimicWorkspace};
 use crate::{BodyInertia, DynamicsError, STANDARD_GRAVITY};
 
 /// The dynamic model of a [`SpatialTree`]:
-/// `H(q) v̇ + C(q, v) v + g(q) = τ`, one velocity per joint (trees with
-/// mimic joints are refused), and on a floating base six more first: the
+/// `H(q) v̇ + C(q, v) v + g(q) = τ`, one velocity per coordinate (a mimic
+/// joint follows its leader and folds into its row and column), and on a
+/// floating base six more first: the
 /// base's local linear and angular velocity (see
 /// [`SpatialTree::with_floating_base`]), whose `τ` is the wrench on the
 /// base in its own axes (force, then moment about its origin). Without a
@@ -46,6 +48,9 @@ pub struct TreeDynamics {
     /// floating base, and its rotational inertia about its origin.
     base: BodyInertia,
     base_rotational: nalgebra::Matrix3<f64>,
+    /// With mimic joints: the model with a coordinate per joint, whose
+    /// results fold into this one's.
+    mimic: Option<Box<MimicFold>>,
 }
 
 /// Everything that depends on the state, and the results of the last call
@@ -76,6 +81,7 @@ pub struct TreeDynamicsWorkspace {
     vec6: Vec<Spatial>,
     scalars: Vec<f64>,
     base: BaseBody,
+    mimic: Option<Box<MimicWorkspace>>,
 }
 
 /// The floating base's body: its six motion columns, their rates, and what
@@ -101,19 +107,9 @@ impl TreeDynamics {
     ///
     /// # Errors
     /// [`DynamicsError::WrongLength`] when there is not one body per joint;
-    /// [`DynamicsError::InvalidInertia`] for an invalid inertia;
-    /// [`DynamicsError::InvalidParameter`] for a tree with mimic joints.
+    /// [`DynamicsError::InvalidInertia`] for an invalid inertia.
     pub fn new(tree: SpatialTree, bodies: Vec<BodyInertia>) -> Result<TreeDynamics, DynamicsError> {
         let n = tree.joints().len();
-        let coordinates = tree.dof() - tree.base_velocities();
-        if coordinates != n {
-            return Err(DynamicsError::InvalidParameter {
-                what: "mimic joints",
-                index: 0,
-                value: (n - coordinates) as f64,
-                reason: "the tree dynamics need one coordinate per body",
-            });
-        }
         if bodies.len() != n {
             return Err(DynamicsError::WrongLength {
                 what: "bodies",
@@ -128,6 +124,12 @@ impl TreeDynamics {
             .iter()
             .map(BodyInertia::inertia_about_origin)
             .collect();
+        let mimic = if tree.has_mimics() {
+            let full = TreeDynamics::new(tree.without_mimics(), bodies.clone())?;
+            Some(Box::new(MimicFold::new(full, &tree)))
+        } else {
+            None
+        };
         Ok(TreeDynamics {
             tree,
             bodies,
@@ -136,7 +138,20 @@ impl TreeDynamics {
             body_rotational,
             base: BodyInertia::ZERO,
             base_rotational: nalgebra::Matrix3::zeros(),
+            mimic,
         })
+    }
+
+    /// Applies `change` to the model a mimic tree folds from.
+    fn with_full(
+        mut self,
+        change: impl FnOnce(TreeDynamics) -> Result<TreeDynamics, DynamicsError>,
+    ) -> Result<TreeDynamics, DynamicsError> {
+        if let Some(fold) = self.mimic.take() {
+            let full = change(fold.full)?;
+            self.mimic = Some(Box::new(MimicFold::new(full, &self.tree)));
+        }
+        Ok(self)
     }
 
     /// The same model with `base` the inertia of the base body (in the
@@ -148,7 +163,7 @@ impl TreeDynamics {
         base.check("the base", false)?;
         self.base_rotational = base.inertia_about_origin();
         self.base = base;
-        Ok(self)
+        self.with_full(|full| full.with_base_inertia(base))
     }
 
     /// The same model on a floating base ([`SpatialTree::with_floating_base`]):
@@ -156,6 +171,10 @@ impl TreeDynamics {
     /// URDF, its root link's and those fixed to it) moves with it.
     pub fn with_floating_base(mut self) -> TreeDynamics {
         self.tree = self.tree.with_floating_base();
+        if let Some(fold) = self.mimic.take() {
+            let full = fold.full.with_floating_base();
+            self.mimic = Some(Box::new(MimicFold::new(full, &self.tree)));
+        }
         self
     }
 
@@ -171,7 +190,7 @@ impl TreeDynamics {
     ///
     /// # Errors
     /// As [`SpatialTree::from_urdf_str`]; an invalid inertia naming its
-    /// link; a tree with mimic joints.
+    /// link.
     pub fn from_urdf_str(text: &str) -> Result<TreeDynamics, DynamicsError> {
         let tree = SpatialTree::from_urdf_str(text)?;
         let mut bodies = vec![BodyInertia::ZERO; tree.joints().len()];
@@ -201,7 +220,7 @@ impl TreeDynamics {
     pub fn with_gravity(mut self, gravity: Vec3) -> Result<TreeDynamics, DynamicsError> {
         check("gravity", gravity.as_slice(), 3)?;
         self.gravity = gravity;
-        Ok(self)
+        self.with_full(|full| full.with_gravity(gravity))
     }
 
     /// The same model with joint armature `I_a`, one per joint (none for a
@@ -220,7 +239,7 @@ impl TreeDynamics {
             });
         }
         self.armature.copy_from_slice(armature);
-        Ok(self)
+        self.with_full(|full| full.with_armature(armature))
     }
 
     /// The kinematic tree.
@@ -277,7 +296,32 @@ impl TreeDynamics {
                 articulated: Matrix6::zeros(),
                 bias: Spatial::zeros(),
             },
+            mimic: self.mimic.as_ref().map(|m| Box::new(m.new_workspace(n))),
         }
+    }
+
+    /// Runs `run` on a mimic tree's fold, with the workspace's buffers for
+    /// it; `None` for a tree without mimic joints.
+    fn folded(
+        &self,
+        ws: &mut TreeDynamicsWorkspace,
+        run: impl FnOnce(
+            &MimicFold,
+            &mut TreeDynamicsWorkspace,
+            &mut MimicWorkspace,
+        ) -> Result<(), DynamicsError>,
+    ) -> Option<Result<(), DynamicsError>> {
+        let fold = self.mimic.as_ref()?;
+        let Some(mut buffers) = ws.mimic.take() else {
+            return Some(Err(DynamicsError::WrongLength {
+                what: "workspace (made by another model's new_workspace)",
+                expected: self.dof(),
+                got: ws.tau.len(),
+            }));
+        };
+        let result = run(fold, ws, &mut buffers);
+        ws.mimic = Some(buffers);
+        Some(result)
     }
 
     /// The velocity coordinates before the joints': 6 on a floating base.
@@ -370,6 +414,10 @@ impl TreeDynamics {
     /// # Errors
     /// Wrong length or non-finite `q`.
     pub fn crba(&self, ws: &mut TreeDynamicsWorkspace, q: &[f64]) -> Result<(), DynamicsError> {
+        check("q", q, self.nq())?;
+        if let Some(result) = self.folded(ws, |fold, out, buffers| fold.crba(out, buffers, q)) {
+            return result;
+        }
         self.update_state(ws, q, None)?;
         let n = self.dof();
         let o = self.offset();
@@ -426,6 +474,13 @@ impl TreeDynamics {
         ddq: &[f64],
     ) -> Result<(), DynamicsError> {
         check("ddq", ddq, self.dof())?;
+        check("q", q, self.nq())?;
+        check("dq", dq, self.dof())?;
+        if let Some(result) =
+            self.folded(ws, |fold, out, buffers| fold.rnea(out, buffers, q, dq, ddq))
+        {
+            return result;
+        }
         self.update_state(ws, q, Some(dq))?;
         let mut tau = std::mem::take(&mut ws.tau);
         self.rnea_terms(ws, Some(dq), Some(ddq), &mut tau);
@@ -442,6 +497,12 @@ impl TreeDynamics {
         ws: &mut TreeDynamicsWorkspace,
         q: &[f64],
     ) -> Result<(), DynamicsError> {
+        check("q", q, self.nq())?;
+        if let Some(result) = self.folded(ws, |fold, out, buffers| {
+            fold.gravity_torque(out, buffers, q)
+        }) {
+            return result;
+        }
         self.update_state(ws, q, None)?;
         let mut out = std::mem::take(&mut ws.gravity);
         // At rest and without acceleration.
@@ -508,6 +569,13 @@ impl TreeDynamics {
         tau: &[f64],
     ) -> Result<(), DynamicsError> {
         check("tau", tau, self.dof())?;
+        check("q", q, self.nq())?;
+        check("dq", dq, self.dof())?;
+        if let Some(result) = self.folded(ws, |fold, out, buffers| {
+            fold.forward_dynamics(out, buffers, q, dq, tau)
+        }) {
+            return result;
+        }
         self.update_state(ws, q, Some(dq))?;
         let n = self.bodies.len();
         let o = self.offset();
@@ -594,6 +662,13 @@ impl TreeDynamics {
         q: &[f64],
         dq: &[f64],
     ) -> Result<(), DynamicsError> {
+        check("q", q, self.nq())?;
+        check("dq", dq, self.dof())?;
+        if let Some(result) = self.folded(ws, |fold, out, buffers| {
+            fold.coriolis_matrix(out, buffers, q, dq)
+        }) {
+            return result;
+        }
         self.update_state(ws, q, Some(dq))?;
         let n = self.bodies.len();
         let o = self.offset();

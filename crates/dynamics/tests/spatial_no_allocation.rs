@@ -49,6 +49,9 @@ fn tree_algorithms_do_not_allocate() {
     };
     let floating = fixed.with_base_inertia(base).unwrap().with_floating_base();
     tree_algorithms_allocate_nothing(&floating);
+    // A mimic joint (the hand's second finger) folds without allocating.
+    let hand = manip_dynamics::TreeDynamics::from_urdf_str(manip_models::PANDA_HAND_URDF).unwrap();
+    tree_algorithms_allocate_nothing(&hand);
 }
 
 fn tree_algorithms_allocate_nothing(model: &manip_dynamics::TreeDynamics) {

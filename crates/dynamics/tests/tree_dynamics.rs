@@ -118,11 +118,38 @@ fn compare(robot: &str, model: &TreeDynamics) {
             &numbers(&state["mass_matrix"]),
         );
         model.coriolis_matrix(&mut ws, &q, &dq).unwrap();
-        close(
-            &format!("state {k} C"),
-            &matrix(&ws.coriolis),
-            &numbers(&state["coriolis"]),
-        );
+        if model.tree().has_mimics() {
+            // Pinocchio 4.1's Coriolis matrix with mimic joints does not
+            // give C v = nle − g (by 0.02 on the hand): ours is checked by
+            // that identity and the skew symmetry of Ḣ − 2C instead.
+            let c = ws.coriolis.clone();
+            model.rnea(&mut ws, &q, &dq, &vec![0.0; n]).unwrap();
+            let bias = ws.tau.clone();
+            model.gravity_torque(&mut ws, &q).unwrap();
+            let c_dq: Vec<f64> = (0..n)
+                .map(|i| (0..n).map(|j| c[(i, j)] * dq[j]).sum::<f64>() + ws.gravity[i])
+                .collect();
+            close(&format!("state {k} C v + g"), &c_dq, &bias);
+            let h = 1e-6;
+            let moved = |s: f64| {
+                q.iter()
+                    .zip(&dq)
+                    .map(|(a, b)| a + s * b)
+                    .collect::<Vec<f64>>()
+            };
+            model.crba(&mut ws, &moved(h)).unwrap();
+            let plus = ws.mass_matrix.clone();
+            model.crba(&mut ws, &moved(-h)).unwrap();
+            let n_matrix = (plus - &ws.mass_matrix) / (2.0 * h) - 2.0 * &c;
+            let skew = (&n_matrix + n_matrix.transpose()).abs().max();
+            assert!(skew < 1e-6, "state {k}: Ḣ − 2C is not skew ({skew})");
+        } else {
+            close(
+                &format!("state {k} C"),
+                &matrix(&ws.coriolis),
+                &numbers(&state["coriolis"]),
+            );
+        }
         model.gravity_torque(&mut ws, &q).unwrap();
         close(
             &format!("state {k} g"),
@@ -136,12 +163,31 @@ fn compare(robot: &str, model: &TreeDynamics) {
             &numbers(&state["rnea"]),
         );
         model.aba(&mut ws, &q, &dq, &tau).unwrap();
-        close(
-            &format!("state {k} ABA"),
-            &theirs(&ws.ddq),
-            &numbers(&state["aba"]),
-        );
+        if state["aba"].is_null() {
+            // Pinocchio has no forward dynamics with mimic joints: ours
+            // inverts its RNEA.
+            model.rnea(&mut ws, &q, &dq, &ddq).unwrap();
+            let tau = ws.tau.clone();
+            model.aba(&mut ws, &q, &dq, &tau).unwrap();
+            close(&format!("state {k} ABA"), &ws.ddq, &ddq);
+        } else {
+            close(
+                &format!("state {k} ABA"),
+                &theirs(&ws.ddq),
+                &numbers(&state["aba"]),
+            );
+        }
     }
+}
+
+/// The Panda with its hand, the second finger a mimic of the first
+/// (Pinocchio's `mimic=True` model): the follower folds into its leader's
+/// row and column.
+#[test]
+fn mimic_hand_dynamics_equal_pinocchios() {
+    let model = TreeDynamics::from_urdf_str(manip_models::PANDA_HAND_URDF).unwrap();
+    assert_eq!((model.dof(), model.bodies().len()), (8, 9));
+    compare("panda_hand", &model);
 }
 
 /// A tree without branches is a chain: the same H, C, g, τ and q̈ as the
@@ -203,8 +249,6 @@ fn the_tree_algorithms_agree_with_each_other() {
     for i in 0..15 {
         assert!((ws.ddq[i] - ddq[i]).abs() < 1e-9, "{i}");
     }
-    // A tree with a mimic joint is refused.
-    assert!(TreeDynamics::from_urdf_str(manip_models::PANDA_HAND_URDF).is_err());
 }
 
 /// On a floating base: `C v + g` is RNEA without acceleration, ABA inverts

@@ -94,6 +94,16 @@ impl TreeWorkspace {
     pub fn world_axes(&self) -> &[Vec3] {
         &self.axes
     }
+
+    /// Copies `other` into this workspace without allocating.
+    ///
+    /// # Panics
+    /// If the two are of trees with different numbers of bodies.
+    pub fn copy_from(&mut self, other: &TreeWorkspace) {
+        self.world_from_base = other.world_from_base;
+        self.world_from_body.copy_from_slice(&other.world_from_body);
+        self.axes.copy_from_slice(&other.axes);
+    }
 }
 
 impl SpatialTree {
@@ -195,6 +205,26 @@ impl SpatialTree {
     pub fn with_floating_base(mut self) -> SpatialTree {
         self.floating = true;
         self
+    }
+
+    /// The same tree with every joint a coordinate of its own: the mimic
+    /// relations dropped (for dynamics that work joint by joint and then
+    /// fold the followers into their leaders).
+    pub fn without_mimics(&self) -> SpatialTree {
+        let mut out = self.clone();
+        let n = out.joints.len();
+        out.mimics = vec![None; n];
+        out.coordinate = (0..n).collect();
+        out.scale = vec![1.0; n];
+        out.shift = vec![0.0; n];
+        out.independent = (0..n).collect();
+        out.limits = out.joints.iter().map(|j| j.limits).collect();
+        out
+    }
+
+    /// Whether some joint mimics another.
+    pub fn has_mimics(&self) -> bool {
+        self.independent.len() != self.joints.len()
     }
 
     /// Whether the base floats ([`SpatialTree::with_floating_base`]).
