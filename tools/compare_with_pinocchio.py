@@ -2,6 +2,12 @@
 """Compare `manip eval` with Pinocchio on a URDF arm, at a random state.
 
 Usage: compare_with_pinocchio.py URDF [TIP_LINK [BASE_LINK]]
+       compare_with_pinocchio.py URDF --tree
+
+With --tree the whole URDF tree is compared (`manip eval` without --tip):
+every moving joint, mimic joints following their leaders (Pinocchio's
+`mimic=True` model; its ABA takes no mimic joints and its Coriolis matrix
+with them misses C v = nle - g, so those two are left out there).
 
 Needs `pip install pin` (Pinocchio >= 3) and a release build of manip
 (`cargo build --release -p manip-cli`). Joints off the base-to-tip path are
@@ -37,8 +43,58 @@ def worst(a, b):
     return float(np.abs(a - b).max() / max(1.0, np.abs(b).max()))
 
 
+def compare_tree(urdf):
+    model = pin.buildModelFromUrdf(urdf, mimic=True)
+    mimic = any(j.shortname().startswith("JointModelMimic") for j in model.joints[1:])
+    data = model.createData()
+    rng = np.random.default_rng(int(os.environ.get("SEED", "3")))
+    n = model.nv
+    q, dq, ddq = (rng.uniform(-1.5, 1.5, n), rng.uniform(-2, 2, n), rng.uniform(-2, 2, n))
+    text = lambda v: ",".join(repr(float(x)) for x in v)
+    names = sorted({f.name for f in model.frames if f.name != "universe"})
+    args = [MANIP, "eval", "--urdf", urdf, "--q", text(q), "--dq", text(dq), "--ddq", text(ddq),
+            "--frames", ",".join(names)]
+    run = subprocess.run(args, capture_output=True, text=True)
+    if run.returncode != 0:
+        sys.exit(f"manip eval failed: {run.stderr}")
+    out = json.loads(run.stdout)
+    joints = [model.names[i] for i in range(1, model.njoints) if model.joints[i].nv > 0]
+    if out["joint_names"] != joints:
+        sys.exit(f"coordinate order differs: manip {out['joint_names']}, Pinocchio {joints}")
+    model.gravity.linear = np.array(out["gravity"])
+    pin.forwardKinematics(model, data, q, dq)
+    pin.updateFramePlacements(model, data)
+    pin.computeJointJacobians(model, data, q)
+    mass = pin.crba(model, data, q)
+    mass = np.triu(mass) + np.triu(mass, 1).T
+    tau = pin.rnea(model, data, q, dq, ddq)
+    report = {
+        "mass_matrix": worst(out["mass_matrix"], mass),
+        "gravity_torque": worst(out["gravity_torque"], pin.computeGeneralizedGravity(model, data, q)),
+        "nonlinear_effects": worst(out["nonlinear_effects"], pin.nonLinearEffects(model, data, q, dq)),
+        "rnea_torque": worst(out["rnea_torque"], tau),
+        "frame_placements": max(
+            worst(out["frames"][f]["placement"], data.oMf[model.getFrameId(f)].homogeneous) for f in names
+        ),
+        "frame_jacobians": max(
+            worst(out["frames"][f]["jacobian"],
+                  pin.getFrameJacobian(model, data, model.getFrameId(f), pin.LOCAL_WORLD_ALIGNED))
+            for f in names
+        ),
+    }
+    if not mimic:
+        report["coriolis_matrix"] = worst(out["coriolis_matrix"], pin.computeCoriolisMatrix(model, data, q, dq))
+        report["forward_dynamics"] = worst(out["forward_dynamics"], pin.aba(model, data, q, dq, tau))
+    print(f"{os.path.basename(urdf)} (tree, {n} coordinates)")
+    for key, value in report.items():
+        print(f"  {key:18s} {value:.1e}")
+
+
 def main():
     urdf = sys.argv[1]
+    if len(sys.argv) > 2 and sys.argv[2] == "--tree":
+        compare_tree(urdf)
+        return
     tip = sys.argv[2] if len(sys.argv) > 2 else None
     base = sys.argv[3] if len(sys.argv) > 3 else None
     full = pin.buildModelFromUrdf(urdf)
