@@ -664,6 +664,53 @@ impl SpatialTree {
         }
     }
 
+    /// The spatial velocity `(v, ω)` of frame `id` at the velocity `v`
+    /// ([`SpatialTree::dof`] values), in `reference`: its Jacobian times `v`,
+    /// without forming it (no allocation).
+    ///
+    /// # Panics
+    /// If `id` is not a frame of this tree or `v` has not `dof()` entries.
+    pub fn frame_velocity(
+        &self,
+        ws: &TreeWorkspace,
+        id: FrameId,
+        v: &[f64],
+        reference: FrameReference,
+    ) -> (Vec3, Vec3) {
+        assert_eq!(v.len(), self.dof(), "one velocity per coordinate");
+        let world_from_frame = self.frame_placement(ws, id);
+        let p = world_from_frame.translation.vector;
+        let (mut linear, mut angular) = (Vec3::zeros(), Vec3::zeros());
+        let offset = self.base_velocities();
+        if self.floating {
+            let m = self.floating_placement(ws);
+            let w = m.rotation * Vec3::new(v[3], v[4], v[5]);
+            linear +=
+                m.rotation * Vec3::new(v[0], v[1], v[2]) + w.cross(&(p - m.translation.vector));
+            angular += w;
+        }
+        let mut at = match self.frames[id.0].parent {
+            FrameParent::Base => None,
+            FrameParent::Body(b) => Some(b),
+        };
+        while let Some(j) = at {
+            let (c, scale, _) = self.coordinate_of(j);
+            let rate = scale * v[offset + c];
+            let (cv, cw) = self.column(ws, j, &p);
+            linear += cv * rate;
+            angular += cw * rate;
+            at = self.parents[j];
+        }
+        match reference {
+            FrameReference::WorldAligned => (linear, angular),
+            FrameReference::Local => {
+                let frame_from_world = world_from_frame.rotation.inverse();
+                (frame_from_world * linear, frame_from_world * angular)
+            }
+            FrameReference::World => (linear - angular.cross(&p), angular),
+        }
+    }
+
     /// Linear and angular parts of column `j` for the world point `p`.
     fn column(&self, ws: &TreeWorkspace, j: usize, p: &Vec3) -> (Vec3, Vec3) {
         let axis = ws.axes[j];

@@ -381,3 +381,40 @@ fn a_revolute_mimic_turns_by_its_leaders_angle() {
     assert!((pf.translation.vector - pm.translation.vector).norm() < 1e-15);
     assert!((pf.rotation.matrix() - pm.rotation.matrix()).norm() < 1e-15);
 }
+
+/// A frame's velocity is its Jacobian times the velocity, in each
+/// convention: on the dual Panda, on a floating base and with a mimic joint.
+#[test]
+fn frame_velocities_are_the_jacobian_times_the_rates() {
+    for tree in [
+        dual(),
+        dual().with_floating_base(),
+        manip_models::panda_hand_tree(),
+    ] {
+        let q = if tree.has_floating_base() {
+            random_floating_q(&tree, 11)
+        } else {
+            random_q(&tree, 11)
+        };
+        let v: Vec<f64> = (0..tree.dof()).map(|i| (0.7 * i as f64).sin()).collect();
+        let mut ws = tree.new_workspace();
+        tree.update(&mut ws, &q).unwrap();
+        let mut j = DMatrix::zeros(6, tree.dof());
+        for k in (0..tree.frames().len()).step_by(3) {
+            let id = manip_kinematics::FrameId(k);
+            for reference in [
+                FrameReference::Local,
+                FrameReference::WorldAligned,
+                FrameReference::World,
+            ] {
+                tree.frame_jacobian(&ws, id, reference, j.as_view_mut());
+                let twist = &j * nalgebra::DVector::from_column_slice(&v);
+                let (lin, ang) = tree.frame_velocity(&ws, id, &v, reference);
+                for r in 0..3 {
+                    assert!((twist[r] - lin[r]).abs() < 1e-12, "{reference:?}");
+                    assert!((twist[r + 3] - ang[r]).abs() < 1e-12, "{reference:?}");
+                }
+            }
+        }
+    }
+}
