@@ -86,4 +86,4 @@ pub use steepest_descent::{
 pub use steepest_descent_planner::{SteepestDescentPlanner, SteepestDescentReport};
 pub use task::{Task, TaskRows};
 pub use task_priority::{LevelReport, NullSpaceUpdate, TaskPriority, TaskPrioritySettings};
-pub use tree_planner::{TreePlanner, TreePlannerReport};
+pub use tree_planner::{TREE_INVERSE, TreePlanner, TreePlannerReport};

@@ -10,7 +10,14 @@ use manip_kinematics::{
 use crate::error::{check_finite, check_non_negative, check_positive};
 use crate::planner::check_arm_count;
 use crate::profiles::{avoidance_speed, end_effector_avoidance, goal_velocity};
-use crate::pseudo_inverse::{DEFAULT_RANK_TOLERANCES, InverseMethod};
+use crate::pseudo_inverse::InverseMethod;
+
+/// How the tree planner inverts its levels when the options ask for the
+/// closed form: damping from σ < 0.05 up to λ = 0.05.
+pub const TREE_INVERSE: InverseMethod = InverseMethod::Adaptive {
+    max_damping: 0.05,
+    threshold: 0.05,
+};
 use crate::spatial_scene::SpatialScene;
 use crate::{
     Environment, Planner, PlannerState, PlanningError, PseudoInverseGains, PseudoInverseOptions,
@@ -67,7 +74,10 @@ pub struct TreePlannerReport {
 /// The environment's goals ([`Environment::goals`]) are the tips' goals, in
 /// order. Each level is inverted as the options say, except that the
 /// closed form (whose determinant test is the thesis' for a task of two or
-/// three rows) becomes the SVD pseudo-inverse. The links are capsules of one radius; the QP resolution is not
+/// three rows) becomes [`TREE_INVERSE`], damped near singularities: an
+/// avoidance row in the null space of the tips' task can be nearly
+/// singular, and its undamped inverse would ask for rates the speed
+/// limits then scale everything down to. The links are capsules of one radius; the QP resolution is not
 /// offered on trees.
 ///
 /// # Examples
@@ -145,12 +155,10 @@ impl<'a> TreePlanner<'a> {
         let n = arm.dof();
         let tips = arm.tips().len();
         // The closed form's determinant test is the thesis' for a task of
-        // 2 or 3 rows; the tips' task has 3 per tip, so it is inverted by SVD.
+        // 2 or 3 rows; the tips' task has 3 per tip, and an avoidance row
+        // in the tips' null space can be nearly singular: damped instead.
         let inverse = match options.inverse {
-            InverseMethod::Closed { .. } => InverseMethod::Svd {
-                rtol: DEFAULT_RANK_TOLERANCES.0,
-                atol: DEFAULT_RANK_TOLERANCES.1,
-            },
+            InverseMethod::Closed { .. } => TREE_INVERSE,
             other => other,
         };
         let settings = TaskPrioritySettings {
