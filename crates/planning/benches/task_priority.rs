@@ -8,6 +8,11 @@
 //! - `panda/two_tasks_adaptive`: Panda, kinematics + 6-row tip frame task +
 //!   3-row avoidance task at the closest point to a ball, adaptive inverse.
 //!
+//! - `dual_panda/tree_step`: one tree-planner step of the dual Panda
+//!   crossing its hands (`dual-panda-cross`), at a state where its own link
+//!   pairs are in reach: kinematics, the 93 link pairs, the two hands' task,
+//!   two avoidance rows, the resolve and the speed scaling.
+//!
 //! Each timed step first restores its start state (a few 16-byte moves; see
 //! `support/saved_state.rs`).
 #![allow(missing_docs)]
@@ -121,5 +126,46 @@ fn panda(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, planar8, panda);
+fn dual_panda_tree(c: &mut Criterion) {
+    use manip_planning::{Environment, LinearMotion, Planner, TreePlanner};
+    let arm = manip_kinematics::TreeArm::new(
+        manip_models::dual_panda_tree(),
+        &["left_panda_link8", "right_panda_link8"],
+    )
+    .unwrap();
+    let mut planner = TreePlanner::new(
+        &arm,
+        PseudoInverseGains::THESIS_REFERENCE,
+        PseudoInverseOptions::default(),
+        0.01,
+    )
+    .unwrap()
+    .with_link_radius(0.05)
+    .unwrap()
+    .with_self_influence(0.15)
+    .unwrap();
+    let left = LinearMotion::fixed(Vec3::new(0.55, -0.2, 0.85));
+    let right = LinearMotion::fixed(Vec3::new(0.55, 0.2, 0.55));
+    let env = [Environment::new(left, vec![]).with_more_goals(vec![right])];
+    let arm_q = [0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.8];
+    let q0: Vec<f64> = std::iter::once(0.0).chain(arm_q).chain(arm_q).collect();
+    let mut states = [PlannerState::at_rest(&q0)];
+    // 1.5 s in: the hands are passing each other.
+    for _ in 0..150 {
+        planner.step(&env, &mut states).unwrap();
+    }
+    assert!(planner.report().nearest_pair.is_some());
+    let saved = states[0].clone();
+    c.bench_function("dual_panda/tree_step", |b| {
+        b.iter(|| {
+            let state = &mut states[0];
+            state.q.copy_from_slice(&saved.q);
+            state.dq.copy_from_slice(&saved.dq);
+            state.ddq.copy_from_slice(&saved.ddq);
+            black_box(planner.step(&env, &mut states).unwrap());
+        });
+    });
+}
+
+criterion_group!(benches, planar8, panda, dual_panda_tree);
 criterion_main!(benches);
