@@ -57,7 +57,8 @@ pub struct LinkPairDistance {
 /// let mut ws = arm.new_workspace();
 /// arm.update(&mut ws, &[0.0; 15])?;
 /// let (left, right) = (arm.tip(&ws, 0), arm.tip(&ws, 1));
-/// assert!((left.y + right.y).abs() < 1e-12 && left.y > 0.3);
+/// // The arms stand up straight, 0.3 m either side of the torso.
+/// assert!((left.y - 0.3).abs() < 1e-12 && (right.y + 0.3).abs() < 1e-12);
 /// # Ok::<(), manip_kinematics::KinematicsError>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]

@@ -126,11 +126,14 @@ fn the_tree_keeps_off_obstacles_and_wants_a_goal_per_tip() {
     assert!(e.contains("goals"), "{e}");
     // The QP resolution is not offered on trees, and a self influence
     // within dta is refused.
-    let qp = PseudoInverseOptions {
-        resolver: manip_planning::TaskResolver::Qp(Default::default()),
-        ..PseudoInverseOptions::default()
-    };
-    assert!(TreePlanner::new(&arm, PseudoInverseGains::THESIS_REFERENCE, qp, 0.01).is_err());
+    #[cfg(feature = "qp")]
+    {
+        let qp = PseudoInverseOptions {
+            resolver: manip_planning::TaskResolver::Qp(Default::default()),
+            ..PseudoInverseOptions::default()
+        };
+        assert!(TreePlanner::new(&arm, PseudoInverseGains::THESIS_REFERENCE, qp, 0.01).is_err());
+    }
     let planner = TreePlanner::new(
         &arm,
         PseudoInverseGains::THESIS_REFERENCE,
