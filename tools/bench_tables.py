@@ -38,6 +38,7 @@ TABLES = {
         ("planar8/thesis_step_code", "a pseudo-inverse planner step, `ThesisCode` preset"),
         ("planar8/two_tasks_closed", "the resolver alone: two 2-row tasks, closed inverse"),
         ("panda/two_tasks_adaptive", "the Panda: pose task and avoidance, adaptive inverse"),
+        ("dual_panda/tree_step", "a tree-planner step: two Pandas crossing their hands, own pairs in reach"),
     ],
     "steepest-descent": [
         ("planar8/thesis_step", "a steepest-descent planner step, variant (6)"),

@@ -301,7 +301,7 @@ impl TreeDynamics {
     }
 
     /// Runs `run` on a mimic tree's fold, with the workspace's buffers for
-    /// it; `None` for a tree without mimic joints.
+    /// it.
     fn folded(
         &self,
         ws: &mut TreeDynamicsWorkspace,
@@ -310,18 +310,17 @@ impl TreeDynamics {
             &mut TreeDynamicsWorkspace,
             &mut MimicWorkspace,
         ) -> Result<(), DynamicsError>,
-    ) -> Option<Result<(), DynamicsError>> {
-        let fold = self.mimic.as_ref()?;
-        let Some(mut buffers) = ws.mimic.take() else {
-            return Some(Err(DynamicsError::WrongLength {
+    ) -> Result<(), DynamicsError> {
+        let (Some(fold), Some(mut buffers)) = (self.mimic.as_ref(), ws.mimic.take()) else {
+            return Err(DynamicsError::WrongLength {
                 what: "workspace (made by another model's new_workspace)",
                 expected: self.dof(),
                 got: ws.tau.len(),
-            }));
+            });
         };
         let result = run(fold, ws, &mut buffers);
         ws.mimic = Some(buffers);
-        Some(result)
+        result
     }
 
     /// The velocity coordinates before the joints': 6 on a floating base.
@@ -348,33 +347,8 @@ impl TreeDynamics {
         }
         self.tree.update(&mut ws.kinematics, q)?;
         let o = self.offset();
-        let floating = self.tree.has_floating_base();
-        if floating {
-            let m = self.tree.floating_placement(&ws.kinematics);
-            let origin = m.translation.vector;
-            let base = &mut ws.base;
-            for k in 0..3 {
-                let axis = m.rotation.matrix().column(k).into_owned();
-                base.s.set_column(k, &spatial(Vec3::zeros(), axis));
-                base.s
-                    .set_column(k + 3, &spatial(axis, origin.cross(&axis)));
-            }
-            crate::spatial_dynamics::world_inertia(
-                &self.base,
-                Some(&self.base_rotational),
-                ws.kinematics.world_from_base(),
-                &mut base.inertia,
-            );
-            base.v = match dq {
-                Some(dq) => base.s * Spatial::from_column_slice(&dq[..6]),
-                None => Spatial::zeros(),
-            };
-            for k in 0..6 {
-                let rate = cross_motion(&base.v, &base.s.column(k).into_owned());
-                base.sdot.set_column(k, &rate);
-            }
-        }
-        let base_v = if floating {
+        let base_v = if self.tree.has_floating_base() {
+            self.update_base(ws, dq);
             ws.base.v
         } else {
             Spatial::zeros()
@@ -408,15 +382,44 @@ impl TreeDynamics {
         Ok(())
     }
 
+    /// A floating base's motion columns, their rates, its world inertia
+    /// and (with `dq`) its velocity, at the placement the kinematics hold.
+    #[inline(never)]
+    fn update_base(&self, ws: &mut TreeDynamicsWorkspace, dq: Option<&[f64]>) {
+        let m = self.tree.floating_placement(&ws.kinematics);
+        let origin = m.translation.vector;
+        let base = &mut ws.base;
+        for k in 0..3 {
+            let axis = m.rotation.matrix().column(k).into_owned();
+            base.s.set_column(k, &spatial(Vec3::zeros(), axis));
+            base.s
+                .set_column(k + 3, &spatial(axis, origin.cross(&axis)));
+        }
+        crate::spatial_dynamics::world_inertia(
+            &self.base,
+            Some(&self.base_rotational),
+            ws.kinematics.world_from_base(),
+            &mut base.inertia,
+        );
+        base.v = match dq {
+            Some(dq) => base.s * Spatial::from_column_slice(&dq[..6]),
+            None => Spatial::zeros(),
+        };
+        for k in 0..6 {
+            let rate = cross_motion(&base.v, &base.s.column(k).into_owned());
+            base.sdot.set_column(k, &rate);
+        }
+    }
+
     /// `H(q)` into `ws.mass_matrix`: `H_ij = S_i · (Ic_j S_j)` for `i` on
     /// the way from `j` to the base, zero for joints on other branches.
     ///
     /// # Errors
     /// Wrong length or non-finite `q`.
     pub fn crba(&self, ws: &mut TreeDynamicsWorkspace, q: &[f64]) -> Result<(), DynamicsError> {
-        check("q", q, self.nq())?;
-        if let Some(result) = self.folded(ws, |fold, out, buffers| fold.crba(out, buffers, q)) {
-            return result;
+        if self.mimic.is_some() {
+            check("q", q, self.nq())?;
+            return self.folded(ws, |fold, out, buffers| fold.crba(out, buffers, q));
         }
         self.update_state(ws, q, None)?;
         let n = self.dof();
@@ -440,17 +443,17 @@ impl TreeDynamics {
                 at = parents[i];
             }
             h[cj + cj * n] += self.armature[j];
+            if let Some(p) = parents[j] {
+                let child = composite[j];
+                composite[p].add(&child);
+            } else if o > 0 {
+                base.composite.add(&composite[j]);
+            }
             // Every joint hangs below a floating base's six columns.
             for k in 0..o {
                 let value = base.s.column(k).dot(&f);
                 h[k + cj * n] = value;
                 h[cj + k * n] = value;
-            }
-            let child = composite[j];
-            match parents[j] {
-                Some(p) => composite[p].add(&child),
-                None if o > 0 => base.composite.add(&child),
-                None => {}
             }
         }
         for l in 0..o {
@@ -474,16 +477,14 @@ impl TreeDynamics {
         ddq: &[f64],
     ) -> Result<(), DynamicsError> {
         check("ddq", ddq, self.dof())?;
-        check("q", q, self.nq())?;
-        check("dq", dq, self.dof())?;
-        if let Some(result) =
-            self.folded(ws, |fold, out, buffers| fold.rnea(out, buffers, q, dq, ddq))
-        {
-            return result;
+        if self.mimic.is_some() {
+            check("q", q, self.nq())?;
+            check("dq", dq, self.dof())?;
+            return self.folded(ws, |fold, out, buffers| fold.rnea(out, buffers, q, dq, ddq));
         }
         self.update_state(ws, q, Some(dq))?;
         let mut tau = std::mem::take(&mut ws.tau);
-        self.rnea_terms(ws, Some(dq), Some(ddq), &mut tau);
+        self.rnea_terms(ws, |k| dq[k], |k| ddq[k], &mut tau);
         ws.tau = tau;
         Ok(())
     }
@@ -497,36 +498,36 @@ impl TreeDynamics {
         ws: &mut TreeDynamicsWorkspace,
         q: &[f64],
     ) -> Result<(), DynamicsError> {
-        check("q", q, self.nq())?;
-        if let Some(result) = self.folded(ws, |fold, out, buffers| {
-            fold.gravity_torque(out, buffers, q)
-        }) {
-            return result;
+        if self.mimic.is_some() {
+            check("q", q, self.nq())?;
+            return self.folded(ws, |fold, out, buffers| {
+                fold.gravity_torque(out, buffers, q)
+            });
         }
         self.update_state(ws, q, None)?;
         let mut out = std::mem::take(&mut ws.gravity);
         // At rest and without acceleration.
-        self.rnea_terms(ws, None, None, &mut out);
+        self.rnea_terms(ws, |_| 0.0, |_| 0.0, &mut out);
         ws.gravity = out;
         Ok(())
     }
 
-    /// Outward accelerations and body forces, inward sums and torques
-    /// (`None`: zero velocities or accelerations).
+    /// Outward accelerations and body forces, inward sums and torques;
+    /// `dq(k)` and `ddq(k)` give velocity coordinate `k`'s rate and
+    /// acceleration.
     fn rnea_terms(
         &self,
         ws: &mut TreeDynamicsWorkspace,
-        dq: Option<&[f64]>,
-        ddq: Option<&[f64]>,
+        dq: impl Fn(usize) -> f64,
+        ddq: impl Fn(usize) -> f64,
         tau: &mut [f64],
     ) {
         let o = self.offset();
-        let rate = |x: Option<&[f64]>, k: usize| x.map_or(0.0, |x| x[k]);
         let parents = self.tree.parents();
         // A floating base's acceleration has no velocity term (v × v = 0).
         let mut base_a = self.base_acceleration();
         for k in 0..o {
-            base_a += ws.base.s.column(k) * rate(ddq, k);
+            base_a += ws.base.s.column(k) * ddq(k);
         }
         if o > 0 {
             let base = &mut ws.base;
@@ -536,14 +537,14 @@ impl TreeDynamics {
         }
         for i in 0..self.bodies.len() {
             let parent_a = parents[i].map_or(base_a, |p| ws.a[p]);
-            let vj = ws.s[i] * rate(dq, o + i);
-            ws.a[i] = parent_a + ws.s[i] * rate(ddq, o + i) + cross_motion(&ws.v[i], &vj);
+            let vj = ws.s[i] * dq(o + i);
+            ws.a[i] = parent_a + ws.s[i] * ddq(o + i) + cross_motion(&ws.v[i], &vj);
             let inertia = &ws.inertia[i];
             let momentum = inertia.apply(&ws.v[i]);
             ws.force[i] = inertia.apply(&ws.a[i]) + cross_force(&ws.v[i], &momentum);
         }
         for i in (0..self.bodies.len()).rev() {
-            tau[o + i] = ws.s[i].dot(&ws.force[i]) + self.armature[i] * rate(ddq, o + i);
+            tau[o + i] = ws.s[i].dot(&ws.force[i]) + self.armature[i] * ddq(o + i);
             let f = ws.force[i];
             match parents[i] {
                 Some(p) => ws.force[p] += f,
@@ -569,12 +570,12 @@ impl TreeDynamics {
         tau: &[f64],
     ) -> Result<(), DynamicsError> {
         check("tau", tau, self.dof())?;
-        check("q", q, self.nq())?;
-        check("dq", dq, self.dof())?;
-        if let Some(result) = self.folded(ws, |fold, out, buffers| {
-            fold.forward_dynamics(out, buffers, q, dq, tau)
-        }) {
-            return result;
+        if self.mimic.is_some() {
+            check("q", q, self.nq())?;
+            check("dq", dq, self.dof())?;
+            return self.folded(ws, |fold, out, buffers| {
+                fold.forward_dynamics(out, buffers, q, dq, tau)
+            });
         }
         self.update_state(ws, q, Some(dq))?;
         let n = self.bodies.len();
@@ -662,12 +663,12 @@ impl TreeDynamics {
         q: &[f64],
         dq: &[f64],
     ) -> Result<(), DynamicsError> {
-        check("q", q, self.nq())?;
-        check("dq", dq, self.dof())?;
-        if let Some(result) = self.folded(ws, |fold, out, buffers| {
-            fold.coriolis_matrix(out, buffers, q, dq)
-        }) {
-            return result;
+        if self.mimic.is_some() {
+            check("q", q, self.nq())?;
+            check("dq", dq, self.dof())?;
+            return self.folded(ws, |fold, out, buffers| {
+                fold.coriolis_matrix(out, buffers, q, dq)
+            });
         }
         self.update_state(ws, q, Some(dq))?;
         let n = self.bodies.len();
