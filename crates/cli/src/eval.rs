@@ -113,7 +113,7 @@ pub fn eval(request: &EvalRequest<'_>) -> Result<Value, Failure> {
         let tree =
             SpatialTree::from_urdf_file(request.urdf).map_err(|e| bad_input(e.to_string()))?;
         if tree.leaves().len() > 1 {
-            return eval_tree(request, &tree);
+            return eval_tree(request);
         }
     }
     let options = UrdfOptions {
@@ -224,11 +224,11 @@ pub fn eval(request: &EvalRequest<'_>) -> Result<Value, Failure> {
 /// keys (`tip_link`, `tip_placement`, `tip_jacobian`,
 /// `skew_symmetry_residual`) are null, and `leaves` names the joints at the
 /// branches' ends.
-fn eval_tree(request: &EvalRequest<'_>, tree: &SpatialTree) -> Result<Value, Failure> {
+fn eval_tree(request: &EvalRequest<'_>) -> Result<Value, Failure> {
     let text = std::fs::read_to_string(request.urdf)
         .map_err(|e| bad_input(format!("{}: {e}", request.urdf.display())))?;
     let model = TreeDynamics::from_urdf_str(&text).map_err(|e| bad_input(e.to_string()))?;
-    let names: Vec<String> = tree.coordinate_names().map(str::to_owned).collect();
+    let names: Vec<String> = model.tree().coordinate_names().map(str::to_owned).collect();
     let n = names.len();
     let State {
         q,
@@ -243,6 +243,7 @@ fn eval_tree(request: &EvalRequest<'_>, tree: &SpatialTree) -> Result<Value, Fai
         code: 1,
         message: e.to_string(),
     };
+    let tree = model.tree();
     let mut ws = model.new_workspace();
     model.crba(&mut ws, &q).map_err(failed)?;
     let placements: Vec<Value> = ws

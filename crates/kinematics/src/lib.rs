@@ -78,7 +78,9 @@ pub use spatial_obstacle::{
     SpatialObstacle, SpatialShape, compute_spatial_link_clearances, distance_to_solids,
 };
 pub use spatial_tree::{SpatialTree, TreeWorkspace};
-pub use tree_arm::{LinkEnd, LinkPairDistance, TreeArm, TreeLink};
+pub use tree_arm::{
+    LinkEnd, LinkPairDistance, TreeArm, TreeLink, nearest_segment_pair, segment_pair_distance,
+};
 #[cfg(feature = "urdf")]
 pub use urdf_chain::{AttachedLink, LockedJoint, UrdfChain, UrdfInertial, UrdfOptions};
 #[doc(hidden)] // shared with manip-planning (its input checks); not part of the API

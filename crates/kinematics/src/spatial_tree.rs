@@ -689,17 +689,11 @@ impl SpatialTree {
                 m.rotation * Vec3::new(v[0], v[1], v[2]) + w.cross(&(p - m.translation.vector));
             angular += w;
         }
-        let mut at = match self.frames[id.0].parent {
-            FrameParent::Base => None,
-            FrameParent::Body(b) => Some(b),
-        };
-        while let Some(j) = at {
-            let (c, scale, _) = self.coordinate_of(j);
-            let rate = scale * v[offset + c];
-            let (cv, cw) = self.column(ws, j, &p);
-            linear += cv * rate;
-            angular += cw * rate;
-            at = self.parents[j];
+        if let FrameParent::Body(b) = self.frames[id.0].parent {
+            self.for_each_joint_column(ws, b, &p, |c, cv, cw| {
+                linear += cv * v[offset + c];
+                angular += cw * v[offset + c];
+            });
         }
         match reference {
             FrameReference::WorldAligned => (linear, angular),
@@ -708,6 +702,26 @@ impl SpatialTree {
                 (frame_from_world * linear, frame_from_world * angular)
             }
             FrameReference::World => (linear - angular.cross(&p), angular),
+        }
+    }
+
+    /// Calls `column(c, v, ω)` for each joint that moves body `body`, from
+    /// it to the base: `c` is the joint's coordinate among the joints' (a
+    /// floating base's come before them) and `(v, ω)` its column for the
+    /// world point `p`, times its multiplier for a mimic joint.
+    pub(crate) fn for_each_joint_column(
+        &self,
+        ws: &TreeWorkspace,
+        body: usize,
+        p: &Vec3,
+        mut column: impl FnMut(usize, Vec3, Vec3),
+    ) {
+        let mut at = Some(body);
+        while let Some(j) = at {
+            let (c, scale, _) = self.coordinate_of(j);
+            let (v, w) = self.column(ws, j, p);
+            column(c, v * scale, w * scale);
+            at = self.parents[j];
         }
     }
 

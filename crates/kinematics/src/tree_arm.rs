@@ -2,8 +2,8 @@
 //! between joint origins, its tips the frames the planners drive.
 
 use crate::{
-    ArmModel, FrameId, FrameParent, JointKind, JointLimits, KinematicsError, MatrixViewMut,
-    PointForce, SpatialTree, TreeWorkspace, Vec3,
+    ArmModel, FrameId, FrameParent, JointLimits, KinematicsError, MatrixViewMut, PointForce,
+    SpatialTree, TreeWorkspace, Vec3,
 };
 
 /// Where a [`TreeLink`] ends.
@@ -34,6 +34,43 @@ pub struct LinkPairDistance {
     pub distance: f64,
     /// The closest point of each segment (m).
     pub points: (Vec3, Vec3),
+}
+
+/// The capsules of radius `radius` (m) around `segments[a]` and
+/// `segments[b]` ([`TreeArm::link_segments`]): their distance and closest
+/// points.
+///
+/// # Panics
+/// If `a` or `b` is out of range.
+pub fn segment_pair_distance(
+    segments: &[(Vec3, Vec3)],
+    a: usize,
+    b: usize,
+    radius: f64,
+) -> LinkPairDistance {
+    let ((p1, q1), (p2, q2)) = (&segments[a], &segments[b]);
+    let pair = crate::closest_points_of_segments(p1, q1, p2, q2);
+    LinkPairDistance {
+        links: (a, b),
+        distance: (pair.second - pair.first).norm() - 2.0 * radius,
+        points: (pair.first, pair.second),
+    }
+}
+
+/// The nearest of `pairs` ([`segment_pair_distance`] of each), `None`
+/// without pairs.
+///
+/// # Panics
+/// If a pair's link is out of range.
+pub fn nearest_segment_pair(
+    segments: &[(Vec3, Vec3)],
+    pairs: &[(usize, usize)],
+    radius: f64,
+) -> Option<LinkPairDistance> {
+    pairs
+        .iter()
+        .map(|&(a, b)| segment_pair_distance(segments, a, b, radius))
+        .min_by(|x, y| x.distance.total_cmp(&y.distance))
 }
 
 /// A [`SpatialTree`] with tip frames, as an [`ArmModel`]: the planners'
@@ -195,13 +232,22 @@ impl TreeArm {
         b: usize,
         radius: f64,
     ) -> LinkPairDistance {
-        let (p1, q1) = self.link_segment(ws, a);
-        let (p2, q2) = self.link_segment(ws, b);
-        let pair = crate::closest_points_of_segments(&p1, &q1, &p2, &q2);
-        LinkPairDistance {
-            links: (a, b),
-            distance: (pair.second - pair.first).norm() - 2.0 * radius,
-            points: (pair.first, pair.second),
+        let segments = [self.link_segment(ws, a), self.link_segment(ws, b)];
+        let mut pair = segment_pair_distance(&segments, 0, 1, radius);
+        pair.links = (a, b);
+        pair
+    }
+
+    /// Every link's segment, in order, into `out` (one per link): for
+    /// measuring many pairs with [`segment_pair_distance`], each segment
+    /// placed once.
+    ///
+    /// # Panics
+    /// If `out` has not one entry per link.
+    pub fn link_segments(&self, ws: &TreeWorkspace, out: &mut [(Vec3, Vec3)]) {
+        assert_eq!(out.len(), self.links.len(), "one segment per link");
+        for (link, slot) in out.iter_mut().enumerate() {
+            *slot = self.link_segment(ws, link);
         }
     }
 
@@ -251,19 +297,8 @@ impl TreeArm {
         p: &Vec3,
         mut column: impl FnMut(usize, Vec3),
     ) {
-        let mut at = Some(body);
-        while let Some(j) = at {
-            let axis = ws.world_axes()[j];
-            let v = match self.tree.joints()[j].kind {
-                JointKind::Revolute => {
-                    axis.cross(&(p - ws.world_from_body()[j].translation.vector))
-                }
-                JointKind::Prismatic => axis,
-            };
-            let (c, scale, _) = self.tree.coordinate_of(j);
-            column(c, v * scale);
-            at = self.tree.parents()[j];
-        }
+        self.tree
+            .for_each_joint_column(ws, body, p, |c, v, _| column(c, v));
     }
 
     /// Writes the `3 × dof` Jacobian of the world point `p` fixed to body

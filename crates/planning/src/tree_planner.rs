@@ -4,7 +4,7 @@
 
 use manip_kinematics::{
     ArmModel, LinkPairDistance, ProximityWorkspace, TreeArm, TreeWorkspace,
-    compute_spatial_link_clearances, distance_to_solids,
+    compute_spatial_link_clearances, distance_to_solids, segment_pair_distance,
 };
 
 use crate::error::{check_finite, check_non_negative, check_positive};
@@ -115,6 +115,8 @@ pub struct TreePlanner<'a> {
     pairs: Vec<(usize, usize)>,
     /// The pairs within the self influence distance at the last step.
     near_pairs: Vec<LinkPairDistance>,
+    /// Scratch: each link's segment this step.
+    segments: Vec<(manip_kinematics::Vec3, manip_kinematics::Vec3)>,
     /// The link that ends at each tip.
     tip_links: Vec<usize>,
     scene: SpatialScene,
@@ -179,6 +181,7 @@ impl<'a> TreePlanner<'a> {
             self_influence: 0.0,
             pairs: Vec::new(),
             near_pairs: Vec::new(),
+            segments: vec![Default::default(); links],
             tip_links: (0..tips)
                 .map(|k| {
                     arm.links()
@@ -303,13 +306,15 @@ impl<'a> TreePlanner<'a> {
             solids,
             &mut self.proximity,
         );
-        // The own pairs within reach.
+        // The own pairs within reach, each link placed once.
         self.near_pairs.clear();
-        for k in 0..self.pairs.len() {
-            let (a, b) = self.pairs[k];
-            let pair = self.arm.link_pair_distance(&self.ws, a, b, self.radius);
-            if self.self_influence > 0.0 && pair.distance <= self.self_influence {
-                self.near_pairs.push(pair);
+        if self.self_influence > 0.0 {
+            arm.link_segments(&self.ws, &mut self.segments);
+            for &(a, b) in &self.pairs {
+                let pair = segment_pair_distance(&self.segments, a, b, self.radius);
+                if pair.distance <= self.self_influence {
+                    self.near_pairs.push(pair);
+                }
             }
         }
         // The tips' task.

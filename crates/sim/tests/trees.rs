@@ -42,17 +42,26 @@ fn the_dual_panda_crosses_its_hands_without_touching_and_reaches_both_goals() {
     assert!(min_self > 0.05, "{s:?}");
     assert!(s.min_self_clearance_pair.is_some());
     assert_eq!(s.max_limit_violation, 0.0);
-    // Within the Panda's (2.61 rad/s) and the torso's speed limits.
-    assert!(s.max_joint_rate <= 2.61 + 1e-9, "{s:?}");
-    assert!((closest_pair(&kept, &run) - min_self).abs() < 1e-12);
-    // Both tips end at their goals.
+    // The recorded nearest pair is the nearest of all pairs, step by step.
+    assert_eq!(closest_pair(&kept, &run), min_self);
+    // Every rate within its joint's speed limit (the Panda's and the torso's).
     let ScenarioArm::Tree(arm, _) = &kept.arms[0].arm else {
         panic!("a tree");
     };
-    let last = run.arms[0].trajectory.rows() - 1;
+    let trajectory = &run.arms[0].trajectory;
+    for r in 0..trajectory.rows() {
+        let dq = &trajectory.row(r)[16..31];
+        for (rate, limit) in dq.iter().zip(arm.joint_limits()) {
+            assert!(
+                rate.abs() <= limit.velocity * (1.0 + 1e-12),
+                "{rate} {limit:?}"
+            );
+        }
+    }
+    // Both tips end at their goals.
+    let last = trajectory.rows() - 1;
     let mut ws = arm.new_workspace();
-    arm.update(&mut ws, &run.arms[0].trajectory.row(last)[1..=15])
-        .unwrap();
+    arm.update(&mut ws, &trajectory.row(last)[1..=15]).unwrap();
     let goals = [
         &kept.arms[0].goal.position,
         &kept.arms[0].more_goals[0].position,

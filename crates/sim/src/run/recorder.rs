@@ -5,7 +5,7 @@ use std::path::Path;
 
 use manip_kinematics::{
     ArmModel, CollisionModel, CollisionWorkspace, SpatialChain, SpatialWorkspace, TreeArm,
-    TreeWorkspace,
+    TreeWorkspace, nearest_segment_pair,
 };
 use manip_planning::{PlannerState, PseudoInverseOptions, StepReport, TaskResolver};
 
@@ -109,6 +109,7 @@ enum OwnShapes {
     /// names.
     Tree {
         ws: TreeWorkspace,
+        segments: Vec<(manip_kinematics::Vec3, manip_kinematics::Vec3)>,
         pairs: Vec<(usize, usize)>,
         radius: f64,
         names: Vec<String>,
@@ -161,16 +162,15 @@ pub(super) fn nearest_tree_pair(
         step: 0,
         source: crate::error::RunFailure::State(e.to_string()),
     })?;
-    Ok(arm
-        .link_pairs(radius)
-        .into_iter()
-        .map(|(a, b)| arm.link_pair_distance(&ws, a, b, radius))
-        .min_by(|x, y| x.distance.total_cmp(&y.distance))
-        .map(|p| NamedPair {
+    let mut segments = vec![Default::default(); arm.link_count()];
+    arm.link_segments(&ws, &mut segments);
+    Ok(
+        nearest_segment_pair(&segments, &arm.link_pairs(radius), radius).map(|p| NamedPair {
             first: arm.link_name(p.links.0),
             second: arm.link_name(p.links.1),
             distance: p.distance,
-        }))
+        }),
+    )
 }
 
 impl SelfMonitor {
@@ -199,16 +199,17 @@ impl SelfMonitor {
             }
             (
                 OwnShapes::Tree {
-                    ws, pairs, radius, ..
+                    ws,
+                    segments,
+                    pairs,
+                    radius,
+                    ..
                 },
                 ScenarioArm::Tree(tree, _),
             ) => {
                 tree.update(ws, q).map_err(fail)?;
-                pairs
-                    .iter()
-                    .map(|&(a, b)| tree.link_pair_distance(ws, a, b, *radius))
-                    .min_by(|x, y| x.distance.total_cmp(&y.distance))
-                    .map(|p| (p.distance, p.links))
+                tree.link_segments(ws, segments);
+                nearest_segment_pair(segments, pairs, *radius).map(|p| (p.distance, p.links))
             }
             _ => None,
         };
@@ -267,6 +268,7 @@ impl<'a> Recorder<'a> {
             (_, ScenarioArm::Tree(arm, radius)) if setup.tree_self_influence.is_some() => {
                 Some(SelfMonitor::new(OwnShapes::Tree {
                     ws: arm.new_workspace(),
+                    segments: vec![Default::default(); arm.link_count()],
                     pairs: arm.link_pairs(*radius),
                     radius: *radius,
                     names: (0..arm.link_count()).map(|l| arm.link_name(l)).collect(),
